@@ -420,6 +420,7 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
   // The first forces now, so that a problem they reveal (too few history slots) stops the
   // run before it writes anything.
   PetscCall(computeForces(0.0));
+  PetscCall(storeHistories());
   forces_current_ = true;
   PetscFunctionReturn(0);
 }
@@ -487,6 +488,7 @@ PetscErrorCode DemSolver::rebuild() {
   wrapPeriodic(set_.position.data(), set_.local);
   PetscInt before, after;
   PetscCall(store_.globalCount(&before));
+  PetscCall(storeHistories()); // the slots carry it through migration and the re-sort
   set_.resizeGhosts(0);
   PetscCall(store_.writeFrom(set_));
   PetscCall(store_.migrate(*decomposition_));
@@ -514,9 +516,6 @@ PetscErrorCode DemSolver::rebuild() {
   // Keep each contact once in the whole run: pairs of owned particles, and an owned
   // particle with a ghost when the owned one has the smaller id (the ghost's owner skips
   // the mirror pair). Ghost rows (pairs of two ghosts) are dropped.
-  // Keep each contact once in the whole run: pairs of owned particles, and an owned
-  // particle with a ghost when the owned one has the smaller id (the ghost's owner skips
-  // the mirror pair). Ghost rows (pairs of two ghosts) are dropped.
   std::vector<int> &offsets = neighbors_.offsets, &partners = neighbors_.partners;
   int kept = 0;
   for (PetscInt i = 0; i < n; ++i) {
@@ -530,10 +529,87 @@ PetscErrorCode DemSolver::rebuild() {
   }
   offsets[n] = kept;
   partners.resize((size_t)kept);
-  pair_slots_.assign((size_t)kept, -1);
   neighbors_.shift.clear();
+  findWallCandidates();
+  loadHistories();
   reference_positions_.assign(set_.position.begin(), set_.position.begin() + 3 * set_.local);
   PetscFunctionReturn(0);
+}
+
+void DemSolver::findWallCandidates() {
+  // A particle moves at most half the skin between builds and a wall not at all, so one
+  // that can touch a wall before the next build is now within the skin of it.
+  auto find = [&](const auto &walls, std::vector<WallCandidate> *candidates) {
+    candidates->clear();
+    for (size_t w = 0; w < walls.size(); ++w)
+      for (PetscInt p = 0; p < set_.local; ++p) {
+        double overlap, n[3];
+        if (walls[w].contact(&set_.position[(size_t)(3 * p)], set_.radius[(size_t)p] + skin_, &overlap, n))
+          candidates->push_back({p, (PetscInt)w});
+      }
+  };
+  find(planes_, &plane_candidates_);
+  find(boxes_, &box_candidates_);
+}
+
+template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
+  const PetscInt W = history_width_;
+  const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
+  const PetscInt rows = neighbors_.offsets.empty() ? 0 : set_.local; // no list before the first build
+  for (PetscInt i = 0; i < rows; ++i)
+    for (int q = offsets[i]; q < offsets[i + 1]; ++q) {
+      const PetscInt j = partners[q];
+      const bool i_keeps = set_.id[(size_t)i] < set_.id[(size_t)j];
+      f(i_keeps ? i : j, set_.id[(size_t)(i_keeps ? j : i)], &pair_history_.state[(size_t)(W * q)],
+        &pair_history_.touching[(size_t)q]);
+    }
+  const PetscInt64 planes = (PetscInt64)planes_.size();
+  for (size_t c = 0; c < plane_candidates_.size(); ++c)
+    f(plane_candidates_[c].particle, -((PetscInt64)plane_candidates_[c].wall + 1),
+      &plane_history_.state[(size_t)W * c], &plane_history_.touching[c]);
+  for (size_t c = 0; c < box_candidates_.size(); ++c)
+    f(box_candidates_[c].particle, -(planes + (PetscInt64)box_candidates_[c].wall + 1),
+      &box_history_.state[(size_t)W * c], &box_history_.touching[c]);
+}
+
+PetscErrorCode DemSolver::storeHistories() {
+  PetscFunctionBeginUser;
+  if (history_width_ == 0) PetscFunctionReturn(0);
+  const PetscInt W = history_width_;
+  std::fill(set_.history_key.begin(), set_.history_key.end(), kFreeSlot);
+  PetscInt64 overflow = -1;
+  forEachCandidateHistory([&](PetscInt p, PetscInt64 key, const PetscReal *state, const char *touching) {
+    if (!*touching) return;
+    const PetscInt k = historySlot(p, key);
+    if (k < 0) {
+      overflow = std::max(overflow, (PetscInt64)set_.id[(size_t)p]);
+      return;
+    }
+    std::copy_n(state, W, &set_.history_state[(size_t)(W * (set_.history_slots * p + k))]);
+  });
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overflow, 1, MPIU_INT64, MPI_MAX, comm_));
+  PetscCheck(overflow < 0, comm_, PETSC_ERR_USER_INPUT,
+             "Particle %lld has more than %d contacts with history at once; raise -dem_history_slots",
+             (long long)overflow, (int)set_.history_slots);
+  PetscFunctionReturn(0);
+}
+
+void DemSolver::loadHistories() {
+  const PetscInt W = history_width_, K = set_.history_slots;
+  pair_history_.reset(neighbors_.partners.size(), W);
+  plane_history_.reset(plane_candidates_.size(), W);
+  box_history_.reset(box_candidates_.size(), W);
+  if (W == 0) return;
+  // Every contact in force at the build is a candidate now (it is within reach).
+  forEachCandidateHistory([&](PetscInt p, PetscInt64 key, PetscReal *state, char *touching) {
+    const PetscInt64 *keys = &set_.history_key[(size_t)(K * p)];
+    for (PetscInt k = 0; k < K; ++k)
+      if (keys[k] == key) {
+        std::copy_n(&set_.history_state[(size_t)(W * (K * p + k))], W, state);
+        *touching = 1;
+        return;
+      }
+  });
 }
 
 PetscErrorCode DemSolver::rebuildNeeded(bool *needed) {
@@ -573,29 +649,14 @@ PetscInt DemSolver::historySlot(PetscInt p, PetscInt64 key) {
 // Inlined into the contact loops: measured 5 % faster on a dense frictional bed.
 template <class NormalLaw>
 [[gnu::always_inline]] inline void DemSolver::frictionForces(const NormalLaw &law, const ContactPair &pair,
-                                                             PetscInt p, PetscInt o, PetscInt64 key, int *cached_slot,
-                                                             const double n[3], double overlap, double rp, double ro,
-                                                             double f_n, double dt) {
+                                                             PetscInt p, PetscInt o, double *state, const double n[3],
+                                                             double overlap, double rp, double ro, double f_n,
+                                                             double dt) {
   ParticleSet &a = set_;
   const double *hot = hot_.data();
   double *acc = acc_.data();
   auto v = [&](PetscInt b, int c) { return hot[kHot * b + kHotV + c]; };
   const bool wall = o < 0;
-  double *state = nullptr;
-  if (history_width_ > 0) {
-    // The slot this pair used last step, if it still holds this contact; else a search.
-    PetscInt k = cached_slot ? *cached_slot : -1;
-    if (k < 0 || a.history_key[(size_t)(a.history_slots * p + k)] != key) {
-      k = historySlot(p, key);
-      if (cached_slot) *cached_slot = (int)k;
-    }
-    if (k < 0) {
-      overflow_id_ = a.id[p];
-      return;
-    }
-    slot_touched_[(size_t)(a.history_slots * p + k)] = 1;
-    state = &a.history_state[(size_t)(history_width_ * (a.history_slots * p + k))];
-  }
   if (tangential_) {
     // Velocity of o's contact point relative to p's, v + ω × (lever along ±n), in the
     // tangent plane. The levers end at one point, so the pair's torques balance.
@@ -643,7 +704,7 @@ template <class NormalLaw>
   }
 }
 
-template <class Visit> void DemSolver::forEachPairContact(Visit &&visit) {
+template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss) {
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   for (PetscInt i = 0; i < set_.local; ++i) {
@@ -654,7 +715,10 @@ template <class Visit> void DemSolver::forEachPairContact(Visit &&visit) {
       const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
       const double distance2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
       const double reach = hot[kHot * i + kHotR] + hot[kHot * j + kHotR];
-      if (distance2 >= reach * reach) continue;
+      if (distance2 >= reach * reach) {
+        miss(q);
+        continue;
+      }
       const double distance = std::sqrt(distance2);
       const double normal[3] = {r[0] / distance, r[1] / distance, r[2] / distance}; // from i to j
       visit(i, j, q, normal, reach - distance);
@@ -662,14 +726,15 @@ template <class Visit> void DemSolver::forEachPairContact(Visit &&visit) {
   }
 }
 
-template <class Shape, class Visit>
-void DemSolver::forEachWallContact(const std::vector<Shape> &walls, PetscInt64 first_wall, Visit &&visit) {
-  for (size_t wi = 0; wi < walls.size(); ++wi) {
-    const PetscInt64 key = -(first_wall + (PetscInt64)wi + 1); // wall w is -(w+1)
-    for (PetscInt p = 0; p < set_.local; ++p) {
-      double overlap, n[3];
-      if (walls[wi].contact(&hot_[kHot * p + kHotX], hot_[kHot * p + kHotR], &overlap, n)) visit(p, key, n, overlap);
-    }
+template <class Shape, class Visit, class Miss>
+void DemSolver::forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
+                                   Visit &&visit, Miss &&miss) {
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const PetscInt p = candidates[c].particle;
+    double overlap, n[3];
+    if (walls[(size_t)candidates[c].wall].contact(&hot_[kHot * p + kHotX], hot_[kHot * p + kHotR], &overlap, n))
+      visit(c, p, n, overlap);
+    else miss(c);
   }
 }
 
@@ -684,9 +749,12 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
   ContactPair pair;
+  // The history of the listed pairs, read and written in list order.
+  const PetscInt W = history_width_;
+  PetscReal *history = pair_history_.state.data();
+  char *touching = pair_history_.touching.data();
   // Each pair once, its force applied to both particles (Newton's third law).
-  int *cached_slots = pair_slots_.data();
-  forEachPairContact([&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
+  auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
     const double *hi = &hot[kHot * i], *hj = &hot[kHot * j];
     const double approach = (hi[kHotV] - hj[kHotV]) * normal[0] + (hi[kHotV + 1] - hj[kHotV + 1]) * normal[1] +
                             (hi[kHotV + 2] - hj[kHotV + 2]) * normal[2];
@@ -710,22 +778,36 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       const double n_po[3] = {sign * normal[0], sign * normal[1], sign * normal[2]};
       // Lever arms to the middle of the overlap.
       const double r_p = i_keeps ? r_i : r_j, r_o = i_keeps ? r_j : r_i;
-      frictionForces(law, pair, p, o, (PetscInt64)hot[kHot * o + kHotId], &cached_slots[q], n_po, overlap,
-                     r_p - 0.5 * overlap, r_o - 0.5 * overlap, f, dt);
+      PetscReal *state = nullptr;
+      if (W > 0) {
+        state = &history[(size_t)(W * q)];
+        touching[q] = 1;
+      }
+      frictionForces(law, pair, p, o, state, n_po, overlap, r_p - 0.5 * overlap, r_o - 0.5 * overlap, f, dt);
     }
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
-  });
+  };
+  // A contact that ended forgets its history.
+  auto miss = [&](int q) {
+    if (W > 0 && touching[q]) {
+      touching[q] = 0;
+      std::fill_n(&history[(size_t)(W * q)], W, 0.0);
+    }
+  };
+  forEachPairContact(visit, miss);
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
 }
 
 template <class NormalLaw, class Shape>
-void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls, PetscInt64 first_wall, double dt) {
+void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls,
+                           const std::vector<WallCandidate> &candidates, CandidateHistory *history, double dt) {
   ParticleSet &a = set_;
   const bool friction = tangential_ || constant_rolling_ || epsd_rolling_;
+  const PetscInt W = history_width_;
   ContactPair pair;
-  forEachWallContact(walls, first_wall, [&](PetscInt p, PetscInt64 key, const double n[3], double overlap) {
+  auto visit = [&](size_t c, PetscInt p, const double n[3], double overlap) {
     pair.young = moduli_.young_pw[(size_t)a.species[p]];
     pair.shear = moduli_.shear_pw[(size_t)a.species[p]];
     double approach = 0; // the wall is at rest
@@ -737,11 +819,23 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
-      frictionForces(law, pair, p, -1, key, nullptr, n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f, dt);
+      PetscReal *state = nullptr;
+      if (W > 0) {
+        state = &history->state[(size_t)W * c];
+        history->touching[c] = 1;
+      }
+      frictionForces(law, pair, p, -1, state, n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f, dt);
     }
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
-  });
+  };
+  auto miss = [&](size_t c) {
+    if (W > 0 && history->touching[c]) {
+      history->touching[c] = 0;
+      std::fill_n(&history->state[(size_t)W * c], W, 0.0);
+    }
+  };
+  forEachWallContact(walls, candidates, visit, miss);
 }
 
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {
@@ -750,18 +844,21 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
   std::visit(
       [&](const auto &normal) {
         ContactPair pair;
-        forEachPairContact([&](PetscInt i, PetscInt j, int, const double *, double overlap) {
-          pair.young = moduli_.young_pp[(size_t)(set_.species[i] * moduli_.species + set_.species[j])];
-          pair.radius = set_.radius[i] * set_.radius[j] / (set_.radius[i] + set_.radius[j]);
-          sum += normal.energy(pair, overlap);
-        });
-        auto wall = [&](PetscInt p, PetscInt64, const double *, double overlap) {
+        auto ignore = [](auto) {};
+        forEachPairContact(
+            [&](PetscInt i, PetscInt j, int, const double *, double overlap) {
+              pair.young = moduli_.young_pp[(size_t)(set_.species[i] * moduli_.species + set_.species[j])];
+              pair.radius = set_.radius[i] * set_.radius[j] / (set_.radius[i] + set_.radius[j]);
+              sum += normal.energy(pair, overlap);
+            },
+            ignore);
+        auto wall = [&](size_t, PetscInt p, const double *, double overlap) {
           pair.young = moduli_.young_pw[(size_t)set_.species[p]];
           pair.radius = set_.radius[p];
           sum += normal.energy(pair, overlap);
         };
-        forEachWallContact(planes_, 0, wall);
-        forEachWallContact(boxes_, (PetscInt64)planes_.size(), wall);
+        forEachWallContact(planes_, plane_candidates_, wall, ignore);
+        forEachWallContact(boxes_, box_candidates_, wall, ignore);
       },
       contact_->normal);
   PetscCallMPI(MPI_Allreduce(&sum, energy, 1, MPI_DOUBLE, MPI_SUM, comm_));
@@ -788,22 +885,12 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   }
   contacts_ = 0;
   max_overlap_ = 0;
-  overflow_id_ = -1;
-  if (history_width_ > 0) slot_touched_.assign((size_t)(a.history_slots * a.local), 0);
   // The normal law is resolved once here, not per contact.
   contact_->visit([&](const auto &law) {
     pairForces(law, dt);
-    wallForces(law, planes_, 0, dt);
-    wallForces(law, boxes_, (PetscInt64)planes_.size(), dt);
+    wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
+    wallForces(law, boxes_, box_candidates_, &box_history_, dt);
   });
-  // Contacts that ended give their slots back.
-  for (size_t q = 0; q < slot_touched_.size(); ++q)
-    if (!slot_touched_[q]) a.history_key[q] = kFreeSlot;
-  PetscInt64 overflow = overflow_id_;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overflow, 1, MPIU_INT64, MPI_MAX, comm_));
-  PetscCheck(overflow < 0, comm_, PETSC_ERR_USER_INPUT,
-             "Particle %lld has more than %d contacts with history at once; raise -dem_history_slots",
-             (long long)overflow, (int)a.history_slots);
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
       a.force[3 * p + c] = ((PetscInt)p < a.local ? a.mass[p] * gravity_[c] : 0.0) + acc_[kAcc * p + kAccF + c];

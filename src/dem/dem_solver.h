@@ -3,9 +3,12 @@
 // contact laws of contact/, rigid plane walls on the non-periodic faces of the box,
 // gravity, and velocity-Verlet integration (Verlet 1967; Swope et al. 1982):
 //   v(t+½Δt) = v(t) + ½Δt F(t)/m;  x(t+Δt) = x(t) + Δt v(t+½Δt);  v(t+Δt) = v(t+½Δt) + ½Δt F(t+Δt)/m.
-// Tangential friction (Mindlin spring + Coulomb limit, contact/tangential.h) keeps its
-// spring in per-particle history slots; rolling resistance is a constant directional torque
-// (contact/rolling.h); rotation is integrated like translation with I = (2/5) m R².
+// Tangential friction (Mindlin spring + Coulomb limit, contact/tangential.h) and the epsd
+// rolling spring keep per-contact history: between list builds in arrays parallel to the
+// contact candidates (neighbour-list pairs, particles near walls), which the force loop
+// reads in order; at a build in per-particle slots that migrate with the particle (the
+// partner with the smaller id keeps them). Rolling resistance: contact/rolling.h; rotation
+// is integrated like translation with I = (2/5) m R².
 // MPI: the box is cut into blocks (chooseBlocks, or -dem_processors), a particle belongs to
 // the rank of the block that holds its centre, and ghost copies of the particles near a
 // block (halo.h) let each rank compute every contact of its own particles; a contact that
@@ -82,6 +85,22 @@ public:
   const ParticleSet &particles() const { return set_; }
 
 private:
+  // Particle p may touch wall w (an index into planes_ or boxes_) before the next build.
+  struct WallCandidate {
+    PetscInt particle, wall;
+  };
+  // The contact history of each candidate (neighbour-list pair, wall candidate), in the
+  // order of its list: W = history_width_ reals each, and whether it was in contact at the
+  // last force evaluation (a contact that ends has its history zeroed).
+  struct CandidateHistory {
+    std::vector<PetscReal> state;
+    std::vector<char> touching;
+    void reset(size_t candidates, PetscInt width) {
+      state.assign(candidates * (size_t)width, 0.0);
+      touching.assign(width > 0 ? candidates : 0, 0);
+    }
+  };
+
   PetscErrorCode readParameters(OptionRegistry &options);
   // The initial particles as every rank sees them.
   PetscErrorCode makeParticles(OptionRegistry &options, std::vector<NewParticle> *particles);
@@ -94,29 +113,41 @@ private:
   // Forces and torques at the current positions, ghost contributions returned to their
   // owners; `dt` advances the tangential springs (0 for a first evaluation).
   PetscErrorCode computeForces(double dt);
-  // Calls visit(i, j, q, normal from i to j, overlap) for each pair in contact (each once;
-  // q its index in the neighbour list), and
-  // visit(p, wall key, normal from the wall to p, overlap) for each wall contact.
-  template <class Visit> void forEachPairContact(Visit &&visit);
-  template <class Shape, class Visit>
-  void forEachWallContact(const std::vector<Shape> &walls, PetscInt64 first_wall, Visit &&visit);
+  // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact (each
+  // once; q its index in the neighbour list) and miss(q) for each listed pair that is not.
+  template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss);
+  // Calls visit(c, p, normal from the wall to p, overlap) for each candidate c of `walls`
+  // (particle p near wall w) in contact, miss(c) for the others.
+  template <class Shape, class Visit, class Miss>
+  void forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
+                          Visit &&visit, Miss &&miss);
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
   template <class NormalLaw, class Shape>
-  void wallForces(const NormalLaw &law, const std::vector<Shape> &walls, PetscInt64 first_wall, double dt);
-  // Friction and rolling of one contact: particle p (owned, it keeps the history under
-  // `key`) and body o (a particle index, or -1 for a wall), unit normal n from p to o,
-  // lever arms rp and ro to the contact point, normal force f_n; cached_slot (or null) the
-  // slot this contact used last step. Adds the forces and torques to both bodies.
+  void wallForces(const NormalLaw &law, const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
+                  CandidateHistory *history, double dt);
+  // Friction and rolling of one contact: particle p (owned, the history keeper) and body o
+  // (a particle index, or -1 for a wall), unit normal n from p to o, lever arms rp and ro to
+  // the contact point, normal force f_n, `state` the contact's history (null without).
+  // Adds the forces and torques to both bodies.
   template <class NormalLaw>
-  void frictionForces(const NormalLaw &law, const ContactPair &pair, PetscInt p, PetscInt o, PetscInt64 key,
-                      int *cached_slot, const double n[3], double overlap, double rp, double ro, double f_n,
-                      double dt);
+  void frictionForces(const NormalLaw &law, const ContactPair &pair, PetscInt p, PetscInt o, double *state,
+                      const double n[3], double overlap, double rp, double ro, double f_n, double dt);
+  // The particles near each wall (within the skin), for the wall loops between builds.
+  void findWallCandidates();
   PetscErrorCode readWalls(OptionRegistry &options);
   // Elastic energy of the normal springs of all contacts, J (the tangential springs not
   // included).
   PetscErrorCode elasticEnergy(double *energy);
   // The history slot of particle p for partner `key`, taken if new; -1 if all are in use.
   PetscInt historySlot(PetscInt p, PetscInt64 key);
+  // Before a build: the history of every contact in force into its keeper's slots (an error
+  // naming -dem_history_slots if a particle has more contacts than slots). After a build:
+  // the slots' history into the new candidates' arrays.
+  PetscErrorCode storeHistories();
+  void loadHistories();
+  // Calls f(keeper, key, candidate's history) for every candidate of every list; the key
+  // is the partner's id, or -(w+1) for wall w (planes, then boxes).
+  template <class F> void forEachCandidateHistory(F &&f);
   void sortByCell();
   // Positions on periodic axes that left the box, back into it (n particles, 3 reals each).
   void wrapPeriodic(PetscReal *position, PetscInt n) const;
@@ -133,7 +164,6 @@ private:
   PetscInt history_slots_ = 12;
   PetscInt history_width_ = 0;  // reals of state per contact: tangential spring, rolling spring
   PetscInt rolling_offset_ = 0; // where the rolling spring starts in a slot's state
-  std::vector<char> slot_touched_;
   std::array<double, 3> gravity_ = {0, -9.81, 0};
   double skin_ = 0, dt_fraction_ = contact_time_fraction, impact_speed_ = 1.0;
   std::vector<PlaneWall> planes_; // box faces, then -dem_wall_planes
@@ -145,7 +175,8 @@ private:
   GhostExchange halo_;
   double ghost_width_ = 0;
   NeighborList neighbors_;
-  std::vector<int> pair_slots_; // per listed pair: the history slot it used last (-1: look it up)
+  std::vector<WallCandidate> plane_candidates_, box_candidates_;
+  CandidateHistory pair_history_, plane_history_, box_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
   static constexpr size_t kHot = 16, kHotX = 0, kHotV = 3, kHotW = 6, kHotR = 9, kHotM = 10, kHotId = 11,
@@ -154,11 +185,9 @@ private:
   std::vector<double> hot_, acc_;
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
   bool forces_current_ = false;
-  // Per force evaluation: contacts found, largest relative overlap, a particle whose
-  // history slots overflowed (-1: none).
+  // Per force evaluation: contacts found, largest relative overlap.
   PetscInt contacts_ = 0;
   double max_overlap_ = 0;
-  PetscInt64 overflow_id_ = -1;
   std::vector<double> xdmf_times_;
   std::vector<PetscInt> xdmf_counts_;
 };
