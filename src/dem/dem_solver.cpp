@@ -460,7 +460,7 @@ void DemSolver::sortByCell() {
   permute(set_.mass, 1);
   permute(set_.id, 1);
   permute(set_.species, 1);
-  if (!set_.external_force.empty()) permute(set_.external_force, 3);
+  if (!set_.external_force.empty()) permute(set_.external_force, kExternalWidth);
   const size_t K = (size_t)set_.history_slots;
   if (K > 0) {
     permute(set_.history_key, K);
@@ -982,20 +982,29 @@ PetscErrorCode DemSolver::advance(PetscReal, PetscReal dt) {
   PetscFunctionBeginUser;
   if (!forces_current_) PetscCall(computeForces(0.0));
   ParticleSet &a = set_;
-  // Half kick of v and ω (I = (2/5) m R²), drift, new forces, half kick. An external force
-  // (set by an embedding scene between steps) is added to the contact forces at the kicks,
-  // so that it acts with its current value.
+  // Half kick of v and ω (I = (2/5) m R²), drift, new forces, half kick. The external
+  // forcing (set by an embedding scene between steps) is added to the contact forces at the
+  // kicks, so that it acts with its current value: F explicitly, the drag β (u - v) with the
+  // velocity at the end of the half kick (backward Euler),
+  //   v' = (v + h (F_c + F + β u)/m) / (1 + h β/m),   h = Δt/2,
+  // stable for any h β/m (small particles in a dense bed relax in far less than a step).
   auto kick = [&]() {
     // Read here: a list build in between re-sorts the particles and their arrays.
     const PetscReal *external = a.external_force.empty() ? nullptr : a.external_force.data();
     for (PetscInt p = 0; p < a.local; ++p) {
       const double half = 0.5 * dt / a.mass[p];
       const double half_rotation = half / (0.4 * a.radius[p] * a.radius[p]);
-      for (int c = 0; c < 3; ++c) {
-        const double f = a.force[3 * p + c] + (external ? external[3 * p + c] : 0.0);
-        a.velocity[3 * p + c] += half * f;
-        a.angular_velocity[3 * p + c] += half_rotation * a.torque[3 * p + c];
+      if (external) {
+        const PetscReal *e = &external[kExternalWidth * (size_t)p];
+        const double beta = e[kExternalBeta];
+        for (int c = 0; c < 3; ++c)
+          a.velocity[3 * p + c] = (a.velocity[3 * p + c] +
+                                   half * (a.force[3 * p + c] + e[kExternalF + c] + beta * e[kExternalU + c])) /
+                                  (1.0 + half * beta);
+      } else {
+        for (int c = 0; c < 3; ++c) a.velocity[3 * p + c] += half * a.force[3 * p + c];
       }
+      for (int c = 0; c < 3; ++c) a.angular_velocity[3 * p + c] += half_rotation * a.torque[3 * p + c];
     }
   };
   kick();

@@ -65,17 +65,18 @@ struct DemEmbedding {
   // the gas's cell DMDA): particles then belong to the rank of the gas cells around them.
   // Empty: the DEM chooses its own blocks.
   std::array<std::vector<PetscInt>, 3> ranges;
-  // Every particle carries an external force (N, e.g. drag), added to its contact forces
-  // each step; the embedding scene sets it (DemSolver::externalForces()).
+  // Every particle carries an external force F and a linear drag β (u - v) (particle_store.h:
+  // kExternalWidth reals), added to its contact forces each step, the drag implicitly; the
+  // embedding scene sets them (DemSolver::externalForces()).
   bool external_force = false;
 };
 
 class DemSolver {
 public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const DemEmbedding &embedding = {});
-  // The external force of each owned particle (3 per particle, the order of particles());
-  // it moves with the particles when they are re-sorted or change rank. Empty unless the
-  // embedding asked for it.
+  // The external forcing of each owned particle (kExternalWidth per particle: F, β, u; the
+  // order of particles()); it moves with the particles when they are re-sorted or change
+  // rank. Empty unless the embedding asked for it.
   std::vector<PetscReal> &externalForces() { return set_.external_force; }
   PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
   PetscErrorCode advance(PetscReal time, PetscReal dt);
@@ -83,6 +84,7 @@ public:
   // Writes <dir>/particles_<index>.h5 and updates <dir>/particles.xmf.
   PetscErrorCode writeParticles(const std::string &dir, PetscInt index, double time);
   const ParticleSet &particles() const { return set_; }
+  const std::array<double, 3> &gravity() const { return gravity_; }
 
 private:
   // Particle p may touch wall w (an index into planes_ or boxes_) before the next build.

@@ -87,7 +87,7 @@ PetscErrorCode ParticleStore::create(MPI_Comm comm, int dim, PetscInt history_sl
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "mass", 1, PETSC_REAL));
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "id", 1, PETSC_INT64));
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "species", 1, PETSC_INT));
-  if (external_force) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "external_force", 3, PETSC_REAL));
+  if (external_force) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "external_force", (PetscInt)kExternalWidth, PETSC_REAL));
   if (history_slots > 0) {
     PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "history_key", history_slots, PETSC_INT64));
     PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "history_state", history_width * history_slots, PETSC_REAL));
@@ -171,7 +171,7 @@ PetscErrorCode ParticleStore::readInto(ParticleSet *set) {
   std::copy(a.species, a.species + n, set->species.begin());
   set->history_key.assign(a.history_key, a.history_key + K * n);
   set->history_state.assign(a.history_state, a.history_state + W * K * n);
-  if (external_force_) set->external_force.assign(a.external_force, a.external_force + 3 * n);
+  if (external_force_) set->external_force.assign(a.external_force, a.external_force + kExternalWidth * n);
   else set->external_force.clear();
   PetscCall(restoreArrays(&a));
   PetscFunctionReturn(0);
@@ -195,7 +195,7 @@ PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
   std::copy_n(set.species.begin(), n, a.species);
   std::copy_n(set.history_key.begin(), K * n, a.history_key);
   std::copy_n(set.history_state.begin(), W * K * n, a.history_state);
-  if (external_force_) std::copy_n(set.external_force.begin(), 3 * n, a.external_force);
+  if (external_force_) std::copy_n(set.external_force.begin(), kExternalWidth * n, a.external_force);
   PetscCall(restoreArrays(&a));
   PetscFunctionReturn(0);
 }
@@ -232,7 +232,7 @@ PetscErrorCode ParticleStore::add(const std::vector<NewParticle> &particles,
     a.id[p] = next_id_ + before + (PetscInt64)n;
     a.species[p] = particles[n].species;
     if (external_force_)
-      for (int c = 0; c < 3; ++c) a.external_force[3 * p + c] = 0.0;
+      for (size_t c = 0; c < kExternalWidth; ++c) a.external_force[kExternalWidth * (size_t)p + c] = 0.0;
     for (PetscInt k = 0; k < history_slots_; ++k) {
       a.history_key[history_slots_ * p + k] = kFreeSlot;
       for (PetscInt c = 0; c < history_width_; ++c) a.history_state[history_width_ * (history_slots_ * p + k) + c] = 0.0;

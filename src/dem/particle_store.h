@@ -9,7 +9,9 @@
 //   radius, mass     1 real   m, kg
 //   id               1 int64  global identity: DMSwarm_pid is never filled in PETSc 3.18
 //   species          1 int    material of the particle (index into the -dem_young ... lists)
-//   external_force   3 reals  N, only when the scene asks (the coupled scene: drag)
+//   external_force   7 reals  only when the scene asks (the coupled scene): a force F (N, 3),
+//                             and a linear drag coefficient β (kg/s) with the velocity u it
+//                             pulls towards (m/s, 3); the particle feels F + β (u - v)
 //   history_key      K int64  contact history slots: the id of the contact partner (a wall w
 //                             is -(w+1)); kFreeSlot when unused
 //   history_state    WK reals what each contact model keeps per contact, W reals a slot (the
@@ -72,6 +74,9 @@ struct ParticleArrays {
 
 constexpr PetscInt64 kFreeSlot = INT64_MIN;
 
+// Reals of the external_force field per particle: F (3), β (1), u (3), at these offsets.
+constexpr size_t kExternalWidth = 7, kExternalF = 0, kExternalBeta = 3, kExternalU = 4;
+
 // The particles a rank works on between two neighbour-list builds: its own (`local`, first)
 // followed by ghost copies of particles of other ranks and of periodic images (`ghost`).
 // Plain contiguous arrays, so that the force loop indexes owned and ghost particles alike;
@@ -89,7 +94,7 @@ struct ParticleSet {
   std::vector<PetscInt> species;                                              // local + ghost
   std::vector<PetscInt64> history_key;   // history_slots per owned particle
   std::vector<PetscReal> history_state; // history_width history_slots per owned particle
-  std::vector<PetscReal> external_force; // 3 per owned particle, N; empty when not used
+  std::vector<PetscReal> external_force; // kExternalWidth per owned particle; empty when not used
 
   PetscInt total() const { return local + ghost; }
   // Keeps the owned particles and makes room for `ghosts` ghost entries after them.

@@ -52,11 +52,13 @@ TEST_CASE("Embedded DEM: gas-grid blocks and external forces", "[mpi]") {
     // at list builds).
     const dem::ParticleSet &set = solver.particles();
     std::vector<PetscReal> &force = solver.externalForces();
-    REQUIRE(force.size() == (size_t)(3 * set.local));
+    REQUIRE(force.size() == dem::kExternalWidth * (size_t)set.local);
     for (PetscInt p = 0; p < set.local; ++p) {
-      force[3 * p] = set.mass[p] * a_x;
-      force[3 * p + 1] = set.mass[p] * 9.81;
-      force[3 * p + 2] = 0.0;
+      PetscReal *f = &force[dem::kExternalWidth * (size_t)p];
+      f[dem::kExternalF] = set.mass[p] * a_x;
+      f[dem::kExternalF + 1] = set.mass[p] * 9.81;
+      f[dem::kExternalF + 2] = 0.0;
+      f[dem::kExternalBeta] = 0.0; // no drag
     }
     REQUIRE(solver.advance(s * dt, dt) == 0);
   }
