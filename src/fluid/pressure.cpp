@@ -46,7 +46,11 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(KSPSetOperators(ksp_, matrix_, matrix_));
   PetscCall(KSPSetType(ksp_, KSPCG));
   PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
-  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 500));
+  // No divergence test: PETSc compares the residual with ‖b‖ for it, and in incremental form
+  // b can vanish while the initial guess (the last increment) does not, e.g. when the first
+  // stage has reached a steady state exactly (a packed bed under semi-implicit drag); that
+  // is no divergence. A solve that fails is still stopped by the iteration limit.
+  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_MAX_REAL, 500));
   PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE)); // the last pressure is a good guess
   PC pc;
   PetscCall(KSPGetPC(ksp_, &pc));
@@ -95,7 +99,7 @@ PetscErrorCode PressureSolver::configureMultigrid() {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PressureSolver::assemble(const ArrayView &eps) {
+PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *mobility) {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
   const int dim = grid.dim();
@@ -115,7 +119,9 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps) {
             std::array<PetscInt, 3> face = c, neighbour = c;
             face[a] += high;
             neighbour[a] += high ? 1 : -1;
-            const double w = faceVoidFraction(eps, face, a) * inv_h2;
+            // Face weight ε_f m_f / h² of -∇·(ε m ∇φ); m = 1 without a mobility.
+            const double m = mobility ? mobility[a](face) : 1.0;
+            const double w = faceVoidFraction(eps, face, a) * m * inv_h2;
             const bool outside = !grid.spec().periodic[a] &&
                                  (neighbour[a] < 0 || neighbour[a] >= grid.spec().cells[a]);
             if (!outside) {
@@ -138,7 +144,7 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps) {
 
 PetscErrorCode PressureSolver::project(double dt, double density, const ArrayView &eps,
                                        Vec velocity_local[3], Vec velocity[3], Vec eps_rate,
-                                       Vec pressure, bool increment) {
+                                       Vec pressure, bool increment, const ArrayView *mobility) {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
   const int dim = grid.dim();
@@ -162,9 +168,12 @@ PetscErrorCode PressureSolver::project(double dt, double density, const ArrayVie
           const SideCondition &s = bc_->side(a, side);
           const bool at_boundary = !grid.spec().periodic[a] &&
                                    (side ? c[a] == grid.spec().cells[a] - 1 : c[a] == 0);
-          if (at_boundary && s.type == BoundaryType::Outlet)
-            boundary += 2.0 * faceVoidFraction(eps, side ? high : c, a) * inv_h2 *
+          if (at_boundary && s.type == BoundaryType::Outlet) {
+            const Index face = side ? high : c;
+            const double m = mobility ? mobility[a](face) : 1.0;
+            boundary += 2.0 * faceVoidFraction(eps, face, a) * m * inv_h2 *
                         (increment ? 0.0 : s.pressure / density);
+          }
         }
       }
       b(c) = -divergence / dt + boundary;
@@ -202,7 +211,7 @@ PetscErrorCode PressureSolver::project(double dt, double density, const ArrayVie
   stats_.total_iterations += stats_.iterations;
   stats_.solves += 1;
 
-  // Correct the velocity: u = u* - Δt ∇φ on every face that is not fixed by a boundary.
+  // Correct the velocity: u = u* - Δt m ∇φ on every face that is not fixed by a boundary.
   PetscCall(VecCopy(phi_, phi_cell_));
   PetscCall(DMGlobalToLocal(grid.cellDM(), phi_cell_, INSERT_VALUES, phi_local_));
   {
@@ -222,7 +231,7 @@ PetscErrorCode PressureSolver::project(double dt, double density, const ArrayVie
         std::array<PetscInt, 3> p = {i, j, k}, low = p;
         low[d] -= 1;
         if (isFixedFace(grid, fixes_normal, d, p)) u(p) = u_star(p);
-        else u(p) = u_star(p) - scale * (phi(p) - phi(low));
+        else u(p) = u_star(p) - (mobility ? scale * mobility[d](p) : scale) * (phi(p) - phi(low));
       });
       PetscCall(grid.restoreView(velocity[d], &u));
       PetscCall(grid.restoreReadView(velocity_local[d], &u_star));

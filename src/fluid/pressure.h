@@ -10,6 +10,11 @@
 // φ = p_out/ρ at the boundary face. Without any outlet the operator is singular (constant
 // null space) and the right-hand side is made compatible by removing its mean.
 //
+// Face mobility (semi-implicit particle drag, particle_drag.h): when the momentum update of
+// face f divides by (1 + α_f), the pressure correction does too: u = u** - Δt m_f ∇φ with
+// m_f = 1/(1 + α_f), and the constraint gives ∇·(ε m ∇φ) = (∇·(ε u**) + ∂ε/∂t)/Δt, i.e.
+// the same operator with the face weight ε_f m_f instead of ε_f. Without a mobility m = 1.
+//
 // Incremental form (van Kan 1986): when the predictor u* already contains -∇p^old/ρ, the
 // same equation gives the increment δφ, p = p^old + ρ δφ, with δφ = 0 at outlets. Then a
 // steady state is an exact fixed point of the step whatever Δt, also with the implicit
@@ -42,15 +47,17 @@ public:
   ~PressureSolver();
 
   PetscErrorCode create(const MacGrid &grid, const BoundaryConditions &bc);
-  // Assembles the operator for the void fraction in `eps` (ghosted view, ghosts filled).
-  // Call again whenever ε changes.
-  PetscErrorCode assemble(const ArrayView &eps);
+  // Assembles the operator for the void fraction in `eps` (ghosted view, ghosts filled) and
+  // the face mobility (ghosted views of each component, ghosts exchanged; null: m = 1).
+  // Call again whenever ε or the mobility changes.
+  PetscErrorCode assemble(const ArrayView &eps, const ArrayView *mobility = nullptr);
   // Projects the velocity: on entry `velocity_local` hold u* with ghosts filled, on exit
   // `velocity` (global) holds the divergence-free u on every updatable face, and `pressure`
   // (cell DMDA, global) holds p = ρ φ, or p + ρ δφ with `increment`. `eps_rate` is ∂ε/∂t
-  // (cell DMDA, global) or null.
+  // (cell DMDA, global) or null. `mobility` must be the one the operator was assembled with.
   PetscErrorCode project(double dt, double density, const ArrayView &eps, Vec velocity_local[3],
-                         Vec velocity[3], Vec eps_rate, Vec pressure, bool increment);
+                         Vec velocity[3], Vec eps_rate, Vec pressure, bool increment,
+                         const ArrayView *mobility = nullptr);
   const PressureStats &stats() const { return stats_; }
   KSP ksp() const { return ksp_; }
 
