@@ -12,6 +12,7 @@ ImplicitViscousSolver::~ImplicitViscousSolver() {
     VecDestroy(&rhs_[d]);
     MatDestroy(&laplacian_[d]);
     VecDestroy(&mass_[d]);
+    VecDestroy(&diagonal_[d]);
     DMDestroy(&dm_[d]);
   }
 }
@@ -127,7 +128,8 @@ PetscErrorCode ImplicitViscousSolver::assembleOperator(int d, const ArrayView &e
 }
 
 PetscErrorCode ImplicitViscousSolver::solve(int d, double c, double time, const ArrayView &eps,
-                                            Vec u_star_local, Vec u) {
+                                            Vec u_star_local, Vec u, double drag_scale, Vec beta,
+                                            Vec beta_velocity) {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
   bool fixes_normal[6];
@@ -137,7 +139,14 @@ PetscErrorCode ImplicitViscousSolver::solve(int d, double c, double time, const 
   if (!laplacian_[d]) PetscCall(assembleOperator(d, eps));
   PetscCall(MatCopy(laplacian_[d], matrix_[d], SAME_NONZERO_PATTERN));
   PetscCall(MatScale(matrix_[d], c));
-  PetscCall(MatDiagonalSet(matrix_[d], mass_[d], ADD_VALUES));
+  if (beta) {
+    // ε_P + s β_P (β = 0 on fixed faces keeps their rows the identity).
+    if (!diagonal_[d]) PetscCall(VecDuplicate(mass_[d], &diagonal_[d]));
+    PetscCall(VecWAXPY(diagonal_[d], drag_scale, beta, mass_[d]));
+    PetscCall(MatDiagonalSet(matrix_[d], diagonal_[d], ADD_VALUES));
+  } else {
+    PetscCall(MatDiagonalSet(matrix_[d], mass_[d], ADD_VALUES));
+  }
 
   ArrayView u_star, b;
   PetscCall(grid.getReadView(grid.faceDM(d), u_star_local, true, &u_star));
@@ -158,6 +167,7 @@ PetscErrorCode ImplicitViscousSolver::solve(int d, double c, double time, const 
   });
   PetscCall(grid.restoreView(rhs_[d], &b));
   PetscCall(grid.restoreReadView(u_star_local, &u_star));
+  if (beta) PetscCall(VecAXPY(rhs_[d], drag_scale, beta_velocity)); // + s (βv)_P
   PetscCall(KSPSetOperators(ksp_[d], matrix_[d], matrix_[d]));
   PetscCall(KSPSolve(ksp_[d], rhs_[d], u));
   KSPConvergedReason reason;
