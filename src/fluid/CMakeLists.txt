@@ -7,5 +7,6 @@ add_library(tsunagi_fluid
   viscous.cpp
   fluid_solver.cpp
   fluid_output.cpp
-  probe.cpp)
+  probe.cpp
+  particle_drag.cpp)
 target_link_libraries(tsunagi_fluid PUBLIC tsunagi_core)

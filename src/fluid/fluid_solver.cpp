@@ -13,7 +13,9 @@ FluidSolver::~FluidSolver() {
     VecDestroy(&old_velocity_[d]);
     VecDestroy(&work_[d]);
     VecDestroy(&local_[d]);
+    VecDestroy(&drag_velocity_[d]);
   }
+  VecDestroy(&void_fraction_rate_);
   VecDestroy(&pressure_field_);
   VecDestroy(&pressure_local_);
   VecDestroy(&void_fraction_);
@@ -120,6 +122,7 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
     PetscCall(VecDuplicate(velocity_[d], &old_velocity_[d]));
     PetscCall(VecDuplicate(velocity_[d], &work_[d]));
     PetscCall(DMCreateLocalVector(grid_.faceDM(d), &local_[d]));
+    PetscCall(VecDuplicate(velocity_[d], &drag_velocity_[d]));
   }
   PetscCall(DMCreateGlobalVector(grid_.cellDM(), &pressure_field_));
   PetscCall(VecSet(pressure_field_, 0.0));
@@ -139,6 +142,7 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCall(pressure_.assemble(eps));
   PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
   if (params_.implicit_viscous) PetscCall(viscous_.create(grid_, bc_));
+  PetscCall(drag_.create(grid_, bc_));
 
   PetscCall(setInitialState());
   PetscCall(logStage("Fluid advection", &stage_advection_));
@@ -238,6 +242,19 @@ PetscErrorCode FluidSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
     *limit = "viscous limit (-fluid_viscous_number " + formatReal(params_.viscous_number) +
              ", or -fluid_viscous implicit)";
   }
+  if (drag_.active() && !drag_.implicit() && !std::isnan(rate)) {
+    // Explicit drag: α = Δt β_f/(ε_f ρ) ≤ 1 (particle_drag.h); the semi-implicit form has no
+    // limit.
+    double dt_drag;
+    ArrayView eps;
+    PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
+    PetscCall(drag_.explicitTimeStep(params_.density, eps, &dt_drag));
+    PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
+    if (dt_drag < *dt) {
+      *dt = dt_drag;
+      *limit = "explicit particle-drag limit eps rho / beta (-coupling_scheme semi_implicit)";
+    }
+  }
   if (!std::isfinite(*dt) && !std::isnan(rate)) {
     *dt = 1e300; // at rest without viscosity: any step is stable; -dt_max or outputs bound it
     *limit = "no limit at rest";
@@ -250,6 +267,9 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
   PetscFunctionBeginUser;
   const int dim = grid_.dim();
   const double nu = params_.viscosity / params_.density;
+  const bool implicit_drag = drag_.active() && drag_.implicit();
+  const bool explicit_drag = drag_.active() && !drag_.implicit();
+  const bool viscous_solve = params_.implicit_viscous && nu > 0;
   // local_ holds the state to evaluate, its ghosts filled by the caller.
   ArrayView eps;
   PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
@@ -273,6 +293,7 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
     PetscCall(grid_.getView(grid_.faceDM(d), work_[d], false, &out));
     advection_kernel_(in, d, out);
     subtractPressureGradient(grid_, fixes_normal_, d, p, 1.0 / params_.density, out);
+    if (explicit_drag) PetscCall(drag_.addTendency(d, params_.density, eps, in.velocity[d], out));
     PetscCall(grid_.restoreView(work_[d], &out));
   }
   PetscCall(grid_.restoreView(pressure_local_, &p));
@@ -298,9 +319,16 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
     setBoundaryFaces(grid_, bc_, time_new, d, u);
     PetscCall(grid_.restoreView(work_[d], &u));
   }
+  // Semi-implicit drag: u** = (u* + h βv/(ε_f ρ))/(1 + α_f), inside the viscous solve when
+  // there is one (viscous.h), so that drag and viscosity are implicit together.
+  if (implicit_drag && !viscous_solve) PetscCall(drag_.relax(dt_eff, params_.density, eps, work_));
   PetscCall(updateVelocityGhosts(work_, time_new));
-  if (params_.implicit_viscous && nu > 0) {
-    for (int d = 0; d < dim; ++d) PetscCall(viscous_.solve(d, dt_eff * nu, time_new, eps, local_[d], work_[d]));
+  if (viscous_solve) {
+    const double drag_scale = implicit_drag ? dt_eff / params_.density : 0.0;
+    for (int d = 0; d < dim; ++d)
+      PetscCall(viscous_.solve(d, dt_eff * nu, time_new, eps, local_[d], work_[d], drag_scale,
+                               implicit_drag ? drag_.beta(d) : nullptr,
+                               implicit_drag ? drag_.betaVelocity(d) : nullptr));
     PetscCall(updateVelocityGhosts(work_, time_new));
   }
   PetscCall(PetscLogStagePop());
@@ -308,8 +336,26 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
   timings_.diffusion += t0 - t1;
 
   PetscCall(PetscLogStagePush(stage_pressure_));
-  PetscCall(pressure_.project(dt_eff, params_.density, eps, local_, velocity_, nullptr, pressure_field_,
-                              true));
+  // With the semi-implicit drag the operator's face weight ε_f m_f, m_f = 1/(1 + α_f),
+  // depends on the stage's h (Δt, then Δt/2): it is rebuilt every stage, which costs two
+  // assemblies and two preconditioner set-ups (the BoomerAMG hierarchy) per step, about as
+  // much as the solves. Keeping the two stages' operators would pay only with a fixed Δt and
+  // fixed β, which a coupled run does not have (β changes as the particles move).
+  ArrayView mobility[3];
+  if (implicit_drag) {
+    PetscCall(drag_.updateMobility(dt_eff, params_.density, eps));
+    PetscCall(drag_.getMobilityViews(mobility));
+    PetscCall(pressure_.assemble(eps, mobility));
+    pressure_has_mobility_ = true;
+    pressure_stale_ = false;
+  } else if (pressure_stale_ || pressure_has_mobility_) {
+    PetscCall(pressure_.assemble(eps));
+    pressure_has_mobility_ = false;
+    pressure_stale_ = false;
+  }
+  PetscCall(pressure_.project(dt_eff, params_.density, eps, local_, velocity_, void_fraction_rate_,
+                              pressure_field_, true, implicit_drag ? mobility : nullptr));
+  if (implicit_drag) PetscCall(drag_.restoreMobilityViews(mobility));
   PetscCall(PetscLogStagePop());
   PetscCall(PetscTime(&t1));
   timings_.pressure += t1 - t0;
@@ -327,16 +373,122 @@ PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
     rate += m / grid_.spacing(d);
   }
   last_cfl_ = rate * dt;
+  PetscCall(checkVoidFractionRate(dt));
+  // The velocity the drag acted on over the step. With the drag D(u) = -β(u - v)/(ε ρ) the
+  // stages are
+  //   u1      = u^n + Δt [T'(u^n) + D(w1)]
+  //   u^{n+1} = ½u^n + ½u1 + ½Δt [T'(u1) + D(w2)]
+  //           = u^n + ½Δt [T'(u^n) + T'(u1)] + ½Δt [D(w1) + D(w2)],
+  // with w1 = u1, w2 = u^{n+1} semi-implicit and w1 = u^n, w2 = u1 explicit (T' the rest).
+  // Since D is affine in u, ½[D(w1) + D(w2)] = D(ū), ū = ½(w1 + w2), and the momentum ε ρ V_f u_f
+  // of face f received Δt V_f [(βv)_f - β_f ū_f] from the drag over the step.
+  const bool drag = drag_.active();
   for (int d = 0; d < dim; ++d) PetscCall(VecCopy(velocity_[d], old_velocity_[d]));
   PetscCall(updateVelocityGhosts(velocity_, time));
   // Stage 1: u1 = P[u^n + Δt T(u^n)]
   PetscCall(stage(old_velocity_, dt, time + dt));
+  if (drag && drag_.implicit())
+    for (int d = 0; d < dim; ++d) {
+      PetscCall(VecCopy(velocity_[d], drag_velocity_[d]));
+      PetscCall(VecScale(drag_velocity_[d], 0.5));
+    }
   // Stage 2: u^{n+1} = P[½u^n + ½u1 + ½Δt T(u1)]; old_velocity_ becomes ½(u^n + u1).
   PetscCall(updateVelocityGhosts(velocity_, time + dt));
   for (int d = 0; d < dim; ++d) PetscCall(VecAXPBY(old_velocity_[d], 0.5, 0.5, velocity_[d]));
+  if (drag && !drag_.implicit())
+    for (int d = 0; d < dim; ++d) PetscCall(VecCopy(old_velocity_[d], drag_velocity_[d]));
   PetscCall(stage(old_velocity_, 0.5 * dt, time + dt));
+  if (drag && drag_.implicit())
+    for (int d = 0; d < dim; ++d) PetscCall(VecAXPY(drag_velocity_[d], 0.5, velocity_[d]));
+  drag_velocity_valid_ = drag;
   time_ = time + dt;
   PetscCall(updateVelocityGhosts(velocity_, time_)); // for the next stable-step query
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate) {
+  PetscFunctionBeginUser;
+  PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps, "setVoidFraction: eps", "grid().cellDM()"));
+  PetscInt where_min, where_max;
+  PetscReal lowest, highest;
+  PetscCall(VecMin(eps, &where_min, &lowest));
+  PetscCall(VecMax(eps, &where_max, &highest));
+  PetscCheck(lowest > 0 && highest <= 1, comm_, PETSC_ERR_USER_INPUT,
+             "setVoidFraction: the void fraction must lie in (0, 1] but is %g at cell %d and %g at "
+             "cell %d; bound it from below where particles pack (the solid projection's lower "
+             "bound)",
+             (double)lowest, (int)where_min, (double)highest, (int)where_max);
+  if (eps_rate)
+    PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps_rate, "setVoidFraction: eps_rate", "grid().cellDM()"));
+
+  PetscCall(VecCopy(eps, void_fraction_));
+  PetscCall(DMGlobalToLocal(grid_.cellDM(), void_fraction_, INSERT_VALUES, void_fraction_local_));
+  ArrayView view;
+  PetscCall(grid_.getView(grid_.cellDM(), void_fraction_local_, true, &view));
+  fillCellGhosts(grid_, bc_, CellGhostRule::ZeroGradient, 1.0, view);
+  PetscCall(grid_.restoreView(void_fraction_local_, &view));
+  if (eps_rate) {
+    if (!void_fraction_rate_) PetscCall(VecDuplicate(void_fraction_, &void_fraction_rate_));
+    PetscCall(VecCopy(eps_rate, void_fraction_rate_));
+  } else {
+    PetscCall(VecDestroy(&void_fraction_rate_));
+  }
+  // Operators weighted by ε: the pressure one is rebuilt before the next projection (then
+  // with the drag mobility if there is one), the implicit viscous ones now.
+  pressure_stale_ = true;
+  if (params_.implicit_viscous) {
+    PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &view));
+    for (int d = 0; d < grid_.dim(); ++d) PetscCall(viscous_.assembleOperator(d, view));
+    PetscCall(grid_.restoreReadView(void_fraction_local_, &view));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::checkVoidFractionRate(double dt) {
+  PetscFunctionBeginUser;
+  if (!void_fraction_rate_ || bc_.hasOutlet(grid_.dim())) PetscFunctionReturn(0);
+  // Without an outlet the projection removes the mean of its right-hand side, so a rate that
+  // does not sum to zero would leave ∇·(εu) + ∂ε/∂t = -mean in every cell, silently. Allowed:
+  // 1e-6 of Σ|∂ε/∂t|, or the round-off of Σ(ε^{n+1} - ε^n)/Δt over N cells (ε ≤ 1).
+  PetscReal sum, magnitude;
+  PetscInt n;
+  PetscCall(VecSum(void_fraction_rate_, &sum));
+  PetscCall(VecNorm(void_fraction_rate_, NORM_1, &magnitude));
+  PetscCall(VecGetSize(void_fraction_rate_, &n));
+  const double allowed = 1e-6 * magnitude + 1e-13 * (double)n / dt;
+  PetscCheck(std::fabs(sum) <= allowed, comm_, PETSC_ERR_USER_INPUT,
+             "The void-fraction rate d(eps)/dt averages %g 1/s over a box without an outlet (the "
+             "mean of its magnitude is %g 1/s): the gas volume of a closed box cannot change. "
+             "Give a rate that conserves the particles' volume (e.g. (eps_new - eps_old)/dt of "
+             "the same particles), or make a face an outlet (-fluid_bc_<side> outlet)",
+             (double)(sum / n), (double)(magnitude / n));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::setParticleDrag(Vec beta[3], Vec beta_velocity[3], bool implicit) {
+  PetscFunctionBeginUser;
+  PetscCall(drag_.set(beta, beta_velocity, implicit));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::dragVelocity(Vec out[3]) const {
+  PetscFunctionBeginUser;
+  PetscCheck(drag_velocity_valid_, comm_, PETSC_ERR_ORDER,
+             "dragVelocity: the last step was taken without a particle drag; call "
+             "setParticleDrag before advance");
+  for (int d = 0; d < grid_.dim(); ++d) {
+    const std::string name = "dragVelocity: out[" + std::to_string(d) + "]";
+    const std::string dm_name = "grid().faceDM(" + std::to_string(d) + ")";
+    PetscCall(grid_.checkGlobalField(grid_.faceDM(d), out[d], name.c_str(), dm_name.c_str()));
+    PetscCall(VecCopy(drag_velocity_[d], out[d]));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::velocityLocal(const Vec **local) {
+  PetscFunctionBeginUser;
+  PetscCall(updateVelocityGhosts(velocity_, time_));
+  *local = local_;
   PetscFunctionReturn(0);
 }
 
@@ -374,12 +526,16 @@ PetscErrorCode FluidSolver::maxDivergence(double *divergence) {
   ArrayView eps, u[3];
   PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
   for (int d = 0; d < dim; ++d) PetscCall(grid_.getReadView(grid_.faceDM(d), local_[d], true, &u[d]));
+  ArrayView rate;
+  if (void_fraction_rate_) PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_rate_, false, &rate));
   double local = 0.0;
   const IndexBox box = grid_.ownedCells();
   forEachIndex(box, [&](PetscInt i, PetscInt j, PetscInt k) {
-    const double div = massDivergence(grid_, eps, u, {i, j, k});
+    // ∇·(ε u) + ∂ε/∂t, the residual of the averaged continuity equation.
+    const double div = massDivergence(grid_, eps, u, {i, j, k}) + (void_fraction_rate_ ? rate(i, j, k) : 0.0);
     local = std::max(local, std::fabs(div));
   });
+  if (void_fraction_rate_) PetscCall(grid_.restoreReadView(void_fraction_rate_, &rate));
   for (int d = 0; d < dim; ++d) PetscCall(grid_.restoreReadView(local_[d], &u[d]));
   PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
   PetscCallMPI(MPI_Allreduce(&local, divergence, 1, MPI_DOUBLE, MPI_MAX, comm_));

@@ -11,11 +11,18 @@
 // (viscous.h), removing the viscous time-step limit. T also holds -∇p/ρ of the current
 // pressure, and P projects out the pressure increment (incremental pressure correction,
 // pressure.h), so a steady state does not depend on Δt.
+//
+// Two-way coupling (model A of Anderson & Jackson 1967 / Tsuji et al. 1993): the coupling
+// sets the void fraction ε and its rate ∂ε/∂t (setVoidFraction), so that the projection
+// enforces ∂ε/∂t + ∇·(ε u) = 0, and the particle drag -β (u - v)/(ε ρ) per face
+// (setParticleDrag, particle_drag.h), semi-implicit within each stage or explicit in T.
+// Both stay in force, unchanged, until set again.
 #include "core/options.h"
 #include "core/output.h"
 #include "fluid/advection.h"
 #include "fluid/boundary.h"
 #include "fluid/mac_grid.h"
+#include "fluid/particle_drag.h"
 #include "fluid/pressure.h"
 #include "fluid/viscous.h"
 
@@ -55,6 +62,36 @@ public:
   PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
   PetscErrorCode advance(PetscReal time, PetscReal dt);
 
+  // Coupling hooks (collective). Vectors are copied: the caller keeps ownership.
+  // ε (in (0, 1]) and ∂ε/∂t (1/s; null: 0), global vectors of grid().cellDM(). The pressure
+  // operator (and the implicit viscous one) is rebuilt before the next projection. In a box
+  // without an outlet the gas volume cannot change: Σ ∂ε/∂t dV must vanish (the particles'
+  // volume is conserved), which advance() checks.
+  PetscErrorCode setVoidFraction(Vec eps, Vec eps_rate);
+  // Particle drag per face, global vectors of grid().faceDM(d), d < dim: beta[d] = β_f
+  // (kg m⁻³ s⁻¹, ≥ 0) and beta_velocity[d] = (βv)_f (kg m⁻² s⁻², β times the particle
+  // velocity). implicit: semi-implicit (unconditionally stable, steady state exact for any
+  // Δt), else explicit (limits the step to Δt ≤ ε_f ρ / β_f). beta == nullptr removes it.
+  // Ignored on faces a boundary fixes (walls, inlets): the gas there is not updated.
+  PetscErrorCode setParticleDrag(Vec beta[3], Vec beta_velocity[3], bool implicit);
+  // ū_f, the face velocity the drag acted on during the last step, averaged as Heun's two
+  // stages weight it (fluid_solver.cpp derives it): the gas received the drag impulse
+  //     J = -Δt Σ_f V_f [β_f ū_f - (βv)_f]      (N s; N s/m per unit depth in 2D)
+  // over the step (V_f the volume of the face's momentum cell, half a cell on a boundary
+  // face; β = 0 on fixed faces), so -J is what the particles must receive. Copied into the caller's
+  // global vectors of grid().faceDM(d). Refused before a step with drag has been taken.
+  PetscErrorCode dragVelocity(Vec out[3]) const;
+  // The gas pressure p (Pa), global vector of grid().cellDM() (read only).
+  Vec pressure() const { return pressure_field_; }
+  // The current velocity as ghosted local vectors of grid().faceDM(d) with the boundary
+  // ghosts filled, refreshed by this call (collective), for interpolation to the particles.
+  // Read only; valid until the next call that changes the state.
+  PetscErrorCode velocityLocal(const Vec **local);
+  // ε as a ghosted local vector of grid().cellDM(), ghosts filled (read only); the face
+  // value is faceVoidFraction() of stencil.h.
+  Vec voidFractionLocal() const { return void_fraction_local_; }
+  const ParticleDrag &particleDrag() const { return drag_; }
+
   // Diagnostics (collective).
   PetscErrorCode kineticEnergy(double *energy);   // ½ ρ Σ ε u² dV, J (J/m in 2D)
   PetscErrorCode maxDivergence(double *divergence); // max |∇·(εu) + ∂ε/∂t|, 1/s
@@ -78,6 +115,8 @@ private:
   PetscErrorCode updateVelocityGhosts(Vec global[3], double time);
   // One Heun stage: u = P[base + dt_eff T(local_)], boundary values at time_new.
   PetscErrorCode stage(Vec base[3], double dt_eff, double time_new);
+  // Refuses a ∂ε/∂t whose integral would change the gas volume of a closed box.
+  PetscErrorCode checkVoidFractionRate(double dt);
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   FluidParameters params_;
@@ -95,6 +134,13 @@ private:
   Vec pressure_field_ = nullptr;                    // Pa, cell DMDA
   Vec pressure_local_ = nullptr;
   Vec void_fraction_ = nullptr, void_fraction_local_ = nullptr;
+  Vec void_fraction_rate_ = nullptr;                // ∂ε/∂t, cell DMDA; null = 0
+  ParticleDrag drag_;
+  Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}; // ū of the last step
+  bool drag_velocity_valid_ = false;
+  // The pressure operator is rebuilt before the next projection when ε changed or when it
+  // holds a drag mobility that no longer applies.
+  bool pressure_stale_ = false, pressure_has_mobility_ = false;
   Vec cell_velocity_ = nullptr;                     // output: velocity at cell centres
   std::unique_ptr<XdmfTimeSeries> xdmf_;
 

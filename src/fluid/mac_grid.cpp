@@ -1,5 +1,6 @@
 #include "fluid/mac_grid.h"
 
+#include <cmath>
 #include <vector>
 
 namespace tsunagi::fluid {
@@ -150,6 +151,32 @@ PetscErrorCode MacGrid::restoreReadView(Vec vec, ArrayView *view) const {
   PetscFunctionBeginUser;
   PetscCall(VecRestoreArrayRead(vec, &data));
   view->data = nullptr;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name) const {
+  PetscFunctionBeginUser;
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
+  PetscCheck(vec, comm, PETSC_ERR_ARG_NULL, "%s is null: pass a global vector of %s", what, dm_name);
+  Vec reference;
+  PetscInt n, n_ref, size, size_ref;
+  PetscCall(DMGetGlobalVector(dm, &reference));
+  PetscCall(VecGetLocalSize(reference, &n_ref));
+  PetscCall(VecGetSize(reference, &size_ref));
+  PetscCall(DMRestoreGlobalVector(dm, &reference));
+  PetscCall(VecGetLocalSize(vec, &n));
+  PetscCall(VecGetSize(vec, &size));
+  // Equal global sizes can still be split differently between the ranks.
+  PetscInt mismatch = n != n_ref, any;
+  PetscCallMPI(MPI_Allreduce(&mismatch, &any, 1, MPIU_INT, MPI_MAX, comm));
+  PetscCheck(size == size_ref && !any, comm, PETSC_ERR_ARG_SIZ,
+             "%s has %d entries, not the layout of %s (%d entries): create it with "
+             "DMCreateGlobalVector(%s)",
+             what, (int)size, dm_name, (int)size_ref, dm_name);
+  PetscReal norm;
+  PetscCall(VecNorm(vec, NORM_1, &norm)); // a sum keeps NaN and Inf
+  PetscCheck(std::isfinite(norm), comm, PETSC_ERR_FP, "%s holds a value that is not finite (NaN or Inf)",
+             what);
   PetscFunctionReturn(0);
 }
 

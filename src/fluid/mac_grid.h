@@ -98,6 +98,10 @@ public:
   PetscErrorCode restoreView(Vec vec, ArrayView *view) const;
   PetscErrorCode getReadView(DM dm, Vec vec, bool ghosted, ArrayView *view) const;
   PetscErrorCode restoreReadView(Vec vec, ArrayView *view) const;
+  // Refuses a vector that is not a global vector of `dm` (same entries on every rank) or that
+  // holds a NaN or an infinity; `what` names it and `dm_name` the DM to create it from, for
+  // the message (e.g. "eps", "grid().cellDM()"). Collective.
+  PetscErrorCode checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name) const;
 
 private:
   GridSpec spec_;
