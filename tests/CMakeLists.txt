@@ -22,6 +22,18 @@ foreach(n 1 2 3)
                        ENVIRONMENT "${TSUNAGI_TEST_ENV}")
 endforeach()
 
+# The gas solver's coupling hooks (void fraction and its rate, particle drag) against closed
+# forms, on 1 and 2 ranks.
+add_executable(fluid_coupling_tests unit/main.cpp mpi/test_fluid_coupling.cpp)
+target_link_libraries(fluid_coupling_tests PRIVATE tsunagi_fluid Catch2::Catch2)
+foreach(n 1 2)
+  add_test(NAME fluid_coupling_np${n}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
+                   $<TARGET_FILE:fluid_coupling_tests> "[mpi]")
+  set_tests_properties(fluid_coupling_np${n} PROPERTIES TIMEOUT 120 PROCESSORS ${n}
+                       ENVIRONMENT "${TSUNAGI_TEST_ENV}")
+endforeach()
+
 # Regression cases: each script runs tsunagi and checks its output against a reference.
 set(REGRESSION_DIR ${CMAKE_CURRENT_SOURCE_DIR}/regression)
 function(tsunagi_regression name script timeout)
