@@ -380,8 +380,8 @@ PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
   //   u^{n+1} = ½u^n + ½u1 + ½Δt [T'(u1) + D(w2)]
   //           = u^n + ½Δt [T'(u^n) + T'(u1)] + ½Δt [D(w1) + D(w2)],
   // with w1 = u1, w2 = u^{n+1} semi-implicit and w1 = u^n, w2 = u1 explicit (T' the rest).
-  // Since D is affine in u, ½[D(w1) + D(w2)] = D(ū), ū = ½(w1 + w2), and the momentum ε ρ V_f u_f
-  // of face f received Δt V_f [(βv)_f - β_f ū_f] from the drag over the step.
+  // Since D is affine in u, ½[D(w1) + D(w2)] = D(ū), ū = ½(w1 + w2), and the momentum
+  // ε ρ V_f u_f of face f received Δt V_f [(βv)_f - β_f ū_f] from the drag over the step.
   const bool drag = drag_.active();
   for (int d = 0; d < dim; ++d) PetscCall(VecCopy(velocity_[d], old_velocity_[d]));
   PetscCall(updateVelocityGhosts(velocity_, time));
@@ -419,7 +419,8 @@ PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate) {
              "bound)",
              (double)lowest, (int)where_min, (double)highest, (int)where_max);
   if (eps_rate)
-    PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps_rate, "setVoidFraction: eps_rate", "grid().cellDM()"));
+    PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps_rate, "setVoidFraction: eps_rate",
+                                     "grid().cellDM()"));
 
   PetscCall(VecCopy(eps, void_fraction_));
   PetscCall(DMGlobalToLocal(grid_.cellDM(), void_fraction_, INSERT_VALUES, void_fraction_local_));
@@ -527,12 +528,14 @@ PetscErrorCode FluidSolver::maxDivergence(double *divergence) {
   PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
   for (int d = 0; d < dim; ++d) PetscCall(grid_.getReadView(grid_.faceDM(d), local_[d], true, &u[d]));
   ArrayView rate;
-  if (void_fraction_rate_) PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_rate_, false, &rate));
+  if (void_fraction_rate_)
+    PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_rate_, false, &rate));
   double local = 0.0;
   const IndexBox box = grid_.ownedCells();
   forEachIndex(box, [&](PetscInt i, PetscInt j, PetscInt k) {
     // ∇·(ε u) + ∂ε/∂t, the residual of the averaged continuity equation.
-    const double div = massDivergence(grid_, eps, u, {i, j, k}) + (void_fraction_rate_ ? rate(i, j, k) : 0.0);
+    const double div =
+        massDivergence(grid_, eps, u, {i, j, k}) + (void_fraction_rate_ ? rate(i, j, k) : 0.0);
     local = std::max(local, std::fabs(div));
   });
   if (void_fraction_rate_) PetscCall(grid_.restoreReadView(void_fraction_rate_, &rate));

@@ -154,10 +154,12 @@ PetscErrorCode MacGrid::restoreReadView(Vec vec, ArrayView *view) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name) const {
+PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what,
+                                         const char *dm_name) const {
   PetscFunctionBeginUser;
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);
-  PetscCheck(vec, comm, PETSC_ERR_ARG_NULL, "%s is null: pass a global vector of %s", what, dm_name);
+  PetscCheck(vec, comm, PETSC_ERR_ARG_NULL, "%s is null: pass a global vector of %s", what,
+             dm_name);
   Vec reference;
   PetscInt n, n_ref, size, size_ref;
   PetscCall(DMGetGlobalVector(dm, &reference));
@@ -175,8 +177,8 @@ PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what, const
              what, (int)size, dm_name, (int)size_ref, dm_name);
   PetscReal norm;
   PetscCall(VecNorm(vec, NORM_1, &norm)); // a sum keeps NaN and Inf
-  PetscCheck(std::isfinite(norm), comm, PETSC_ERR_FP, "%s holds a value that is not finite (NaN or Inf)",
-             what);
+  PetscCheck(std::isfinite(norm), comm, PETSC_ERR_FP,
+             "%s holds a value that is not finite (NaN or Inf)", what);
   PetscFunctionReturn(0);
 }
 

@@ -32,7 +32,6 @@ PetscErrorCode ParticleDrag::create(const MacGrid &grid, const BoundaryCondition
   PetscFunctionReturn(0);
 }
 
-
 PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implicit) {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
@@ -55,7 +54,8 @@ PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implici
     const std::string b_name = "setParticleDrag: beta[" + std::to_string(d) + "]";
     const std::string bv_name = "setParticleDrag: beta_velocity[" + std::to_string(d) + "]";
     PetscCall(grid.checkGlobalField(grid.faceDM(d), beta[d], b_name.c_str(), dm_name.c_str()));
-    PetscCall(grid.checkGlobalField(grid.faceDM(d), beta_velocity[d], bv_name.c_str(), dm_name.c_str()));
+    PetscCall(
+        grid.checkGlobalField(grid.faceDM(d), beta_velocity[d], bv_name.c_str(), dm_name.c_str()));
     PetscInt where;
     PetscReal lowest;
     PetscCall(VecMin(beta[d], &where, &lowest));
@@ -64,7 +64,8 @@ PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implici
                d, (double)lowest, (int)where);
   }
   bool fixes_normal[6];
-  for (int s = 0; s < 6; ++s) fixes_normal[s] = bc_->sides[s].fixesNormalVelocity();
+  for (int s = 0; s < 6; ++s)
+    fixes_normal[s] = bc_->sides[s].fixesNormalVelocity();
   for (int d = 0; d < dim; ++d) {
     PetscCall(VecCopy(beta[d], beta_[d]));
     PetscCall(VecCopy(beta_velocity[d], beta_velocity_[d]));
@@ -72,7 +73,8 @@ PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implici
     PetscCall(grid.getView(grid.faceDM(d), beta_[d], false, &b));
     PetscCall(grid.getView(grid.faceDM(d), beta_velocity_[d], false, &bv));
     forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
-      if (!isFixedFace(grid, fixes_normal, d, {i, j, k})) return;
+      if (!isFixedFace(grid, fixes_normal, d, {i, j, k}))
+        return;
       b(i, j, k) = 0.0;
       bv(i, j, k) = 0.0;
     });
@@ -151,11 +153,13 @@ PetscErrorCode ParticleDrag::getMobilityViews(ArrayView views[3]) const {
 
 PetscErrorCode ParticleDrag::restoreMobilityViews(ArrayView views[3]) const {
   PetscFunctionBeginUser;
-  for (int d = 0; d < grid_->dim(); ++d) PetscCall(grid_->restoreReadView(mobility_local_[d], &views[d]));
+  for (int d = 0; d < grid_->dim(); ++d)
+    PetscCall(grid_->restoreReadView(mobility_local_[d], &views[d]));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleDrag::explicitTimeStep(double density, const ArrayView &eps, double *dt) const {
+PetscErrorCode ParticleDrag::explicitTimeStep(double density, const ArrayView &eps,
+                                              double *dt) const {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
   double local = INFINITY;
@@ -165,11 +169,13 @@ PetscErrorCode ParticleDrag::explicitTimeStep(double density, const ArrayView &e
     // α_f = Δt β_f/(ε_f ρ) ≤ 1  ⇔  Δt ≤ ε_f ρ / β_f.
     forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
       const Index p = {i, j, k};
-      if (b(p) > 0) local = std::fmin(local, faceVoidFraction(eps, p, d) * density / b(p));
+      if (b(p) > 0)
+        local = std::fmin(local, faceVoidFraction(eps, p, d) * density / b(p));
     });
     PetscCall(grid.restoreReadView(beta_[d], &b));
   }
-  PetscCallMPI(MPI_Allreduce(&local, dt, 1, MPI_DOUBLE, MPI_MIN, PetscObjectComm((PetscObject)grid.cellDM())));
+  PetscCallMPI(MPI_Allreduce(&local, dt, 1, MPI_DOUBLE, MPI_MIN,
+                             PetscObjectComm((PetscObject)grid.cellDM())));
   PetscFunctionReturn(0);
 }
 

@@ -64,9 +64,9 @@ private:
   const MacGrid *grid_ = nullptr;
   const BoundaryConditions *bc_ = nullptr;
   bool active_ = false, implicit_ = true;
-  Vec beta_[3] = {nullptr, nullptr, nullptr};          // face DMDA global, 0 on fixed faces
-  Vec beta_velocity_[3] = {nullptr, nullptr, nullptr}; // likewise
-  Vec mobility_[3] = {nullptr, nullptr, nullptr};      // global, then
+  Vec beta_[3] = {nullptr, nullptr, nullptr};           // face DMDA global, 0 on fixed faces
+  Vec beta_velocity_[3] = {nullptr, nullptr, nullptr};  // likewise
+  Vec mobility_[3] = {nullptr, nullptr, nullptr};       // global, then
   Vec mobility_local_[3] = {nullptr, nullptr, nullptr}; // ghosted
 };
 

@@ -9,8 +9,9 @@
 //     (ε_P + s β_P) u_P - c ∇·(ε ∇u)_P = ε_P u*_P + s (βv)_P,
 // i.e. ε_P (1 + α_P) u = ε_P (u* + Δt (βv)/(ε_P ρ)) + c ∇·(ε∇u), so that a steady state of
 // drag, viscosity and pressure is a fixed point of the stage (drag applied after the
-// viscous solve would not be: (I - c L)⁻¹ would act on the drag too). KSP prefix -fluid_momentum_ (default CG + Jacobi,
-// which suits the diagonally dominant operator).
+// viscous solve would not be: (I - c L)⁻¹ would act on the drag too).
+// KSP prefix -fluid_momentum_ (default CG + Jacobi, which suits the diagonally dominant
+// operator).
 #include "fluid/boundary.h"
 #include "fluid/mac_grid.h"
 

@@ -43,8 +43,8 @@ template <class F> PetscErrorCode quietly(F &&f) {
 #define REPORT(message)                                                                            \
   do {                                                                                             \
     std::ostringstream report_stream;                                                              \
-    report_stream << message << "\n";                                                             \
-    PetscPrintf(PETSC_COMM_WORLD, "%s", report_stream.str().c_str());                             \
+    report_stream << message << "\n";                                                              \
+    PetscPrintf(PETSC_COMM_WORLD, "%s", report_stream.str().c_str());                              \
   } while (0)
 
 double globalMax(double x) {
@@ -65,7 +65,8 @@ Vec cellField(const MacGrid &grid, const Field &f) {
   ArrayView a;
   grid.getView(grid.cellDM(), v, false, &a);
   forEachIndex(grid.ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
-    a(i, j, k) = f(grid.cellCentre(0, i), grid.cellCentre(1, j), grid.dim() == 3 ? grid.cellCentre(2, k) : 0.0);
+    a(i, j, k) = f(grid.cellCentre(0, i), grid.cellCentre(1, j),
+                   grid.dim() == 3 ? grid.cellCentre(2, k) : 0.0);
   });
   grid.restoreView(v, &a);
   return v;
@@ -88,7 +89,8 @@ struct FaceFields {
   }
   FaceFields(const FaceFields &) = delete;
   ~FaceFields() {
-    for (Vec &x : v) VecDestroy(&x);
+    for (Vec &x : v)
+      VecDestroy(&x);
   }
 };
 
@@ -98,7 +100,8 @@ Field constant(double c) {
 
 // Sets a uniform void fraction (and a rate, if given).
 void setVoidFraction(FluidSolver &solver, double eps, const Field &rate = nullptr) {
-  Vec e = cellField(solver.grid(), constant(eps)), r = rate ? cellField(solver.grid(), rate) : nullptr;
+  Vec e = cellField(solver.grid(), constant(eps)),
+      r = rate ? cellField(solver.grid(), rate) : nullptr;
   REQUIRE(solver.setVoidFraction(e, r) == 0);
   VecDestroy(&e);
   VecDestroy(&r);
@@ -111,7 +114,9 @@ template <class F> void forEachVelocity(FluidSolver &solver, int d, F &&f) {
   const MacGrid &grid = solver.grid();
   ArrayView u;
   grid.getReadView(grid.faceDM(d), local[d], true, &u);
-  forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) { f(Index{i, j, k}, u(i, j, k)); });
+  forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
+    f(Index{i, j, k}, u(i, j, k));
+  });
   grid.restoreReadView(local[d], &u);
 }
 
@@ -120,11 +125,13 @@ template <class F> void forEachVelocity(FluidSolver &solver, int d, F &&f) {
 double momentum(FluidSolver &solver, int d) {
   const MacGrid &grid = solver.grid();
   double volume = 1.0;
-  for (int a = 0; a < grid.dim(); ++a) volume *= grid.spacing(a);
+  for (int a = 0; a < grid.dim(); ++a)
+    volume *= grid.spacing(a);
   ArrayView eps;
   grid.getReadView(grid.cellDM(), solver.voidFractionLocal(), true, &eps);
   double sum = 0.0;
-  forEachVelocity(solver, d, [&](const Index &p, double u) { sum += faceVoidFraction(eps, p, d) * u; });
+  forEachVelocity(solver, d,
+                  [&](const Index &p, double u) { sum += faceVoidFraction(eps, p, d) * u; });
   grid.restoreReadView(solver.voidFractionLocal(), &eps);
   return globalSum(sum) * volume * solver.parameters().density;
 }
@@ -155,18 +162,22 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
   for (const Case &c : cases) {
     INFO(c.name);
     FluidSolver solver;
-    REQUIRE(makeSolver(std::string("-fluid_grid 20,4 -fluid_extent 1,0.2 -fluid_density 1 "
-                                   "-fluid_viscosity 1e-5 -fluid_bc_xlo inlet -fluid_bc_xlo_velocity "
-                                   "0.25,0,0 -fluid_bc_xhi outlet -fluid_bc_ylo slip -fluid_bc_yhi slip "
-                                   "-fluid_initial_velocity 0.25,0 -fluid_pressure_ksp_rtol 1e-12") +
-                           c.extra,
-                       solver) == 0);
+    REQUIRE(makeSolver(
+                std::string("-fluid_grid 20,4 -fluid_extent 1,0.2 -fluid_density 1 "
+                            "-fluid_viscosity 1e-5 -fluid_bc_xlo inlet -fluid_bc_xlo_velocity "
+                            "0.25,0,0 -fluid_bc_xhi outlet -fluid_bc_ylo slip -fluid_bc_yhi slip "
+                            "-fluid_initial_velocity 0.25,0 -fluid_pressure_ksp_rtol 1e-12") +
+                    c.extra,
+                solver) == 0);
     const MacGrid &grid = solver.grid();
     setVoidFraction(solver, eps);
     const double v = c.varying ? 0.1 : 0.0;
-    const Field beta = [&](double x, double, double) { return beta0 * (c.varying ? 1.0 + x : 1.0); };
+    const Field beta = [&](double x, double, double) {
+      return beta0 * (c.varying ? 1.0 + x : 1.0);
+    };
     FaceFields b(grid, {beta, constant(0.0)});
-    FaceFields bv(grid, {[&](double x, double y, double z) { return beta(x, y, z) * v; }, constant(0.0)});
+    FaceFields bv(grid,
+                  {[&](double x, double y, double z) { return beta(x, y, z) * v; }, constant(0.0)});
     REQUIRE(solver.setParticleDrag(b.v, bv.v, c.implicit) == 0);
     const double dt = c.alpha * eps * rho / beta0;
     if (!c.implicit) {
@@ -175,7 +186,8 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
       REQUIRE(solver.stableTimeStep(&dt_max, &limit) == 0);
       CHECK(dt <= dt_max);
     }
-    for (int n = 0; n < 3; ++n) REQUIRE(solver.advance(n * dt, dt) == 0);
+    for (int n = 0; n < 3; ++n)
+      REQUIRE(solver.advance(n * dt, dt) == 0);
 
     double velocity_error = 0;
     forEachVelocity(solver, 0, [&](const Index &, double value) {
@@ -198,8 +210,10 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
         const double expected = -beta(x, 0, 0) * (u - v) / eps;
         worst = std::max(worst, std::fabs((high - low) / h - expected) / std::fabs(expected));
       };
-      if (i > 0) check(i, p(i, j, k), p(i - 1, j, k));
-      if (i == n - 1) check(n, -p(i, j, k), p(i, j, k));
+      if (i > 0)
+        check(i, p(i, j, k), p(i - 1, j, k));
+      if (i == n - 1)
+        check(n, -p(i, j, k), p(i, j, k));
     });
     grid.restoreReadView(p_local, &p);
     DMRestoreLocalVector(grid.cellDM(), &p_local);
@@ -232,7 +246,8 @@ TEST_CASE("A void-fraction rate drives the gas through a closed box", "[mpi]") {
   forEachVelocity(solver, 0, [&](const Index &f, double u) {
     const double x = grid.facePosition(0, 0, f[0]);
     worst = std::max(worst, std::fabs(u - r * std::min(x, 1.0 - x) / eps));
-    if (f[0] == 8) middle = std::max(middle, u);
+    if (f[0] == 8)
+      middle = std::max(middle, u);
   });
   CHECK(globalMax(worst) <= 1e-10 * r / eps);
   CHECK(globalMax(middle) == Approx(0.5 * r / eps).epsilon(1e-9)); // left to right
@@ -252,7 +267,8 @@ TEST_CASE("Void fractions outside (0, 1] and drags of the wrong layout are refus
     CHECK(quietly([&] { return solver.setVoidFraction(e, nullptr); }) != 0);
     VecDestroy(&e);
   }
-  FaceFields negative(grid, {constant(-1.0), constant(1.0)}), zero(grid, {constant(0.0), constant(0.0)});
+  FaceFields negative(grid, {constant(-1.0), constant(1.0)}),
+      zero(grid, {constant(0.0), constant(0.0)});
   CHECK(quietly([&] { return solver.setParticleDrag(negative.v, zero.v, true); }) != 0);
   Vec wrong[3] = {nullptr, nullptr, nullptr}; // cell vectors where face vectors are needed
   wrong[0] = cellField(grid, constant(1.0));
@@ -273,14 +289,16 @@ TEST_CASE("Stiff drag relaxes a uniform gas exactly; explicit drag limits the st
   // backward Euler's answer over the whole step, and ū = ½(u1 + u^{n+1}) = u0/(1 + α).
   // Explicit: u^{n+1} = u0 (1 - α + α²/2) (Heun's factor) and ū = ½(u0 + u1) = u0 (1 - α/2).
   const double eps = 0.5, rho = 1.0, beta = 1000.0, u0[2] = {1.0, 0.5};
-  const std::string options = "-fluid_grid 8,8 -fluid_density 1 -fluid_bc_xlo periodic "
-                              "-fluid_bc_xhi periodic -fluid_bc_ylo periodic -fluid_bc_yhi periodic "
-                              "-fluid_initial_velocity 1,0.5";
+  const std::string options =
+      "-fluid_grid 8,8 -fluid_density 1 -fluid_bc_xlo periodic "
+      "-fluid_bc_xhi periodic -fluid_bc_ylo periodic -fluid_bc_yhi periodic "
+      "-fluid_initial_velocity 1,0.5";
   struct Case {
     bool implicit;
     double alpha, factor, mean_factor;
   };
-  for (const Case &c : {Case{true, 1000.0, 1.0 / 1001.0, 1.0 / 1001.0}, Case{false, 0.5, 0.625, 0.75}}) {
+  for (const Case &c :
+       {Case{true, 1000.0, 1.0 / 1001.0, 1.0 / 1001.0}, Case{false, 0.5, 0.625, 0.75}}) {
     INFO((c.implicit ? "semi-implicit" : "explicit") << ", alpha " << c.alpha);
     FluidSolver solver;
     REQUIRE(makeSolver(options, solver) == 0);
@@ -311,12 +329,14 @@ TEST_CASE("Stiff drag relaxes a uniform gas exactly; explicit drag limits the st
       ArrayView m;
       grid.getReadView(grid.faceDM(d), mean.v[d], false, &m);
       forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
-        worst = std::max(worst, std::fabs(m(i, j, k) - c.mean_factor * u0[d]) / (c.mean_factor * u0[d]));
+        worst = std::max(worst,
+                         std::fabs(m(i, j, k) - c.mean_factor * u0[d]) / (c.mean_factor * u0[d]));
       });
       grid.restoreReadView(mean.v[d], &m);
       worst = globalMax(worst);
-      REPORT((c.implicit ? "semi-implicit" : "explicit") << ", alpha " << c.alpha << ", component " << d
-                                                         << ": relative error of u and u_mean " << worst);
+      REPORT((c.implicit ? "semi-implicit" : "explicit")
+             << ", alpha " << c.alpha << ", component " << d << ": relative error of u and u_mean "
+             << worst);
       CHECK(worst <= 1e-13);
     }
   }
@@ -338,23 +358,26 @@ TEST_CASE("The drag impulse from dragVelocity balances the gas momentum", "[mpi]
   for (const bool implicit : {true, false}) {
     INFO((implicit ? "semi-implicit" : "explicit"));
     FluidSolver solver;
-    REQUIRE(makeSolver("-fluid_grid 16,16 -fluid_density 1 -fluid_viscosity 1e-3 -fluid_bc_xlo periodic "
-                       "-fluid_bc_xhi periodic -fluid_bc_ylo periodic -fluid_bc_yhi periodic "
-                       "-fluid_initial_u \"sin(2*pi*y)\" -fluid_initial_v \"cos(2*pi*x)\" "
-                       "-fluid_pressure_ksp_rtol 1e-12",
-                       solver) == 0);
+    REQUIRE(makeSolver(
+                "-fluid_grid 16,16 -fluid_density 1 -fluid_viscosity 1e-3 -fluid_bc_xlo periodic "
+                "-fluid_bc_xhi periodic -fluid_bc_ylo periodic -fluid_bc_yhi periodic "
+                "-fluid_initial_u \"sin(2*pi*y)\" -fluid_initial_v \"cos(2*pi*x)\" "
+                "-fluid_pressure_ksp_rtol 1e-12",
+                solver) == 0);
     const MacGrid &grid = solver.grid();
     setVoidFraction(solver, eps);
     FaceFields b(grid, {beta, beta});
-    FaceFields bv(grid, {[&](double x, double y, double z) { return beta(x, y, z) * vx(x, y, z); },
-                         [&](double x, double y, double z) { return beta(x, y, z) * vy(x, y, z); }});
+    FaceFields bv(grid,
+                  {[&](double x, double y, double z) { return beta(x, y, z) * vx(x, y, z); },
+                   [&](double x, double y, double z) { return beta(x, y, z) * vy(x, y, z); }});
     REQUIRE(solver.setParticleDrag(b.v, bv.v, implicit) == 0);
     // α up to 6 semi-implicit; 0.6 explicit (its limit is 1).
     const double dt = implicit ? 0.01 : 0.001;
     double time = 0;
     for (int step = 0; step < 3; ++step) {
       double before[2], impulse[2], scale[2];
-      for (int d = 0; d < 2; ++d) before[d] = momentum(solver, d);
+      for (int d = 0; d < 2; ++d)
+        before[d] = momentum(solver, d);
       REQUIRE(solver.advance(time, dt) == 0);
       time += dt;
       FaceFields mean(grid, {constant(0.0), constant(0.0)});
@@ -377,12 +400,13 @@ TEST_CASE("The drag impulse from dragVelocity balances the gas momentum", "[mpi]
         impulse[d] = -dt * volume * globalSum(sum);
         scale[d] = dt * volume * globalSum(magnitude);
         const double change = momentum(solver, d) - before[d];
-        INFO("step " << step << ", component " << d << ": momentum change " << change << ", impulse "
-                     << impulse[d] << ", scale " << scale[d]);
+        INFO("step " << step << ", component " << d << ": momentum change " << change
+                     << ", impulse " << impulse[d] << ", scale " << scale[d]);
         CHECK(std::fabs(change - impulse[d]) <= 1e-10 * scale[d]);
         if (step == 2 && d == 0)
           REPORT((implicit ? "semi-implicit" : "explicit")
-               << ": |dM - J| / (dt sum V |beta u - beta v|) = " << std::fabs(change - impulse[d]) / scale[d]);
+                 << ": |dM - J| / (dt sum V |beta u - beta v|) = "
+                 << std::fabs(change - impulse[d]) / scale[d]);
       }
     }
     double divergence;
@@ -391,8 +415,9 @@ TEST_CASE("The drag impulse from dragVelocity balances the gas momentum", "[mpi]
   }
 }
 
-TEST_CASE("Brinkman channel: implicit viscosity and drag reach the discrete steady state for any step",
-          "[mpi]") {
+TEST_CASE(
+    "Brinkman channel: implicit viscosity and drag reach the discrete steady state for any step",
+    "[mpi]") {
   // Periodic in x, no-slip walls at y = 0 and 1, body force G, uniform ε, β and particle
   // velocity v: the steady u(y) solves ν u'' - β (u - v)/(ε ρ) + G = 0. On the grid (ghost
   // u = -u beyond a wall) that is the tridiagonal system, per cell row j of n,
@@ -412,22 +437,26 @@ TEST_CASE("Brinkman channel: implicit viscosity and drag reach the discrete stea
     rhs[j] -= w * rhs[j - 1];
   }
   exact[n - 1] = rhs[n - 1] / diag[n - 1];
-  for (int j = n - 2; j >= 0; --j) exact[j] = (rhs[j] - c * exact[j + 1]) / diag[j];
+  for (int j = n - 2; j >= 0; --j)
+    exact[j] = (rhs[j] - c * exact[j + 1]) / diag[j];
 
   for (const double alpha : {1.0, 100.0}) {
     INFO("alpha " << alpha);
     FluidSolver solver;
-    REQUIRE(makeSolver("-fluid_grid 4,16 -fluid_density 1 -fluid_viscosity 0.01 -fluid_viscous implicit "
-                       "-fluid_bc_xlo periodic -fluid_bc_xhi periodic -fluid_body_force 1e-3,0 "
-                       "-fluid_momentum_ksp_rtol 1e-14",
-                       solver) == 0);
+    REQUIRE(makeSolver(
+                "-fluid_grid 4,16 -fluid_density 1 -fluid_viscosity 0.01 -fluid_viscous implicit "
+                "-fluid_bc_xlo periodic -fluid_bc_xhi periodic -fluid_body_force 1e-3,0 "
+                "-fluid_momentum_ksp_rtol 1e-14",
+                solver) == 0);
     const MacGrid &grid = solver.grid();
     setVoidFraction(solver, eps);
-    FaceFields b(grid, {constant(beta), constant(beta)}), bv(grid, {constant(beta * v), constant(0.0)});
+    FaceFields b(grid, {constant(beta), constant(beta)}),
+        bv(grid, {constant(beta * v), constant(0.0)});
     REQUIRE(solver.setParticleDrag(b.v, bv.v, true) == 0);
     const double dt = alpha * eps * rho / beta;
     // Each step damps the error by about 1/(1 + α) at least: 60 steps reach round-off.
-    for (int step = 0; step < 60; ++step) REQUIRE(solver.advance(step * dt, dt) == 0);
+    for (int step = 0; step < 60; ++step)
+      REQUIRE(solver.advance(step * dt, dt) == 0);
     double worst = 0;
     forEachVelocity(solver, 0, [&](const Index &p, double u) {
       worst = std::max(worst, std::fabs(u - exact[p[1]]));
