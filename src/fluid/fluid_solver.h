@@ -6,10 +6,9 @@
 // stage, second order in time for the velocity:
 //   u1      = P[ u^n + Δt T(u^n) ]
 //   u^{n+1} = P[ ½u^n + ½u1 + ½Δt T(u1) ]
-// T is the TVD advection plus body force plus (explicit) viscous term (plus an explicit
-// particle drag); with
-// -fluid_viscous implicit the viscous term of each stage is solved backward-Euler
-// (viscous.h), removing the viscous time-step limit. T also holds -∇p/ρ of the current
+// T is the TVD advection plus body force plus (explicit) viscous term, and the explicit
+// particle drag if chosen; with -fluid_viscous implicit the viscous term of each stage is
+// solved backward-Euler (viscous.h), removing the viscous time-step limit. T also holds -∇p/ρ of the current
 // pressure, and P projects out the pressure increment (incremental pressure correction,
 // pressure.h), so a steady state does not depend on Δt.
 //
