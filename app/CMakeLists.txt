@@ -1,2 +1,2 @@
 add_executable(tsunagi main.cpp)
-target_link_libraries(tsunagi PRIVATE tsunagi_fluid tsunagi_dem)
+target_link_libraries(tsunagi PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling)

@@ -14,6 +14,7 @@
 #include "fluid/fluid_solver.h"
 #include "fluid/probe.h"
 #include "dem/dem_solver.h"
+#include "coupling/coupled_solver.h"
 
 #include <petscsys.h>
 
@@ -146,6 +147,78 @@ private:
   PetscInt steps_ = 0;
 };
 
+// Particles in gas (DEM-CFD, coupling/coupled_solver.h): one scene step is one gas step
+// with -coupling_interval DEM steps.
+class CoupledScene : public Simulation {
+public:
+  PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const std::string &dir) {
+    PetscFunctionBeginUser;
+    dir_ = dir;
+    PetscCall(solver_.setUp(comm, options));
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit) override {
+    return solver_.stableTimeStep(dt, limit);
+  }
+  PetscErrorCode advance(PetscReal time, PetscReal dt) override {
+    PetscLogDouble t0, t1;
+    PetscFunctionBeginUser;
+    PetscCall(PetscTime(&t0));
+    PetscCall(solver_.advance(time, dt));
+    PetscCall(PetscTime(&t1));
+    step_time_ += t1 - t0;
+    ++steps_;
+    PetscFunctionReturn(0);
+  }
+  std::vector<std::string> monitorColumns() const override {
+    std::vector<std::string> c = {"particles", "particle_kinetic_energy", "gas_kinetic_energy", "contacts",
+                                  "void_fraction_min", "void_fraction_max", "bounded_cells", "bed_height",
+                                  "max_divergence", "pressure_iterations"};
+    if (solver_.monitorsPressureDrop()) c.push_back("pressure_drop");
+    return c;
+  }
+  PetscErrorCode monitorValues(std::vector<double> *values) override {
+    dem::DemDiagnostics d;
+    coupling::CouplingDiagnostics c;
+    double gas_energy, divergence;
+    PetscFunctionBeginUser;
+    PetscCall(solver_.dem().diagnostics(&d));
+    PetscCall(solver_.diagnostics(&c));
+    PetscCall(solver_.fluid().kineticEnergy(&gas_energy));
+    PetscCall(solver_.fluid().maxDivergence(&divergence));
+    *values = {(double)d.particles, d.kinetic_energy, gas_energy, (double)d.contacts, c.void_fraction_min,
+               c.void_fraction_max, (double)c.bounded_cells, c.bed_height, divergence,
+               (double)solver_.fluid().pressureSolver().stats().iterations};
+    if (solver_.monitorsPressureDrop()) values->push_back(c.pressure_drop);
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
+    PetscFunctionBeginUser;
+    PetscCall(solver_.fluid().writeFields(dir_, index, time));
+    PetscCall(solver_.dem().writeParticles(dir_, index, time));
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode finish(JsonObject *summary) override {
+    dem::DemDiagnostics d;
+    coupling::CouplingDiagnostics c;
+    PetscFunctionBeginUser;
+    PetscCall(solver_.dem().diagnostics(&d));
+    PetscCall(solver_.diagnostics(&c));
+    JsonObject coupled;
+    coupled.set("particles", d.particles).set("gas_steps", steps_).set("dem_steps_per_gas_step", solver_.interval())
+        .set("step_wall_time_s", step_time_).set("bounded_cell_steps", c.bounded_total)
+        .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height);
+    summary->set("coupled", coupled);
+    PetscFunctionReturn(0);
+  }
+
+private:
+  coupling::CoupledSolver solver_;
+  std::string dir_;
+  double step_time_ = 0;
+  PetscInt steps_ = 0;
+};
+
 PetscErrorCode run() {
   MPI_Comm comm = PETSC_COMM_WORLD;
   PetscFunctionBeginUser;
@@ -153,20 +226,21 @@ PetscErrorCode run() {
   OptionRegistry options(comm);
   RunSettings settings;
   PetscCall(readRunSettings(options, &settings));
-  // The phases the scene has. The coupled scene is issue 4.
+  // The phases the scene has.
   PetscBool fluid, particles = PETSC_FALSE;
   PetscCall(options.getBool("-particles", particles, "the scene has particles (DEM)", &particles));
   PetscCall(options.getBool("-fluid", particles ? PETSC_FALSE : PETSC_TRUE,
                             "the scene has a gas phase (default: when it has no particles)", &fluid));
   PetscCheck(fluid || particles, comm, PETSC_ERR_USER_INPUT,
              "The scene has neither gas nor particles: set -fluid or -particles");
-  PetscCheck(!(fluid && particles), comm, PETSC_ERR_SUP,
-             "Gas with particles (the coupled scene) is not available yet: use -particles alone "
-             "for a particle scene, or leave it out for a gas-only scene.");
   FluidScene fluid_scene;
   ParticleScene particle_scene;
+  CoupledScene coupled_scene;
   Simulation *chosen = nullptr;
-  if (fluid) {
+  if (fluid && particles) {
+    PetscCall(coupled_scene.setUp(comm, options, settings.output_dir));
+    chosen = &coupled_scene;
+  } else if (fluid) {
     PetscCall(fluid_scene.setUp(comm, options, settings.output_dir));
     chosen = &fluid_scene;
   } else {

@@ -159,6 +159,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                              "contacts with history (friction, rolling spring) one particle can remember at once",
                              &history_slots_, Bound::closed(1, 64)));
 
+  PetscBool hold = PETSC_FALSE;
+  PetscCall(options.getBool("-dem_hold_particles", hold,
+                            "the particles stay where they are with zero velocity (a fixed bed, e.g. for the "
+                            "pressure drop of a packed bed): forces act on them but are not integrated",
+                            &hold));
+  hold_ = hold == PETSC_TRUE;
   std::vector<PetscReal> g;
   PetscCall(options.getRealArray("-gravity", {0, -9.81, 0}, "m/s^2", "gravitational acceleration", 3, 3, &g));
   for (int a = 0; a < 3; ++a) gravity_[a] = g[a];
@@ -959,9 +965,9 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
       contact_time = std::min(contact_time, duration(wall, wall_speed));
     }
   }
-  if (!std::isfinite(contact_time)) {
+  if (!std::isfinite(contact_time) || hold_) {
     *dt = 1e300;
-    *limit = "no particles";
+    *limit = hold_ ? "particles held (-dem_hold_particles)" : "no particles";
     PetscFunctionReturn(0);
   }
   // The epsd rolling spring spins a sphere on a wall at 2.37 mu_r sqrt(k_n/m) (rolling.h):
@@ -980,6 +986,7 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
 
 PetscErrorCode DemSolver::advance(PetscReal, PetscReal dt) {
   PetscFunctionBeginUser;
+  if (hold_) PetscFunctionReturn(0); // a fixed bed: no motion, no contact history to advance
   if (!forces_current_) PetscCall(computeForces(0.0));
   ParticleSet &a = set_;
   // Half kick of v and ω (I = (2/5) m R²), drift, new forces, half kick. The external

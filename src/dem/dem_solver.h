@@ -168,6 +168,7 @@ private:
   PetscInt rolling_offset_ = 0; // where the rolling spring starts in a slot's state
   std::array<double, 3> gravity_ = {0, -9.81, 0};
   double skin_ = 0, dt_fraction_ = contact_time_fraction, impact_speed_ = 1.0;
+  bool hold_ = false; // -dem_hold_particles: a fixed bed, nothing moves
   std::vector<PlaneWall> planes_; // box faces, then -dem_wall_planes
   std::vector<BoxWall> boxes_;
   size_t box_faces_ = 0; // planes_ that are faces of the box

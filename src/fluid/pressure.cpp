@@ -135,7 +135,10 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *m
         }
         columns[0] = row;
         values[0] = diagonal;
-        PetscCall(MatSetValuesStencil(matrix_, 1, &row, n, columns, values, INSERT_VALUES));
+        // ADD (onto the zeroed matrix): along a periodic axis of 2 cells both neighbours are the
+        // same cell, and its two couplings must sum (INSERT kept one: the operator then did not
+        // match the divergence, and the projection left the flow far from divergence-free).
+        PetscCall(MatSetValuesStencil(matrix_, 1, &row, n, columns, values, ADD_VALUES));
       }
   PetscCall(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));

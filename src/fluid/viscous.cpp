@@ -119,7 +119,10 @@ PetscErrorCode ImplicitViscousSolver::assembleOperator(int d, const ArrayView &e
         }
         columns[0] = row;
         values[0] = diagonal;
-        PetscCall(MatSetValuesStencil(laplacian_[d], 1, &row, n, columns, values, INSERT_VALUES));
+        // ADD (onto the zeroed matrix): along a periodic axis of 2 cells both neighbours are the
+        // same cell, and its two couplings must sum (INSERT kept one: the operator then did not
+        // match the divergence, and the projection left the flow far from divergence-free).
+        PetscCall(MatSetValuesStencil(laplacian_[d], 1, &row, n, columns, values, ADD_VALUES));
       }
   PetscCall(grid.restoreView(mass_[d], &m));
   PetscCall(MatAssemblyBegin(laplacian_[d], MAT_FINAL_ASSEMBLY));

@@ -1,0 +1,407 @@
+#include "coupling/coupled_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace tsunagi::coupling {
+
+namespace {
+const double pi = 3.14159265358979323846;
+
+std::string joinReals(const std::vector<double> &values) {
+  std::string text;
+  for (size_t q = 0; q < values.size(); ++q) {
+    char number[64];
+    std::snprintf(number, sizeof number, "%.17g", values[q]);
+    text += (q ? "," : "") + std::string(number);
+  }
+  return text;
+}
+} // namespace
+
+CoupledSolver::~CoupledSolver() {
+  for (Vec *v : {&solid_, &eps_, &eps_previous_, &eps_rate_, &eps_local_, &pressure_local_}) VecDestroy(v);
+  for (int d = 0; d < 3; ++d)
+    for (Vec *v : {&beta_[d], &beta_velocity_[d], &beta_local_[d], &beta_velocity_local_[d], &drag_velocity_[d],
+                   &drag_velocity_local_[d]})
+      VecDestroy(v);
+}
+
+PetscErrorCode CoupledSolver::checkDomains(OptionRegistry &options) {
+  PetscFunctionBeginUser;
+  const fluid::GridSpec &g = fluid_.grid().spec();
+  // The particles live in the gas box: their box, dimension and periodic axes are the gas's.
+  for (const char *name : {"-dem_domain", "-dem_periodic", "-dem_dim"}) {
+    PetscBool given;
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, name, &given));
+    PetscCheck(!given, comm_, PETSC_ERR_USER_INPUT,
+               "%s: in a scene with gas and particles the particle box is the gas box (-fluid_origin, "
+               "-fluid_extent, -fluid_bc_* periodic sides, and -coupling_depth in 2D); leave %s out",
+               name, name);
+  }
+  if (g.dim == 2 || options.helpRequested())
+    PetscCall(options.getReal("-coupling_depth", 0.0, "m",
+                              "2D: depth of the quasi-2D bed, the gas cells' depth and the particles' z range",
+                              &depth_, Bound::nonNegative()));
+  PetscCheck(g.dim == 3 || depth_ > 0 || options.helpRequested(), comm_, PETSC_ERR_USER_INPUT,
+             "A 2D scene with particles needs -coupling_depth D (m), the depth of the quasi-2D bed (e.g. one "
+             "particle diameter)");
+  std::vector<double> box = {g.origin[0], g.origin[1], g.dim == 3 ? g.origin[2] : 0.0,
+                             g.origin[0] + g.extent[0], g.origin[1] + g.extent[1],
+                             g.dim == 3 ? g.origin[2] + g.extent[2] : std::max(depth_, 1e-300)};
+  PetscCall(PetscOptionsSetValue(nullptr, "-dem_domain", joinReals(box).c_str()));
+  PetscCall(PetscOptionsSetValue(nullptr, "-dem_dim", g.dim == 3 ? "3" : "2"));
+  std::string periodic;
+  for (int a = 0; a < g.dim; ++a)
+    if (g.periodic[a]) periodic += (periodic.empty() ? "" : ",") + std::string(1, (char)('x' + a));
+  if (!periodic.empty()) PetscCall(PetscOptionsSetValue(nullptr, "-dem_periodic", periodic.c_str()));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  PetscCall(fluid_.setUp(comm, options));
+  const fluid::MacGrid &grid = fluid_.grid();
+  const fluid::GridSpec &g = grid.spec();
+  PetscCall(checkDomains(options));
+  // The particles belong to the rank of the gas cells around them.
+  dem::DemEmbedding embedding;
+  {
+    PetscInt m[3];
+    const PetscInt *ranges[3] = {nullptr, nullptr, nullptr};
+    PetscCall(DMDAGetInfo(grid.cellDM(), nullptr, nullptr, nullptr, nullptr, &m[0], &m[1], &m[2], nullptr, nullptr,
+                          nullptr, nullptr, nullptr, nullptr));
+    PetscCall(DMDAGetOwnershipRanges(grid.cellDM(), &ranges[0], &ranges[1], g.dim == 3 ? &ranges[2] : nullptr));
+    for (int a = 0; a < g.dim; ++a) embedding.ranges[(size_t)a].assign(ranges[a], ranges[a] + m[a]);
+    if (g.dim == 2) embedding.ranges[2] = {1};
+  }
+  embedding.external_force = true;
+  PetscCall(dem_.setUp(comm, options, embedding));
+  gravity_ = dem_.gravity();
+  vertical_ = 1;
+  double strongest = 0;
+  for (int a = 0; a < g.dim; ++a)
+    if (std::fabs(gravity_[(size_t)a]) > strongest) strongest = std::fabs(gravity_[(size_t)a]), vertical_ = a;
+
+  std::string message, name;
+  PetscCall(options.getChoice("-coupling_drag", "ergun_wen_yu", dragLawNames(), "particle drag law", &name));
+  std::optional<DragLaw> law = createDragLaw(name, &message);
+  PetscCheck(law, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
+  drag_law_ = *law;
+  PetscReal sigma = 0;
+  PetscCall(options.getChoice("-coupling_projection", "divided", projectionNames(),
+                              "particle -> gas cell kernel of the solid volume", &name));
+  if (name == "gaussian" || options.helpRequested())
+    PetscCall(options.getReal("-coupling_gaussian_width", 0.0, "m", "sigma of the gaussian projection kernel",
+                              &sigma, Bound::nonNegative()));
+  CellGrid cells;
+  cells.dim = g.dim;
+  for (int a = 0; a < 3; ++a) {
+    cells.origin[(size_t)a] = g.origin[(size_t)a];
+    cells.h[(size_t)a] = grid.spacing(a);
+    cells.cells[(size_t)a] = (int)g.cells[(size_t)a];
+    cells.periodic[(size_t)a] = g.periodic[(size_t)a];
+  }
+  double r_max = 0;
+  for (PetscInt p = 0; p < dem_.particles().local; ++p) r_max = std::max(r_max, (double)dem_.particles().radius[p]);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &r_max, 1, MPI_DOUBLE, MPI_MAX, comm_));
+  // The cell DMDA's ghosts are 2 wide; one cell is kept for the particles' drift between
+  // migrations (half a skin, less than a cell when the cells are larger than a diameter).
+  std::optional<ProjectionKernel> kernel = ProjectionKernel::create(name, sigma, cells, r_max, 1, &message);
+  PetscCheck(kernel, comm_, PETSC_ERR_USER_INPUT, "-coupling_projection: %s", message.c_str());
+  kernel_ = *kernel;
+  PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
+  cell_volume_ = g.dim == 2 ? depth_ : 1.0;
+  for (int a = 0; a < g.dim; ++a) cell_volume_ *= grid.spacing(a);
+
+  PetscCall(options.getInt("-coupling_interval", interval_, "DEM steps per gas step", &interval_,
+                           Bound::closed(1, 1000000)));
+  std::string scheme;
+  PetscCall(options.getChoice("-coupling_scheme", "semi_implicit", {"semi_implicit", "explicit"},
+                              "time integration of the drag in both phases", &scheme));
+  implicit_ = scheme == "semi_implicit";
+  PetscBool two_way = PETSC_TRUE;
+  PetscCall(options.getBool("-coupling_two_way", two_way,
+                            "the gas feels the particles' drag and volume (false: one-way coupling, the gas "
+                            "flows as if alone; for verifying the drag on the particles)",
+                            &two_way));
+  two_way_ = two_way == PETSC_TRUE;
+  PetscCall(options.getReal("-coupling_void_fraction_min", eps_min_, "",
+                            "lower bound of the void fraction (cells packed beyond it are counted in monitor.csv)",
+                            &eps_min_, Bound::leftOpen(0, 1)));
+  std::vector<PetscReal> planes;
+  PetscCall(options.getRealArray("-monitor_pressure_drop", {}, "m",
+                                 "two heights z0,z1 (along the vertical, against gravity): monitor p(z0) - p(z1)",
+                                 2, 2, &planes));
+  if (planes.size() == 2) {
+    has_pressure_planes_ = true;
+    pressure_planes_[0] = planes[0];
+    pressure_planes_[1] = planes[1];
+    const double lo = g.origin[(size_t)vertical_], hi = lo + g.extent[(size_t)vertical_];
+    for (double z : planes)
+      PetscCheck(z >= lo && z <= hi, comm_, PETSC_ERR_USER_INPUT,
+                 "-monitor_pressure_drop: height %g m is outside the gas box along %c (%g to %g m)", z,
+                 'x' + vertical_, lo, hi);
+  }
+
+  std::array<double, 3> origin, h;
+  std::array<int, 3> count;
+  std::array<bool, 3> periodic;
+  for (int a = 0; a < 3; ++a) {
+    origin[(size_t)a] = g.origin[(size_t)a];
+    h[(size_t)a] = grid.spacing(a);
+    count[(size_t)a] = (int)g.cells[(size_t)a];
+    periodic[(size_t)a] = g.periodic[(size_t)a];
+  }
+  cell_lattice_ = StaggeredLattice::cellCentres(g.dim, origin, h, count, periodic);
+  for (int d = 0; d < g.dim; ++d) face_lattice_[d] = StaggeredLattice::faces(d, g.dim, origin, h, count, periodic);
+
+  PetscCall(DMCreateGlobalVector(grid.cellDM(), &solid_));
+  for (Vec *v : {&eps_, &eps_previous_, &eps_rate_}) PetscCall(VecDuplicate(solid_, v));
+  PetscCall(DMCreateLocalVector(grid.cellDM(), &eps_local_));
+  PetscCall(DMCreateLocalVector(grid.cellDM(), &pressure_local_));
+  for (int d = 0; d < g.dim; ++d) {
+    PetscCall(DMCreateGlobalVector(grid.faceDM(d), &beta_[d]));
+    PetscCall(VecDuplicate(beta_[d], &beta_velocity_[d]));
+    PetscCall(VecDuplicate(beta_[d], &drag_velocity_[d]));
+    for (Vec *v : {&beta_local_[d], &beta_velocity_local_[d], &drag_velocity_local_[d]})
+      PetscCall(DMCreateLocalVector(grid.faceDM(d), v));
+  }
+  // The initial void fraction, so that the first gas step starts from the bed as it is.
+  PetscCall(updateVoidFraction());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
+  PetscFunctionBeginUser;
+  PetscReal dt_gas, dt_dem;
+  std::string gas_limit, dem_limit;
+  PetscCall(fluid_.stableTimeStep(&dt_gas, &gas_limit));
+  PetscCall(dem_.stableTimeStep(&dt_dem, &dem_limit));
+  const double dt_particles = interval_ * dt_dem;
+  // Explicit drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
+  double dt_relax = INFINITY;
+  if (!implicit_) {
+    const dem::ParticleSet &set = dem_.particles();
+    for (PetscInt p = 0; p < set.local && p < (PetscInt)particle_beta_.size(); ++p)
+      if (particle_beta_[(size_t)p] > 0) dt_relax = std::min(dt_relax, set.mass[p] / particle_beta_[(size_t)p]);
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dt_relax, 1, MPI_DOUBLE, MPI_MIN, comm_));
+  }
+  if (std::isnan(dt_gas) || std::isnan(dt_dem)) {
+    *dt = NAN;
+    *limit = std::isnan(dt_gas) ? gas_limit : dem_limit;
+  } else if (dt_relax < std::min(dt_gas, dt_particles)) {
+    *dt = dt_relax;
+    *limit = "particle drag relaxation time m_p/beta_p of the explicit coupling (-coupling_scheme semi_implicit "
+             "has no such limit)";
+  } else if (dt_particles < dt_gas) {
+    *dt = dt_particles;
+    char text[64];
+    std::snprintf(text, sizeof text, "%d x ", (int)interval_);
+    *limit = text + dem_limit + " (-coupling_interval DEM steps per gas step)";
+  } else {
+    *dt = dt_gas;
+    *limit = gas_limit;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::updateVoidFraction() {
+  PetscFunctionBeginUser;
+  PetscCall(projection_.projectVolume(dem_.particles(), solid_));
+  PetscCall(projection_.voidFraction(solid_, eps_min_, eps_, &bounded_));
+  bounded_total_ += bounded_;
+  if (!two_way_) {
+    PetscFunctionReturn(0); // ε stays 1 in the gas; the particles see the projected ε
+  }
+  if (last_dt_ > 0) {
+    PetscCall(VecWAXPY(eps_rate_, -1.0, eps_previous_, eps_));
+    PetscCall(VecScale(eps_rate_, 1.0 / last_dt_));
+  } else {
+    PetscCall(VecSet(eps_rate_, 0.0));
+  }
+  PetscCall(VecCopy(eps_, eps_previous_));
+  PetscCall(fluid_.setVoidFraction(eps_, eps_rate_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::computeDrag() {
+  PetscFunctionBeginUser;
+  const fluid::MacGrid &grid = fluid_.grid();
+  const int dim = grid.dim();
+  const dem::ParticleSet &set = dem_.particles();
+  const double rho = fluid_.parameters().density, mu = fluid_.parameters().viscosity;
+  PetscCall(DMGlobalToLocal(grid.cellDM(), eps_, INSERT_VALUES, eps_local_));
+  fluid::ArrayView eps, u[3], beta[3], beta_v[3];
+  const Vec *velocity = nullptr;
+  PetscCall(fluid_.velocityLocal(&velocity));
+  PetscCall(grid.getReadView(grid.cellDM(), eps_local_, true, &eps));
+  for (int d = 0; d < dim; ++d) {
+    PetscCall(grid.getReadView(grid.faceDM(d), velocity[d], true, &u[d]));
+    PetscCall(VecSet(beta_local_[d], 0.0));
+    PetscCall(VecSet(beta_velocity_local_[d], 0.0));
+    PetscCall(grid.getView(grid.faceDM(d), beta_local_[d], true, &beta[d]));
+    PetscCall(grid.getView(grid.faceDM(d), beta_velocity_local_[d], true, &beta_v[d]));
+  }
+  particle_beta_.assign((size_t)set.local, 0.0);
+  std::visit(
+      [&](const auto &law) {
+        for (PetscInt p = 0; p < set.local; ++p) {
+          const double *x = &set.position[(size_t)(3 * p)], *v = &set.velocity[(size_t)(3 * p)];
+          const double void_fraction =
+              std::max(eps_min_, interpolate(cell_lattice_, x, [&](int i, int j, int k) { return eps(i, j, k); }));
+          double slip2 = 0;
+          for (int d = 0; d < dim; ++d) {
+            const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return u[d](i, j, k); });
+            slip2 += (gas - v[d]) * (gas - v[d]);
+          }
+          const double b = law.beta(void_fraction, 2.0 * set.radius[(size_t)p], std::sqrt(slip2), rho, mu);
+          particle_beta_[(size_t)p] = b;
+          // The transpose of the interpolation: what the particle takes from a face's gas,
+          // the face gives, so the exchange conserves momentum.
+          if (two_way_)
+            for (int d = 0; d < dim; ++d)
+              forEachInterpolationNode(face_lattice_[d], x, [&](int i, int j, int k, double w) {
+              beta[d](i, j, k) += w * b / cell_volume_;
+              beta_v[d](i, j, k) += w * b * v[d] / cell_volume_;
+            });
+        }
+      },
+      drag_law_);
+  PetscCall(grid.restoreReadView(eps_local_, &eps));
+  for (int d = 0; d < dim; ++d) {
+    PetscCall(grid.restoreReadView(velocity[d], &u[d]));
+    PetscCall(grid.restoreView(beta_local_[d], &beta[d]));
+    PetscCall(grid.restoreView(beta_velocity_local_[d], &beta_v[d]));
+    PetscCall(VecSet(beta_[d], 0.0));
+    PetscCall(VecSet(beta_velocity_[d], 0.0));
+    PetscCall(DMLocalToGlobal(grid.faceDM(d), beta_local_[d], ADD_VALUES, beta_[d]));
+    PetscCall(DMLocalToGlobal(grid.faceDM(d), beta_velocity_local_[d], ADD_VALUES, beta_velocity_[d]));
+  }
+  if (two_way_) PetscCall(fluid_.setParticleDrag(beta_, beta_velocity_, implicit_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::setParticleForcing() {
+  PetscFunctionBeginUser;
+  const fluid::MacGrid &grid = fluid_.grid();
+  const fluid::GridSpec &g = grid.spec();
+  const int dim = grid.dim();
+  const dem::ParticleSet &set = dem_.particles();
+  const double rho = fluid_.parameters().density;
+  // One-way: the gas never felt the drag, the particles see its velocity at the step's end.
+  const Vec *gas = drag_velocity_local_;
+  if (two_way_) {
+    PetscCall(fluid_.dragVelocity(drag_velocity_));
+    for (int d = 0; d < dim; ++d)
+      PetscCall(DMGlobalToLocal(grid.faceDM(d), drag_velocity_[d], INSERT_VALUES, drag_velocity_local_[d]));
+  } else {
+    PetscCall(fluid_.velocityLocal(&gas));
+  }
+  fluid::ArrayView ubar[3], p;
+  for (int d = 0; d < dim; ++d) PetscCall(grid.getReadView(grid.faceDM(d), gas[d], true, &ubar[d]));
+  PetscCall(DMGlobalToLocal(grid.cellDM(), fluid_.pressure(), INSERT_VALUES, pressure_local_));
+  PetscCall(grid.getReadView(grid.cellDM(), pressure_local_, true, &p));
+  // ∂p/∂x_d at face node (i,j,k) of component d, from the two cells it separates; a face on
+  // a wall (no cell outside) takes the gradient of the first face inside.
+  auto gradient = [&](int d, int i, int j, int k) {
+    int n[3] = {i, j, k};
+    if (!g.periodic[(size_t)d]) n[d] = std::clamp(n[d], 1, (int)g.cells[(size_t)d] - 1);
+    if (!g.periodic[(size_t)d] && g.cells[(size_t)d] < 2) return 0.0;
+    int low[3] = {n[0], n[1], n[2]};
+    low[d] -= 1;
+    return (p(n[0], n[1], n[2]) - p(low[0], low[1], low[2])) / grid.spacing(d);
+  };
+  std::vector<PetscReal> &external = dem_.externalForces();
+  PetscCheck(particle_beta_.size() == (size_t)set.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "CoupledSolver: the particles changed between the drag and the forcing");
+  for (PetscInt q = 0; q < set.local; ++q) {
+    const size_t P = (size_t)q;
+    const double *x = &set.position[3 * P], *v = &set.velocity[3 * P];
+    const double r = set.radius[P], volume = 4.0 / 3.0 * pi * r * r * r, b = particle_beta_[P];
+    PetscReal *e = &external[dem::kExternalWidth * P];
+    for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
+    for (int d = 0; d < dim; ++d) {
+      const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return ubar[d](i, j, k); });
+      const double grad =
+          interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return gradient(d, i, j, k); });
+      e[dem::kExternalF + d] = -volume * grad - rho * volume * gravity_[(size_t)d];
+      if (implicit_) e[dem::kExternalU + d] = gas;
+      else e[dem::kExternalF + d] += b * (gas - v[d]);
+    }
+    e[dem::kExternalBeta] = implicit_ ? b : 0.0;
+  }
+  PetscCall(grid.restoreReadView(pressure_local_, &p));
+  for (int d = 0; d < dim; ++d) PetscCall(grid.restoreReadView(gas[d], &ubar[d]));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
+  PetscFunctionBeginUser;
+  if (last_dt_ > 0) PetscCall(updateVoidFraction()); // the first was made in setUp
+  PetscCall(computeDrag());
+  PetscCall(fluid_.advance(time, dt));
+  PetscCall(setParticleForcing());
+  const double dt_particles = dt / (double)interval_;
+  for (PetscInt s = 0; s < interval_; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
+  last_dt_ = dt;
+  PetscFunctionReturn(0);
+}
+
+double CoupledSolver::planePressure(const fluid::ArrayView &p, double z) const {
+  // Linear between the two cell layers around z (the nearest layer at the ends), averaged
+  // over the owned cells of those layers; the caller sums over the ranks.
+  const fluid::MacGrid &grid = fluid_.grid();
+  const fluid::GridSpec &g = grid.spec();
+  const int a = vertical_;
+  const double s = (z - g.origin[(size_t)a]) / grid.spacing(a) - 0.5;
+  int low = (int)std::floor(s);
+  double t = s - low;
+  if (low < 0) low = 0, t = 0.0;
+  if (low > (int)g.cells[(size_t)a] - 2) low = std::max(0, (int)g.cells[(size_t)a] - 2), t = g.cells[(size_t)a] > 1 ? 1.0 : 0.0;
+  double sum = 0;
+  fluid::forEachIndex(grid.ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
+    const PetscInt index[3] = {i, j, k};
+    if (index[a] == low) sum += (1.0 - t) * p(i, j, k);
+    if (index[a] == low + 1) sum += t * p(i, j, k);
+  });
+  return sum;
+}
+
+PetscErrorCode CoupledSolver::diagnostics(CouplingDiagnostics *d) {
+  PetscFunctionBeginUser;
+  const fluid::MacGrid &grid = fluid_.grid();
+  const fluid::GridSpec &g = grid.spec();
+  PetscReal lo, hi, solid;
+  PetscCall(VecMin(eps_, nullptr, &lo));
+  PetscCall(VecMax(eps_, nullptr, &hi));
+  PetscCall(VecSum(solid_, &solid));
+  d->void_fraction_min = lo;
+  d->void_fraction_max = hi;
+  d->bounded_cells = bounded_;
+  d->bounded_total = bounded_total_;
+  d->solid_volume = solid;
+  double top = -INFINITY;
+  const dem::ParticleSet &set = dem_.particles();
+  for (PetscInt p = 0; p < set.local; ++p)
+    top = std::max(top, (double)(set.position[(size_t)(3 * p + vertical_)] + set.radius[(size_t)p]));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &top, 1, MPI_DOUBLE, MPI_MAX, comm_));
+  d->bed_height = std::isfinite(top) ? top - g.origin[(size_t)vertical_] : 0.0;
+  d->pressure_drop = 0;
+  if (has_pressure_planes_) {
+    fluid::ArrayView p;
+    PetscCall(grid.getReadView(grid.cellDM(), fluid_.pressure(), false, &p));
+    double sums[2] = {planePressure(p, pressure_planes_[0]), planePressure(p, pressure_planes_[1])};
+    PetscCall(grid.restoreReadView(fluid_.pressure(), &p));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_));
+    double layer = 1;
+    for (int a = 0; a < g.dim; ++a)
+      if (a != vertical_) layer *= (double)g.cells[(size_t)a];
+    d->pressure_drop = (sums[0] - sums[1]) / layer;
+  }
+  PetscFunctionReturn(0);
+}
+
+} // namespace tsunagi::coupling

@@ -1,0 +1,104 @@
+#pragma once
+// The coupled scene's engine: DEM particles in the locally averaged gas (Anderson & Jackson
+// 1967; Tsuji, Kawaguchi & Tanaka 1993, "model A": the gas momentum equation carries -ε∇p,
+// the particles the drag β_p (u - v) plus the pressure-gradient force -V_p ∇p; drag.h).
+//
+// One gas step Δt carries n = -coupling_interval DEM steps of Δt/n:
+//   1. ε^n from the particles' volume (solid_projection.h, -coupling_projection kernel),
+//      bounded below by -coupling_void_fraction_min; ∂ε/∂t ≈ (ε^n - ε^{n-1})/Δt^{n-1}
+//      (lagged one step: the particles move after the gas) in the continuity constraint.
+//   2. Each particle's drag coefficient β_p (-coupling_drag) from the gas at its centre
+//      (u^n and ε interpolated trilinearly, interpolation.h); β_p and β_p v_p spread to the
+//      gas faces with the same trilinear weights, per unit volume: β_f, (βv)_f.
+//   3. The gas step with the drag -β_f (u - v_f)/(ε ρ) in its momentum equation, implicit
+//      (-coupling_scheme semi_implicit, default) or explicit (fluid_solver.h).
+//   4. Each particle's forcing for its n steps: the pressure-gradient force -V_p ∇p^{n+1}
+//      and the buoyancy -ρ_g V_p g (the gas pressure excludes the hydrostatic ρ_g g part),
+//      and the drag β_p (ū - v) with ū the gas velocity the gas's own drag acted on over
+//      the step, interpolated with the weights of step 2. Semi-implicit: β_p (ū - v) with
+//      the particle's current v in every kick (dem_solver.cpp, stable for any β_p Δt/m);
+//      explicit: β_p (ū - v^n) held over the n steps.
+//   5. n DEM steps.
+// The particles are distributed by the gas cells' ownership (DemEmbedding), so the
+// projection and interpolation of a rank's particles stay in its ghosted region.
+// Fluid torque on the particles is neglected (as in Tsuji et al. 1993).
+#include "core/options.h"
+#include "coupling/drag.h"
+#include "coupling/interpolation.h"
+#include "coupling/projection.h"
+#include "coupling/solid_projection.h"
+#include "dem/dem_solver.h"
+#include "fluid/fluid_solver.h"
+
+#include <string>
+#include <vector>
+
+namespace tsunagi::coupling {
+
+struct CouplingDiagnostics {
+  double void_fraction_min = 1, void_fraction_max = 1;
+  PetscInt bounded_cells = 0;   // cells where ε hit the lower bound at the last step
+  PetscInt bounded_total = 0;   // cell-steps over the run
+  double pressure_drop = 0;     // Pa, p(z0) - p(z1) of -monitor_pressure_drop (0 without)
+  double bed_height = 0;        // m, highest particle top along the vertical (against gravity)
+  double solid_volume = 0;      // m³ on the grid (equals the particles' volume)
+};
+
+class CoupledSolver {
+public:
+  CoupledSolver() = default;
+  CoupledSolver(const CoupledSolver &) = delete;
+  CoupledSolver &operator=(const CoupledSolver &) = delete;
+  ~CoupledSolver();
+
+  PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options);
+  // The gas step: the smaller of the gas limit, n times the DEM contact limit, and (explicit
+  // scheme) the particles' drag relaxation time m_p/β_p.
+  PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
+  PetscErrorCode advance(PetscReal time, PetscReal dt);
+  PetscErrorCode diagnostics(CouplingDiagnostics *d);
+  bool monitorsPressureDrop() const { return has_pressure_planes_; }
+  PetscInt interval() const { return interval_; }
+  fluid::FluidSolver &fluid() { return fluid_; }
+  dem::DemSolver &dem() { return dem_; }
+
+private:
+  PetscErrorCode checkDomains(OptionRegistry &options);
+  // Step 1: ε^n (and the rate from the previous ε) into the gas.
+  PetscErrorCode updateVoidFraction();
+  // Step 2: β_p per owned particle (drag_), then β_f and (βv)_f into the gas.
+  PetscErrorCode computeDrag();
+  // Step 4: the particles' external forcing from the gas after its step.
+  PetscErrorCode setParticleForcing();
+  // The vertical axis (against gravity) and the cell-plane average of p at height z.
+  double planePressure(const fluid::ArrayView &p, double z) const;
+
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  fluid::FluidSolver fluid_;
+  dem::DemSolver dem_;
+  DragLaw drag_law_;
+  ProjectionKernel kernel_;
+  SolidProjection projection_;
+  PetscInt interval_ = 10;
+  bool implicit_ = true;
+  bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
+  double eps_min_ = 0.3;
+  double depth_ = 1.0;       // m: the cells' depth in 2D (the DEM box's z extent)
+  double cell_volume_ = 1.0; // m³
+  std::array<double, 3> gravity_ = {0, 0, 0};
+  int vertical_ = 1;         // the axis against gravity
+  bool has_pressure_planes_ = false;
+  double pressure_planes_[2] = {0, 0};
+  StaggeredLattice cell_lattice_, face_lattice_[3];
+
+  Vec solid_ = nullptr, eps_ = nullptr, eps_previous_ = nullptr, eps_rate_ = nullptr, eps_local_ = nullptr;
+  Vec beta_[3] = {nullptr, nullptr, nullptr}, beta_velocity_[3] = {nullptr, nullptr, nullptr};
+  Vec beta_local_[3] = {nullptr, nullptr, nullptr}, beta_velocity_local_[3] = {nullptr, nullptr, nullptr};
+  Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}, drag_velocity_local_[3] = {nullptr, nullptr, nullptr};
+  Vec pressure_local_ = nullptr;
+  std::vector<double> particle_beta_; // β_p of the owned particles at step 2 (their order then)
+  double last_dt_ = 0;                // the previous gas step (0: none yet)
+  PetscInt bounded_ = 0, bounded_total_ = 0;
+};
+
+} // namespace tsunagi::coupling

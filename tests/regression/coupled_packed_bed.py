@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""A fixed packed bed: pressure drop per length against Ergun at Re = 1, 10 and 100.
+
+Issue 4's second acceptance check, through the executable (-particles -fluid). Spheres of
+d = 1 mm on a simple cubic lattice of spacing d (solid fraction pi/6, so eps = 1 - pi/6 =
+0.4764), held in place (-dem_hold_particles), fill 10 mm < y < 50 mm of a column of 2 x 30
+x 2 gas cells of 2 mm, periodic in x and z (no side walls, so the flow is uniform across),
+air entering at the bottom (inlet, superficial velocity U: the inlet cell is particle-free,
+eps = 1) and leaving at the top (outlet). Each gas cell holds 8 whole spheres, so the divided
+kernel gives every bed cell exactly eps = 1 - pi/6.
+
+The gas balance of a fixed bed, eps (-dp/dy) = n beta_p (U/eps) (coupling/drag.h, model A),
+is Ergun's equation for the Ergun/Wen-Yu law below eps = 0.8:
+  -dp/dy = 150 mu U (1-eps)^2 / (eps^3 d^2) + 1.75 rho U^2 (1-eps) / (eps^3 d).
+Measured: -monitor_pressure_drop between y = 20 mm and y = 40 mm (inside the bed, 5 cells
+from its ends), divided by 20 mm, after the flow is steady (the last two monitor rows agree
+to 1e-6). Tolerance 3 % (the issue's). Re = rho U d / mu (superficial).
+Also, the semi-implicit drag's answer must not depend on the time step: the Re = 100 case is
+run again at a quarter of the step (the same pressure drop within 1e-6 relative).
+"""
+import math
+import os
+import time
+
+import common
+
+RHO, MU, D = 1.2, 1.8e-5, 1e-3
+EPS = 1.0 - math.pi / 6.0
+H, NY = 2e-3, 30
+
+
+def ergun(U):
+    return (150.0 * MU * U * (1 - EPS) ** 2 / (EPS ** 3 * D ** 2)
+            + 1.75 * RHO * U ** 2 * (1 - EPS) / (EPS ** 3 * D))
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    rows = []
+    drops = {}
+    for re, dt_scale in ((1.0, 1.0), (10.0, 1.0), (100.0, 1.0), (100.0, 0.25)):
+        U = re * MU / (RHO * D)
+        # A fixed step below the CFL limit of the bed (interstitial U/eps).
+        dt = dt_scale * 0.25 * H / (U / EPS)
+        options = [("-particles", None), ("-fluid", None), ("-dem_source", "lattice"), ("-dem_lattice_gap", "0"),
+                   ("-dem_size_parameters", repr(D)), ("-dem_source_region", common.csv_list([0, 0.010, 0, 2 * H, 0.050, 2 * H])),
+                   ("-dem_hold_particles", "true"),
+                   ("-fluid_grid", "2,%d,2" % NY), ("-fluid_extent", common.csv_list([2 * H, NY * H, 2 * H])),
+                   ("-fluid_density", repr(RHO)), ("-fluid_viscosity", repr(MU)),
+                   ("-fluid_bc_xlo", "periodic"), ("-fluid_bc_xhi", "periodic"),
+                   ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
+                   ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U, 0.0])),
+                   ("-fluid_bc_yhi", "outlet"),
+                   ("-monitor_pressure_drop", "0.020,0.040"),
+                   ("-dt", repr(dt)), ("-end_time", repr(40 * dt / dt_scale)), ("-output_every", repr(5 * dt))]
+        name = "bed_re%g%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale)
+        run = common.run_tsunagi(args.tsunagi, args.work, name, options, timeout=300)
+        monitor = common.read_csv(os.path.join(run, "monitor.csv"))
+        drop = monitor["pressure_drop"]
+        measured = drop[-1] / 0.020
+        expected = ergun(U)
+        steady = abs(drop[-1] - drop[-2]) / abs(drop[-1])
+        drops[(re, dt_scale)] = drop[-1]
+        rows.append(("%g" % re, "%g" % dt_scale, "%.5g" % U, "%.6g" % expected, "%.6g" % measured,
+                     "%.2e" % (measured / expected - 1)))
+        if dt_scale == 1.0:
+            checks.less("Re = %g: |(-dp/dy) / Ergun - 1|" % re, abs(measured / expected - 1), 0.03)
+            checks.less("Re = %g: steady (last change of the drop, relative)" % re, steady, 1e-6)
+    checks.less("Re = 100: the drop at dt/4 against dt (relative)",
+                abs(drops[(100.0, 0.25)] / drops[(100.0, 1.0)] - 1), 1e-6)
+    print()
+    common.print_table(("Re", "dt scale", "U (m/s)", "Ergun (Pa/m)", "measured (Pa/m)", "relative error"), rows)
+    return checks.finish("Fixed packed bed against Ergun", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)

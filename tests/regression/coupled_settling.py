@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""A single sphere settling in still air: terminal velocity against the drag law's closed form.
+
+Issue 4's first acceptance check, through the executable (-particles -fluid): one sphere in
+a fully periodic 3D box of 4 x 4 x 4 gas cells 10 diameters wide (so the void fraction of
+its cell is 1 - (pi/6)/1000 = 0.9995: "epsilon -> 1"), released at rest under gravity,
+one-way coupled (-coupling_two_way false: the gas stays at rest, so the slip is the
+particle's velocity; with two-way coupling the sphere drags the gas of its cell along and
+the slip is smaller, which is the coupling's physics, not the drag law's).
+
+The terminal speed w solves  beta_p(eps, d, w) w = (rho_p - rho_g) V_p g  for the law's own
+beta_p (coupling/drag.h; the buoyancy -rho_g V_p g is a separate particle force, the gas
+pressure gradient is zero), evaluated here in Python at eps = 1 and solved by bisection.
+The void fraction the particle sees lies between 0.9995 and 1, which moves w by less than
+2.7 x 0.0005 = 0.14 % (beta_p ~ eps^-2.7): the tolerance, 2 % (the issue's), leaves room for
+that and for the approach to terminal speed (run for 12 relaxation times, e^-12 = 6e-6; the
+step is a fiftieth of the relaxation time, and the backward-Euler drag kick has the
+terminal speed as its exact fixed point).
+
+Three particle Reynolds numbers Re = eps rho_g w d / mu_g, about 0.1, 10 and 500, with
+Ergun/Wen-Yu (the default law), and the Re = 10 case again with Di Felice (1994).
+"""
+import math
+import os
+import time
+
+import common
+
+RHO_G, MU_G, G = 1.2, 1.8e-5, 9.81
+RHO_P = 2500.0
+
+
+def beta_ergun_wen_yu(eps, d, w):
+    """drag.h ErgunWenYu::beta, eps >= 0.8 branch (kg/s)."""
+    re = eps * RHO_G * w * d / MU_G
+    cd_re = 24.0 * (1.0 + 0.15 * re ** 0.687) if re <= 1000.0 else 0.44 * re
+    return math.pi / 8.0 * MU_G * d * eps ** -2.7 * cd_re
+
+
+def beta_di_felice(eps, d, w):
+    """drag.h DiFelice::beta (kg/s)."""
+    re = eps * RHO_G * w * d / MU_G
+    chi = 3.7 - 0.65 * math.exp(-(1.5 - math.log10(max(re, 1e-300))) ** 2 / 2.0)
+    return math.pi / 8.0 * MU_G * d * eps ** (1.0 - chi) * (0.63 * math.sqrt(re) + 4.8) ** 2
+
+
+def terminal_speed(beta, d):
+    weight = (RHO_P - RHO_G) * math.pi / 6.0 * d ** 3 * G
+    lo, hi = 0.0, 100.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if beta(1.0, d, mid) * mid < weight:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    rows = []
+    cases = [("ergun_wen_yu", 30e-6), ("ergun_wen_yu", 170e-6), ("ergun_wen_yu", 1.0e-3), ("di_felice", 170e-6)]
+    laws = {"ergun_wen_yu": beta_ergun_wen_yu, "di_felice": beta_di_felice}
+    for law, d in cases:
+        w = terminal_speed(laws[law], d)
+        re = RHO_G * w * d / MU_G
+        # Relaxation time of the speed near terminal: m / (d(beta w)/dw) <= m / beta.
+        mass = RHO_P * math.pi / 6.0 * d ** 3
+        tau = mass / laws[law](1.0, d, w)
+        end = 12.0 * tau
+        h = 10.0 * d
+        L = 4.0 * h
+        path = os.path.join(args.work, "sphere_%s_%g.csv" % (law, d))
+        with open(path, "w") as f:
+            f.write("x,y,z,r\n%r,%r,%r,%r\n" % (0.5 * L, 0.5 * L, 0.5 * L, 0.5 * d))
+        # DEM steps per gas step so that they keep under the DEM's contact-time limit
+        # (dem_solver.cpp: 0.05 of the Hertz contact time of two of these spheres closing at
+        # max(1 m/s, twice the fastest), here at most twice w), with a margin.
+        young, poisson = 100.0, 0.45  # soft: no contacts occur, and the DEM step is longer
+        r_star, m_star = 0.25 * d, 0.5 * mass
+        e_star = young / (2.0 * (1.0 - poisson ** 2))
+        contact = 2.87 * (m_star ** 2 / (r_star * e_star ** 2 * max(1.0, 2.0 * w))) ** 0.2
+        dt = tau / 50.0 # the terminal state of the implicit drag does not depend on it
+        interval = int(math.ceil(dt / (0.8 * 0.05 * contact)))
+        options = [("-particles", None), ("-fluid", None), ("-dem_source", "file"), ("-dem_source_file", path),
+                   ("-dem_young", repr(young)), ("-dem_density", repr(RHO_P)), ("-gravity", "0,0,-9.81"),
+                   ("-fluid_grid", "4,4,4"), ("-fluid_extent", common.csv_list([L, L, L])),
+                   ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU_G)),
+                   ("-coupling_drag", law), ("-coupling_two_way", "false"), ("-coupling_interval", str(interval)),
+                   ("-dt", repr(dt)), ("-end_time", repr(end)), ("-output_every", repr(end / 4))]
+        for side in ("xlo", "xhi", "ylo", "yhi", "zlo", "zhi"):
+            options.append(("-fluid_bc_" + side, "periodic"))
+        run = common.run_tsunagi(args.tsunagi, args.work, "settle_%s_%g" % (law, d), options, timeout=300)
+        monitor = common.read_csv(os.path.join(run, "monitor.csv"))
+        # Kinetic energy of the one particle -> its speed.
+        speed = math.sqrt(2.0 * monitor["particle_kinetic_energy"][-1] / mass)
+        error = abs(speed / w - 1.0)
+        rows.append((law, "%.0f um" % (d * 1e6), "%.3g" % re, "%.5g" % w, "%.5g" % speed, "%.2e" % error))
+        checks.less("%s, d = %g um, Re = %.3g: |w / w_closed_form - 1|" % (law, d * 1e6, re), error, 0.02)
+    print()
+    common.print_table(("drag law", "d", "Re", "closed form (m/s)", "measured (m/s)", "relative error"), rows)
+    return checks.finish("Single sphere settling in still gas (one-way coupling)", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
