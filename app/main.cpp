@@ -173,7 +173,9 @@ public:
   std::vector<std::string> monitorColumns() const override {
     std::vector<std::string> c = {"particles", "particle_kinetic_energy", "gas_kinetic_energy", "contacts",
                                   "void_fraction_min", "void_fraction_max", "bounded_cells", "bed_height",
-                                  "max_divergence", "pressure_iterations"};
+                                  "max_divergence", "pressure_iterations", "particle_momentum_x",
+                                  "particle_momentum_y", "particle_momentum_z", "gas_momentum_x", "gas_momentum_y",
+                                  "gas_momentum_z"};
     if (solver_.monitorsPressureDrop()) c.push_back("pressure_drop");
     return c;
   }
@@ -189,6 +191,8 @@ public:
     *values = {(double)d.particles, d.kinetic_energy, gas_energy, (double)d.contacts, c.void_fraction_min,
                c.void_fraction_max, (double)c.bounded_cells, c.bed_height, divergence,
                (double)solver_.fluid().pressureSolver().stats().iterations};
+    for (double m : c.particle_momentum) values->push_back(m);
+    for (double m : c.gas_momentum) values->push_back(m);
     if (solver_.monitorsPressureDrop()) values->push_back(c.pressure_drop);
     PetscFunctionReturn(0);
   }

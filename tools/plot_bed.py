@@ -112,7 +112,8 @@ def main():
         a1.set_ylabel("pressure drop (Pa)")
         a1.axvline(args.skip, color="grey", lw=0.5)
         if frequency is not None:
-            a2.plot(frequency[1:], spectrum[1:], lw=1)
+            shown = (frequency > 0) & (frequency <= 50)
+            a2.plot(frequency[shown], spectrum[shown], lw=1)
             a2.set_xlabel("frequency (Hz)")
             a2.set_ylabel("amplitude")
             if "dominant_frequency_hz" in stats:

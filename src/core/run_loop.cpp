@@ -22,6 +22,11 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
   PetscCall(options.getReal("-output_every", s->output_every, "s",
                             "simulated time between field outputs (0: at start and end only)",
                             &s->output_every, Bound::nonNegative()));
+  PetscCall(options.getReal("-monitor_every", s->monitor_every, "s",
+                            "simulated time between rows of monitor.csv (0: at the outputs only); the "
+                            "row is written at the first step that reaches the time, which is not "
+                            "landed on exactly",
+                            &s->monitor_every, Bound::nonNegative()));
   PetscCall(options.getInt("-max_steps", s->max_steps,
                            "stop after this many steps even before -end_time (0: no limit)",
                            &s->max_steps, Bound::nonNegative()));
@@ -89,6 +94,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   const double output_every = settings.output_every > 0 ? settings.output_every : settings.end_time;
   double next_output = std::min(output_every, (double)settings.end_time);
   double last_output_time = 0.0;
+  const bool monitors_between = settings.monitor_every > 0;
+  double next_monitor = settings.monitor_every;
   // Times closer than this to a target count as having reached it.
   const double time_tolerance = 1e-12 * settings.end_time;
 
@@ -128,7 +135,11 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
       PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
       last_output_time = time;
       next_output = std::min(next_output + output_every, (double)settings.end_time);
+    } else if (monitors_between && time >= next_monitor - time_tolerance) {
+      PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
     }
+    if (monitors_between)
+      while (next_monitor <= time + time_tolerance) next_monitor += settings.monitor_every;
   }
   if (time > last_output_time) {
     // Stopped by -max_steps between two output times: the final state is output too.

@@ -14,6 +14,7 @@ struct RunSettings {
   PetscReal dt_max = 0.0;       // s; 0 = no cap
   PetscReal dt_fixed = 0.0;     // s; 0 = adaptive
   PetscReal output_every = 0.0; // s; 0 = only at start and end
+  PetscReal monitor_every = 0.0; // s; 0 = at the outputs only
   PetscInt max_steps = 0;       // 0 = no limit
   PetscBool quiet = PETSC_FALSE;
   std::string output_dir = "output";

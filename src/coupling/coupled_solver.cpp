@@ -96,20 +96,19 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   if (name == "gaussian" || options.helpRequested())
     PetscCall(options.getReal("-coupling_gaussian_width", 0.0, "m", "sigma of the gaussian projection kernel",
                               &sigma, Bound::nonNegative()));
-  CellGrid cells;
-  cells.dim = g.dim;
+  cells_.dim = g.dim;
   for (int a = 0; a < 3; ++a) {
-    cells.origin[(size_t)a] = g.origin[(size_t)a];
-    cells.h[(size_t)a] = grid.spacing(a);
-    cells.cells[(size_t)a] = (int)g.cells[(size_t)a];
-    cells.periodic[(size_t)a] = g.periodic[(size_t)a];
+    cells_.origin[(size_t)a] = g.origin[(size_t)a];
+    cells_.h[(size_t)a] = grid.spacing(a);
+    cells_.cells[(size_t)a] = (int)g.cells[(size_t)a];
+    cells_.periodic[(size_t)a] = g.periodic[(size_t)a];
   }
   double r_max = 0;
   for (PetscInt p = 0; p < dem_.particles().local; ++p) r_max = std::max(r_max, (double)dem_.particles().radius[p]);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &r_max, 1, MPI_DOUBLE, MPI_MAX, comm_));
   // The cell DMDA's ghosts are 2 wide; one cell is kept for the particles' drift between
   // migrations (half a skin, less than a cell when the cells are larger than a diameter).
-  std::optional<ProjectionKernel> kernel = ProjectionKernel::create(name, sigma, cells, r_max, 1, &message);
+  std::optional<ProjectionKernel> kernel = ProjectionKernel::create(name, sigma, cells_, r_max, 1, &message);
   PetscCheck(kernel, comm_, PETSC_ERR_USER_INPUT, "-coupling_projection: %s", message.c_str());
   kernel_ = *kernel;
   PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
@@ -119,9 +118,13 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCall(options.getInt("-coupling_interval", interval_, "DEM steps per gas step", &interval_,
                            Bound::closed(1, 1000000)));
   std::string scheme;
-  PetscCall(options.getChoice("-coupling_scheme", "semi_implicit", {"semi_implicit", "explicit"},
-                              "time integration of the drag in both phases", &scheme));
-  implicit_ = scheme == "semi_implicit";
+  PetscCall(options.getChoice("-coupling_scheme", "semi_implicit", {"semi_implicit", "implicit", "explicit"},
+                              "drag integration: semi_implicit (gas implicit, particles the gas's exact "
+                              "reaction), implicit (also the particles implicit: for particles that relax "
+                              "faster than a gas step), explicit (both explicit)",
+                              &scheme));
+  gas_implicit_ = scheme != "explicit";
+  particles_implicit_ = scheme == "implicit";
   PetscBool two_way = PETSC_TRUE;
   PetscCall(options.getBool("-coupling_two_way", two_way,
                             "the gas feels the particles' drag and volume (false: one-way coupling, the gas "
@@ -181,9 +184,9 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
   PetscCall(fluid_.stableTimeStep(&dt_gas, &gas_limit));
   PetscCall(dem_.stableTimeStep(&dt_dem, &dem_limit));
   const double dt_particles = interval_ * dt_dem;
-  // Explicit drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
+  // Drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
   double dt_relax = INFINITY;
-  if (!implicit_) {
+  if (!particles_implicit_) {
     const dem::ParticleSet &set = dem_.particles();
     for (PetscInt p = 0; p < set.local && p < (PetscInt)particle_beta_.size(); ++p)
       if (particle_beta_[(size_t)p] > 0) dt_relax = std::min(dt_relax, set.mass[p] / particle_beta_[(size_t)p]);
@@ -194,8 +197,8 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
     *limit = std::isnan(dt_gas) ? gas_limit : dem_limit;
   } else if (dt_relax < std::min(dt_gas, dt_particles)) {
     *dt = dt_relax;
-    *limit = "particle drag relaxation time m_p/beta_p of the explicit coupling (-coupling_scheme semi_implicit "
-             "has no such limit)";
+    *limit = "particle drag relaxation time m_p/beta_p (the particles' drag is held over a gas step; "
+             "-coupling_scheme implicit has no such limit)";
   } else if (dt_particles < dt_gas) {
     *dt = dt_particles;
     char text[64];
@@ -280,7 +283,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
     PetscCall(DMLocalToGlobal(grid.faceDM(d), beta_local_[d], ADD_VALUES, beta_[d]));
     PetscCall(DMLocalToGlobal(grid.faceDM(d), beta_velocity_local_[d], ADD_VALUES, beta_velocity_[d]));
   }
-  if (two_way_) PetscCall(fluid_.setParticleDrag(beta_, beta_velocity_, implicit_));
+  if (two_way_) PetscCall(fluid_.setParticleDrag(beta_, beta_velocity_, gas_implicit_));
   PetscFunctionReturn(0);
 }
 
@@ -304,16 +307,25 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
   for (int d = 0; d < dim; ++d) PetscCall(grid.getReadView(grid.faceDM(d), gas[d], true, &ubar[d]));
   PetscCall(DMGlobalToLocal(grid.cellDM(), fluid_.pressure(), INSERT_VALUES, pressure_local_));
   PetscCall(grid.getReadView(grid.cellDM(), pressure_local_, true, &p));
-  // ∂p/∂x_d at face node (i,j,k) of component d, from the two cells it separates; a face on
-  // a wall (no cell outside) takes the gradient of the first face inside.
-  auto gradient = [&](int d, int i, int j, int k) {
+  // ∂p/∂x_d at the low face of cell (i,j,k) along d, from the two cells it separates; a face
+  // on a wall (no cell outside) takes the gradient of the first face inside. The cell's
+  // gradient is the mean of its two faces'.
+  auto faceGradient = [&](int d, int i, int j, int k) {
     int n[3] = {i, j, k};
-    if (!g.periodic[(size_t)d]) n[d] = std::clamp(n[d], 1, (int)g.cells[(size_t)d] - 1);
-    if (!g.periodic[(size_t)d] && g.cells[(size_t)d] < 2) return 0.0;
+    if (!g.periodic[(size_t)d]) {
+      if (g.cells[(size_t)d] < 2) return 0.0;
+      n[d] = std::clamp(n[d], 1, (int)g.cells[(size_t)d] - 1);
+    }
     int low[3] = {n[0], n[1], n[2]};
     low[d] -= 1;
     return (p(n[0], n[1], n[2]) - p(low[0], low[1], low[2])) / grid.spacing(d);
   };
+  auto cellGradient = [&](int d, const int c[3]) {
+    int high[3] = {c[0], c[1], c[2]};
+    high[d] += 1;
+    return 0.5 * (faceGradient(d, c[0], c[1], c[2]) + faceGradient(d, high[0], high[1], high[2]));
+  };
+  std::vector<CellWeight> weights;
   std::vector<PetscReal> &external = dem_.externalForces();
   PetscCheck(particle_beta_.size() == (size_t)set.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "CoupledSolver: the particles changed between the drag and the forcing");
@@ -323,15 +335,17 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
     const double r = set.radius[P], volume = 4.0 / 3.0 * pi * r * r * r, b = particle_beta_[P];
     PetscReal *e = &external[dem::kExternalWidth * P];
     for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
+    double grad[3] = {0, 0, 0};
+    kernel_.weights(cells_, x, r, &weights);
+    for (const CellWeight &w : weights)
+      for (int d = 0; d < dim; ++d) grad[d] += w.weight * cellGradient(d, w.cell);
     for (int d = 0; d < dim; ++d) {
       const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return ubar[d](i, j, k); });
-      const double grad =
-          interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return gradient(d, i, j, k); });
-      e[dem::kExternalF + d] = -volume * grad - rho * volume * gravity_[(size_t)d];
-      if (implicit_) e[dem::kExternalU + d] = gas;
+      e[dem::kExternalF + d] = -volume * grad[d] - rho * volume * gravity_[(size_t)d];
+      if (particles_implicit_) e[dem::kExternalU + d] = gas;
       else e[dem::kExternalF + d] += b * (gas - v[d]);
     }
-    e[dem::kExternalBeta] = implicit_ ? b : 0.0;
+    e[dem::kExternalBeta] = particles_implicit_ ? b : 0.0;
   }
   PetscCall(grid.restoreReadView(pressure_local_, &p));
   for (int d = 0; d < dim; ++d) PetscCall(grid.restoreReadView(gas[d], &ubar[d]));
@@ -385,6 +399,13 @@ PetscErrorCode CoupledSolver::diagnostics(CouplingDiagnostics *d) {
   d->solid_volume = solid;
   double top = -INFINITY;
   const dem::ParticleSet &set = dem_.particles();
+  double momentum[3] = {0, 0, 0};
+  for (PetscInt p = 0; p < set.local; ++p)
+    for (int c = 0; c < 3; ++c) momentum[c] += set.mass[(size_t)p] * set.velocity[(size_t)(3 * p + c)];
+  PetscCallMPI(MPI_Allreduce(momentum, d->particle_momentum, 3, MPI_DOUBLE, MPI_SUM, comm_));
+  PetscCall(fluid_.momentum(d->gas_momentum));
+  if (g.dim == 2)
+    for (double &m : d->gas_momentum) m *= depth_;
   for (PetscInt p = 0; p < set.local; ++p)
     top = std::max(top, (double)(set.position[(size_t)(3 * p + vertical_)] + set.radius[(size_t)p]));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &top, 1, MPI_DOUBLE, MPI_MAX, comm_));

@@ -11,13 +11,22 @@
 //      (u^n and ε interpolated trilinearly, interpolation.h); β_p and β_p v_p spread to the
 //      gas faces with the same trilinear weights, per unit volume: β_f, (βv)_f.
 //   3. The gas step with the drag -β_f (u - v_f)/(ε ρ) in its momentum equation, implicit
-//      (-coupling_scheme semi_implicit, default) or explicit (fluid_solver.h).
+//      (-coupling_scheme semi_implicit, default, and implicit) or explicit (fluid_solver.h).
 //   4. Each particle's forcing for its n steps: the pressure-gradient force -V_p ∇p^{n+1}
 //      and the buoyancy -ρ_g V_p g (the gas pressure excludes the hydrostatic ρ_g g part),
-//      and the drag β_p (ū - v) with ū the gas velocity the gas's own drag acted on over
-//      the step, interpolated with the weights of step 2. Semi-implicit: β_p (ū - v) with
-//      the particle's current v in every kick (dem_solver.cpp, stable for any β_p Δt/m);
-//      explicit: β_p (ū - v^n) held over the n steps.
+//      and the drag with ū the gas velocity the gas's own drag acted on over the step,
+//      interpolated with the weights of step 2:
+//        semi_implicit, explicit: β_p (ū - v_p^n), held over the n steps. Summed over the
+//          particles this is exactly minus the gas's drag impulse (the weights are the
+//          transpose of step 2's), so the exchange conserves momentum; the particle side is
+//          explicit, stable while Δt β_p/m_p <= 1 (the step is limited to that);
+//        implicit: β_p (ū - v) with the particle's current v in every kick (dem_solver.cpp,
+//          stable for any β_p Δt/m_p, for particles that relax faster than a gas step), at
+//          the price of an O(Δt) mismatch in the momentum exchanged.
+//      The pressure force is -V_p Σ_c w_pc (∇p)_c with the projection kernel's weights w_pc
+//      and (∇p)_c the mean of the face gradients of cell c: with those weights the particles
+//      take Σ_f (1 - ε_f) V ∇p_f and the gas -Σ_f ε_f V ∇p_f (ε_f the mean of the two cells,
+//      as the gas uses it), which sum to the whole pressure force.
 //   5. n DEM steps.
 // The particles are distributed by the gas cells' ownership (DemEmbedding), so the
 // projection and interpolation of a rank's particles stay in its ghosted region.
@@ -42,6 +51,7 @@ struct CouplingDiagnostics {
   double pressure_drop = 0;     // Pa, p(z0) - p(z1) of -monitor_pressure_drop (0 without)
   double bed_height = 0;        // m, highest particle top along the vertical (against gravity)
   double solid_volume = 0;      // m³ on the grid (equals the particles' volume)
+  double particle_momentum[3] = {0, 0, 0}, gas_momentum[3] = {0, 0, 0}; // N s (2D: through the depth)
 };
 
 class CoupledSolver {
@@ -78,9 +88,10 @@ private:
   dem::DemSolver dem_;
   DragLaw drag_law_;
   ProjectionKernel kernel_;
+  CellGrid cells_; // the gas cells as the kernels see them
   SolidProjection projection_;
   PetscInt interval_ = 10;
-  bool implicit_ = true;
+  bool gas_implicit_ = true, particles_implicit_ = false; // -coupling_scheme
   bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
   double eps_min_ = 0.3;
   double depth_ = 1.0;       // m: the cells' depth in 2D (the DEM box's z extent)

@@ -31,6 +31,10 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
                                 Bound::positive()));
   spec->dim = (int)cells.size();
   for (int a = 0; a < spec->dim; ++a) spec->cells[a] = cells[a];
+  std::vector<PetscInt> processors;
+  PetscCall(options.getIntArray("-fluid_processors", {}, "MPI ranks along x,y[,z] of the gas grid (default: PETSc decides)",
+                                spec->dim, spec->dim, &processors, Bound::positive()));
+  for (size_t a = 0; a < processors.size(); ++a) spec->processors[a] = processors[a];
   std::vector<PetscReal> extent, origin;
   PetscCall(options.getRealArray("-fluid_extent", std::vector<PetscReal>(spec->dim, 1.0), "m",
                                  "size of the box along each axis", spec->dim, spec->dim, &extent,
@@ -517,6 +521,30 @@ PetscErrorCode FluidSolver::kineticEnergy(double *energy) {
   double total;
   PetscCallMPI(MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, comm_));
   *energy = 0.5 * params_.density * total * cell_volume;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::momentum(double momentum[3]) {
+  PetscFunctionBeginUser;
+  const int dim = grid_.dim();
+  double cell_volume = 1.0, local[3] = {0, 0, 0};
+  for (int a = 0; a < dim; ++a) cell_volume *= grid_.spacing(a);
+  ArrayView eps;
+  PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
+  for (int d = 0; d < dim; ++d) {
+    ArrayView u;
+    PetscCall(grid_.getReadView(grid_.faceDM(d), velocity_[d], false, &u));
+    forEachIndex(grid_.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
+      const Index p = {i, j, k};
+      // As kineticEnergy: a boundary face carries half a momentum cell.
+      const bool on_boundary = !grid_.spec().periodic[d] && (p[d] == 0 || p[d] == grid_.spec().cells[d]);
+      local[d] += (on_boundary ? 0.5 : 1.0) * faceVoidFraction(eps, p, d) * u(p);
+    });
+    PetscCall(grid_.restoreReadView(velocity_[d], &u));
+  }
+  PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
+  PetscCallMPI(MPI_Allreduce(local, momentum, 3, MPI_DOUBLE, MPI_SUM, comm_));
+  for (int d = 0; d < 3; ++d) momentum[d] *= params_.density * cell_volume;
   PetscFunctionReturn(0);
 }
 

@@ -94,6 +94,7 @@ public:
 
   // Diagnostics (collective).
   PetscErrorCode kineticEnergy(double *energy);   // ½ ρ Σ ε u² dV, J (J/m in 2D)
+  PetscErrorCode momentum(double momentum[3]);    // ρ Σ ε u dV per component, N s (N s/m in 2D)
   PetscErrorCode maxDivergence(double *divergence); // max |∇·(εu) + ∂ε/∂t|, 1/s
   // Interpolates every field at the points; on rank 0 `values` holds, point after point,
   // one value per name in `names` (u, v[, w], p, void_fraction).

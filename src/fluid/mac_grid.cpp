@@ -59,9 +59,12 @@ PetscErrorCode MacGrid::create(MPI_Comm comm, const GridSpec &spec) {
   std::array<DMBoundaryType, 3> boundary;
   for (int a = 0; a < 3; ++a)
     boundary[a] = spec.periodic[a] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
-  // Width 2: the TVD stencil reads two points upwind of a face. PETSc picks the rank layout.
+  // Width 2: the TVD stencil reads two points upwind of a face. PETSc picks the rank layout
+  // unless the spec gives it.
   const PetscInt width = 2;
-  PetscCall(createDMDA(comm, spec.dim, boundary, spec.cells, nullptr, nullptr, 1, width, &cell_dm_));
+  PetscInt procs[3];
+  for (int a = 0; a < 3; ++a) procs[a] = spec.processors[a] > 0 ? spec.processors[a] : PETSC_DECIDE;
+  PetscCall(createDMDA(comm, spec.dim, boundary, spec.cells, procs, nullptr, 1, width, &cell_dm_));
   PetscCall(DMDAGetInfo(cell_dm_, nullptr, nullptr, nullptr, nullptr, &procs_[0], &procs_[1],
                         &procs_[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
   const PetscInt *cell_ranges[3] = {nullptr, nullptr, nullptr};

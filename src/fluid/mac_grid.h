@@ -31,6 +31,7 @@ struct GridSpec {
   std::array<PetscReal, 3> extent = {1, 1, 1};  // m
   std::array<PetscReal, 3> origin = {0, 0, 0};  // m
   std::array<bool, 3> periodic = {false, false, false};
+  std::array<PetscInt, 3> processors = {0, 0, 0}; // MPI ranks along each axis (0: PETSc decides)
 };
 
 // Half-open index box [lo, hi) in (i, j, k).

@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Stiff drag: 50 um particles with semi-implicit and explicit coupling; a void fraction bound.
+
+1. A suspension of 50 um spheres (rho_p = 2500 kg/m3, random, solid fraction 0.3) in air in
+   a fully periodic box of 0.5 x 1 x 0.5 mm (4 x 8 x 4 gas cells of 2.5 diameters), falling
+   under gravity from rest. The drag is stiff for the gas: alpha = dt beta / (eps rho_g) is
+   about 2.6 at the gas step used (beta ~ 1.4e5 kg/(m3 s) from Ergun at eps = 0.7; the
+   particles. own relaxation time rho_p d^2 eps / (150 (1 - eps) mu) ~ 5 ms is long). The
+   Stokes number of a particle against the gas cell's flow time is far below 1.
+   - semi-implicit (the default: gas implicit, particles the exact reaction) and implicit
+     (particles implicit too) run 600 gas steps at that fixed step and stay bounded:
+     every particle slower than free fall would make it (g t), the gas likewise;
+     the total momentum of gas and particles grows only by gravity less buoyancy, (M_p -
+     rho_g V_p) g t: within 1e-6 semi-implicit (measured 1.6e-7: the exchange is exact; the rest is the
+     gas's convective momentum form, which conserves eps u only as eps changes smoothly),
+     within 1e-2 implicit (the particles feel the drag with their velocity of each DEM step,
+     the gas with that of the gas step's start);
+   - explicit at the same step is refused before it starts, with a message that names the
+     limit and -coupling_scheme semi_implicit.
+2. The jet bed of examples/tsuji1993_jet.opts for 0.2 s with the void fraction bounded at
+   0.55, above the packed bed's: the bound acts (bounded cells counted in monitor.csv) and
+   the run goes on to the end with finite values.
+"""
+import math
+import os
+import subprocess
+import time
+
+import numpy as np
+
+import common
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLE = os.path.join(HERE, "..", "..", "examples", "tsuji1993_jet.opts")
+D, RHO_P, RHO_G, G = 50e-6, 2500.0, 1.2, 9.81
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    h = 2.5 * D
+    box = [4 * h, 8 * h, 4 * h]
+    dt, steps = 1.6e-5, 600
+    options = [("-particles", None), ("-fluid", None), ("-dem_source", "random"), ("-dem_solid_fraction", "0.3"),
+               ("-dem_size_parameters", repr(D)), ("-dem_density", repr(RHO_P)), ("-dem_young", "1e5"),
+               ("-gravity", "0,-9.81,0"),
+               ("-fluid_grid", "4,8,4"), ("-fluid_extent", common.csv_list(box)),
+               ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", "1.8e-5"),
+               ("-coupling_interval", "12"), ("-dt", repr(dt)), ("-end_time", repr(steps * dt)),
+               ("-output_every", repr(steps * dt / 4)), ("-monitor_every", repr(steps * dt / 20))]
+    for side in ("xlo", "xhi", "ylo", "yhi", "zlo", "zhi"):
+        options.append(("-fluid_bc_" + side, "periodic"))
+    for scheme, tolerance in (("semi_implicit", 1e-6), ("implicit", 1e-2)):
+        run = common.run_tsunagi(args.tsunagi, args.work, scheme, options + [("-coupling_scheme", scheme)],
+                                 timeout=300)
+        monitor = common.read_csv(os.path.join(run, "monitor.csv"))
+        t = monitor["time"][-1]
+        n = monitor["particles"][-1]
+        mass = n * RHO_P * math.pi / 6 * D ** 3
+        # Kinetic energies bounded by free fall from rest over t (v <= g t for every body).
+        bound = 0.5 * mass * (G * t) ** 2
+        finite = bool(np.all(np.isfinite(monitor["particle_kinetic_energy"])))
+        checks.less("%s: particle kinetic energy / free-fall bound" % scheme,
+                    monitor["particle_kinetic_energy"][-1] / bound if finite else float("nan"), 1.0)
+        gas_mass = RHO_G * box[0] * box[1] * box[2] * (1 - 0.3)
+        checks.less("%s: gas kinetic energy / its free-fall bound" % scheme,
+                    monitor["gas_kinetic_energy"][-1] / (0.5 * gas_mass * (G * t) ** 2), 1.0)
+        expected = (mass - n * RHO_G * math.pi / 6 * D ** 3) * G * t
+        momentum = monitor["particle_momentum_y"][-1] + monitor["gas_momentum_y"][-1]
+        checks.less("%s: |total momentum / ((M_p - rho_g V_p) g t) - 1|" % scheme, abs(-momentum / expected - 1),
+                    tolerance)
+
+    # Explicit at the same step: refused up front.
+    explicit = [(o, v) for o, v in options] + [("-coupling_scheme", "explicit")]
+    command = [args.tsunagi]
+    for o, v in explicit:
+        command += [o] if v is None else [o, str(v)]
+    command += ["-output_dir", os.path.join(args.work, "explicit"), "-quiet"]
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120)
+    text = result.stdout + result.stderr
+    refused = result.returncode != 0 and "semi_implicit" in text and "Use -dt" in text
+    checks.less("explicit at the same step: refused, naming the limit and -coupling_scheme semi_implicit",
+                0 if refused else 1, 0.5)
+    if not refused:
+        print(text[-2000:])
+
+    # A bed packed beyond the bound.
+    bed = common.run_tsunagi(args.tsunagi, args.work, "bounded", [
+        ("-options_file", os.path.abspath(EXAMPLE)), ("-end_time", "0.2"), ("-output_every", "0.1"),
+        ("-monitor_every", "0.01"), ("-coupling_void_fraction_min", "0.55")], timeout=300)
+    m = common.read_csv(os.path.join(bed, "monitor.csv"))
+    checks.at_least("bounded bed: cells at the bound (most in one row)", float(m["bounded_cells"].max()), 1)
+    checks.less("bounded bed: reached the end time (s short of 0.2)", 0.2 - m["time"][-1], 1e-9)
+    checks.less("bounded bed: all monitored values finite (non-finite count)",
+                float(sum(np.count_nonzero(~np.isfinite(v)) for v in m.values())), 0.5)
+    return checks.finish("Stiff drag and the void fraction bound", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
