@@ -707,10 +707,19 @@ template <class NormalLaw>
 template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss) {
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
+  const int end_of_list = (int)neighbors_.partners.size();
+  constexpr int kPrefetchAhead = 8;
   for (PetscInt i = 0; i < set_.local; ++i) {
     const double *xi = &hot[kHot * i + kHotX];
     for (int q = offsets[i]; q < offsets[i + 1]; ++q) {
       const PetscInt j = partners[q];
+      // The partners' records lie scattered over a few cell layers: ask for one a few
+      // pairs ahead (the list has room: it ends with the last row's partners).
+      if (q + kPrefetchAhead < end_of_list) {
+        const double *ahead = &hot[kHot * partners[q + kPrefetchAhead]];
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 8); // the record spans two cache lines
+      }
       const double *xj = &hot[kHot * j + kHotX];
       const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
       const double distance2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
@@ -719,8 +728,8 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
         miss(q);
         continue;
       }
-      const double distance = std::sqrt(distance2);
-      const double normal[3] = {r[0] / distance, r[1] / distance, r[2] / distance}; // from i to j
+      const double distance = std::sqrt(distance2), inverse = 1.0 / distance;
+      const double normal[3] = {r[0] * inverse, r[1] * inverse, r[2] * inverse}; // from i to j
       visit(i, j, q, normal, reach - distance);
     }
   }

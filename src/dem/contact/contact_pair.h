@@ -37,6 +37,11 @@ struct ContactBody {
 };
 
 namespace detail {
+// max(x, 0), 0 for NaN as std::fmax(x, 0.0) gives, but inlined: GCC calls libm's fmax
+// without -ffast-math, and that call in the contact loop cost about 1 % and the loop's
+// registers.
+inline double positivePart(double x) { return x > 0.0 ? x : 0.0; }
+
 inline std::string showValue(double x) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g", x);

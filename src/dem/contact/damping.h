@@ -81,7 +81,8 @@ struct TsujiDamping {
   double force(const ContactPair &pair, double kappa, double overlap, double overlap_rate) const {
     if (overlap < 0)
       return 0.0;
-    return alpha_ * std::sqrt(pair.mass * kappa) * std::sqrt(std::sqrt(overlap)) * overlap_rate;
+    // sqrt(m κ) δ^¼ as sqrt(m κ sqrt(δ)): one root fewer, and sqrt(δ) is the elastic law's.
+    return alpha_ * std::sqrt(pair.mass * kappa * std::sqrt(overlap)) * overlap_rate;
   }
 
 private:

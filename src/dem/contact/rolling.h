@@ -33,7 +33,7 @@ struct ConstantRollingResistance {
       m[0] = m[1] = m[2] = 0.0;
       return;
     }
-    double magnitude = mu_r_ * pair.radius * std::fmax(normal_force, 0.0);
+    double magnitude = mu_r_ * pair.radius * detail::positivePart(normal_force);
     if (dt > 0) magnitude = std::fmin(magnitude, inertia * rate / dt);
     for (int c = 0; c < 3; ++c) m[c] = -magnitude * omega_rel[c] / rate;
   }
@@ -118,7 +118,7 @@ struct ElasticPlasticRolling {
       spring[c] -= along * normal[c] + k_r * omega_r[c] * dt;
       magnitude2 += spring[c] * spring[c];
     }
-    const double limit = mu_r_ * pair.radius * std::fmax(normal_force, 0.0);
+    const double limit = mu_r_ * pair.radius * detail::positivePart(normal_force);
     if (magnitude2 >= limit * limit) { // fully mobilised: plastic, no dashpot
       const double scale = magnitude2 > 0 ? limit / std::sqrt(magnitude2) : 0.0;
       for (int c = 0; c < 3; ++c) m[c] = spring[c] *= scale;

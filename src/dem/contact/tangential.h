@@ -31,7 +31,8 @@ inline void mindlinCoulombStep(double mu, double beta, const ContactPair &pair, 
   // Keep the spring in the tangent plane of this step (the contact may have rolled).
   const double along = xi[0] * normal[0] + xi[1] * normal[1] + xi[2] * normal[2];
   for (int c = 0; c < 3; ++c) xi[c] += v_t[c] * dt - along * normal[c];
-  const double k_t = 8.0 * pair.shear * std::sqrt(pair.radius * std::fmax(overlap, 0.0));
+  // sqrt(R* δ) as sqrt(R*) sqrt(δ): the roots the Hertz force has just taken.
+  const double k_t = 8.0 * pair.shear * std::sqrt(pair.radius) * std::sqrt(detail::positivePart(overlap));
   const bool damped = beta < 0;
   const double gamma = damped ? -2.0 * sqrt_five_sixths * beta * std::sqrt(k_t * pair.mass) : 0.0;
   double magnitude2 = 0;
@@ -40,7 +41,7 @@ inline void mindlinCoulombStep(double mu, double beta, const ContactPair &pair, 
     if (damped) f[c] -= gamma * v_t[c];
     magnitude2 += f[c] * f[c];
   }
-  const double limit = mu * std::fmax(normal_force, 0.0);
+  const double limit = mu * detail::positivePart(normal_force);
   if (magnitude2 > limit * limit) {
     const double scale = limit / std::sqrt(magnitude2);
     for (int c = 0; c < 3; ++c) {
@@ -119,7 +120,7 @@ struct MindlinCoulombDamped {
   double dampingRatio() const { return -sqrt_five_sixths * beta_; }
   // γ_t (N s/m) at overlap δ (m).
   double coefficient(const ContactPair &pair, double overlap) const {
-    const double s_t = 8.0 * pair.shear * std::sqrt(pair.radius * std::fmax(overlap, 0.0));
+    const double s_t = 8.0 * pair.shear * std::sqrt(pair.radius * detail::positivePart(overlap));
     return -2.0 * sqrt_five_sixths * beta_ * std::sqrt(s_t * pair.mass);
   }
 
