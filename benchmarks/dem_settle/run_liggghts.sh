@@ -16,6 +16,7 @@
 #   STEPS [2000]  REPEATS [2]  RANKS ["1 2"]
 #   RUNS_BIG ["1:$REPEATS 2:$REPEATS"]   ranks:repeats for the 900k bed
 #   FORCE [0]                1: redo settled beds and timings that are already there
+#   RETIME [0]               1: redo the timings only (the beds stay; run_side_by_side.sh)
 set -euo pipefail
 
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -29,6 +30,7 @@ REPEATS=${REPEATS:-2}
 RANKS=${RANKS:-"1 2"}
 RUNS_BIG=${RUNS_BIG:-"1:$REPEATS 2:$REPEATS"}
 FORCE=${FORCE:-0}
+RETIME=${RETIME:-0}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$W"
 RESULTS=$W/results.tsv
@@ -92,7 +94,7 @@ big_bed() {
 timed() {
   local N=$1 np=$2 rep=$3 D=$W/n$1
   local R=$D/timed_np${np}_rep${rep}
-  if [[ -s $R/log.timed && $FORCE != 1 ]] && grep -q "Loop time" "$R/log.timed"; then
+  if [[ -s $R/log.timed && $FORCE != 1 && $RETIME != 1 ]] && grep -q "Loop time" "$R/log.timed"; then
     log "n$N np$np rep$rep: done before"
   else
     # shellcheck disable=SC1091

@@ -714,6 +714,7 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int end_of_list = (int)neighbors_.partners.size();
+  const bool accumulating = acc_.size() == kAcc * (size_t)set_.total();
   constexpr int kPrefetchAhead = 8;
   for (PetscInt i = 0; i < set_.local; ++i) {
     const double *xi = &hot[kHot * i + kHotX];
@@ -722,9 +723,10 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
       // The partners' records lie scattered over a few cell layers: ask for one a few
       // pairs ahead (the list has room: it ends with the last row's partners).
       if (q + kPrefetchAhead < end_of_list) {
-        const double *ahead = &hot[kHot * partners[q + kPrefetchAhead]];
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + 8); // the record spans two cache lines
+        const size_t ahead = (size_t)partners[q + kPrefetchAhead];
+        __builtin_prefetch(&hot[kHot * ahead]);
+        __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
+        if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
       }
       const double *xj = &hot[kHot * j + kHotX];
       const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
@@ -763,7 +765,6 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   double max_overlap = 0;
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
-  ContactPair pair;
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
   PetscReal *history = pair_history_.state.data();
@@ -774,6 +775,9 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     const double approach = (hi[kHotV] - hj[kHotV]) * normal[0] + (hi[kHotV + 1] - hj[kHotV + 1]) * normal[1] +
                             (hi[kHotV + 2] - hj[kHotV + 2]) * normal[2];
     const double r_i = hi[kHotR], r_j = hj[kHotR];
+    // Local to the contact: the compiler then knows the force stores do not touch it, and
+    // keeps its fields (and their roots) in registers across the models.
+    ContactPair pair;
     pair.radius = r_i * r_j / (r_i + r_j);
     pair.mass = hi[kHotM] * hj[kHotM] / (hi[kHotM] + hj[kHotM]);
     const PetscInt s_ij = (PetscInt)hi[kHotSpecies] * S + (PetscInt)hj[kHotSpecies];

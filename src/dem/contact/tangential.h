@@ -32,7 +32,7 @@ inline void mindlinCoulombStep(double mu, double beta, const ContactPair &pair, 
   const double along = xi[0] * normal[0] + xi[1] * normal[1] + xi[2] * normal[2];
   for (int c = 0; c < 3; ++c) xi[c] += v_t[c] * dt - along * normal[c];
   // sqrt(R* δ) as sqrt(R*) sqrt(δ): the roots the Hertz force has just taken.
-  const double k_t = 8.0 * pair.shear * std::sqrt(pair.radius) * std::sqrt(detail::positivePart(overlap));
+  const double k_t = overlap > 0.0 ? 8.0 * pair.shear * std::sqrt(pair.radius) * std::sqrt(overlap) : 0.0;
   const bool damped = beta < 0;
   const double gamma = damped ? -2.0 * sqrt_five_sixths * beta * std::sqrt(k_t * pair.mass) : 0.0;
   double magnitude2 = 0;
