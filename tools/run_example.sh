@@ -1,13 +1,29 @@
 #!/usr/bin/env bash
-# The default case end to end: set-up, build, run on 2 MPI ranks, say where the output is.
+# The default case end to end: set-up, build, run on 2 MPI ranks, draw its pictures, say
+# where the output is.
 #   tools/run_example.sh [options file] [extra tsunagi options]
+# Default: the Tsuji et al. (1993) jet bed (examples/tsuji1993_jet.opts), 1 s of it.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/setup.sh"
 . "$root/tools/mpi_env.sh"
-case_file=${1:-$root/examples/cavity.opts}
+case_file=${1:-$root/examples/tsuji1993_jet.opts}
 shift || true
 cd "$root"
-mpiexec -n 2 "$root/build/app/tsunagi" -options_file "$case_file" "$@"
-/usr/bin/python3 "$root/tools/plot_cavity.py" "$root/output/cavity" 2>/dev/null &&
-  echo "Centre-line profiles against Ghia et al. (1982): $root/output/cavity/centrelines.png" || true
+extra=()
+if [[ $(basename "$case_file") == tsuji1993_jet.opts && $# -eq 0 ]]; then
+  # A short default run; the bed cut down the middle so both ranks carry particles.
+  extra=(-end_time 1 -fluid_processors 2,1)
+fi
+mpiexec -n 2 "$root/build/app/tsunagi" -options_file "$case_file" "${extra[@]}" "$@"
+out=$(awk '$1 == "-output_dir" {print $2}' "$case_file" | tail -1)
+case $(basename "$case_file") in
+  cavity.opts)
+    /usr/bin/python3 "$root/tools/plot_cavity.py" "$root/$out" 2>/dev/null &&
+      echo "Centre-line profiles against Ghia et al. (1982): $root/$out/centrelines.png" || true ;;
+  *)
+    if ls "$root/$out"/particles_*.h5 >/dev/null 2>&1; then
+      /usr/bin/python3 "$root/tools/plot_bed.py" "$root/$out" --skip 0.3 &&
+        echo "Pictures: $root/$out/snapshots.png (particles), $root/$out/pressure_drop.png" || true
+    fi ;;
+esac

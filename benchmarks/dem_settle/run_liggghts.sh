@@ -44,7 +44,7 @@ if ! command -v liggghts >/dev/null; then
 fi
 {
   echo "package: liggghts $(dpkg-query -W -f '${Version}' liggghts)"
-  echo "banner:  $(liggghts -h </dev/null 2>&1 | head -1)"
+  echo "banner:  $(cd "$W" && liggghts -log none -h </dev/null 2>&1 | head -1)"
   echo "mpi:     $(mpirun --version 2>&1 | head -1)"
   echo "cpu:     $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
 } | tee "$W/versions.txt"
