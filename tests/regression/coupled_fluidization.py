@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Fluidization curve: pressure drop against superficial velocity, ramped through a free bed.
+
+Issue 4's fluidization check, through the executable. About 1100 spheres of d = 1 mm,
+rho_p = 2500 kg/m3 (a lattice that falls and settles in the first 0.15 s) in air, in a 3D
+column 8 x 60 x 8 mm of 4 x 30 x 4 gas cells, periodic in x and z (no side walls, so no
+wall friction carries the bed), resting on a particle-only plane at y = 4 mm (a
+distributor: the gas passes it, and the inlet cells below it hold no particles, so the inlet
+velocity is the superficial velocity U). U is ramped linearly from 0 at t = 0.15 s to
+1.0 m/s (1.9 U_mf) at t = 2.15 s. The pressure drop is monitored between y = 3 mm (below the
+bed) and y = 56 mm (above it) every 5 ms. Then U is held at 1.0 m/s (1.9 U_mf) for 1 s.
+
+Checks:
+  - plateau: the mean pressure drop over the last 0.8 s at 1.9 U_mf equals the bed's buoyant
+    weight per area, N V_p (rho_p - rho_g) g / A, within 3 %;
+  - minimum fluidization: U_mf of the curve (where a fit dp = a U + b U^2 of the fixed-bed
+    branch, dp < 0.7 of the plateau, reaches the plateau) within 10 % of Wen & Yu (1966):
+    Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7, Ar = d^3 rho_g (rho_p - rho_g) g / mu^2.
+Not part of the CTest suite (80 s, and its plateau check fails): measured on 2026-12-14 the
+plateau is 3.9 % below the weight at 1.9 U_mf (5.9 % at 1.5 U_mf, 6.3 % over 1.3-1.8 U_mf
+during the ramp), U_mf 6-8 % above Wen-Yu. The shortfall shrinks as the bed bubbles harder,
+which fits part of the bed resting on the distributor between slugs in this column only 8
+diameters wide; a wider column and a monitor of the wall forces (to close the force
+balance) are the next steps. Run it with
+  /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz
+Writes fluidization.png (the curve, the plateau and Wen-Yu's U_mf) and fluidization.csv in
+the run folder. A soft contact (E = 0.1 MPa) keeps the DEM step long; a fixed bed's drop
+does not depend on it.
+"""
+import math
+import os
+import time
+
+import numpy as np
+
+import common
+
+RHO_G, MU, G = 1.2, 1.8e-5, 9.81
+D, RHO_P = 1e-3, 2500.0
+W, HEIGHT = 8e-3, 60e-3
+START, RAMP, U_MAX, HOLD = 0.15, 2.0, 1.0, 1.0
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    profile = "max(0,min(1,(t-%r)/%r))" % (START, RAMP)
+    options = [("-particles", None), ("-fluid", None), ("-dem_source", "lattice"), ("-dem_lattice_gap", "0.05"),
+               ("-dem_size_parameters", repr(D)),
+               ("-dem_source_region", common.csv_list([0, 0.005, 0, W, 0.030, W])),
+               ("-dem_wall_planes", "0,0.004,0,0,1,0"), ("-dem_density", repr(RHO_P)), ("-dem_young", "1e5"),
+               ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
+               ("-fluid_grid", "4,30,4"), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
+               ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),
+               ("-fluid_bc_xlo", "periodic"), ("-fluid_bc_xhi", "periodic"),
+               ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
+               ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U_MAX, 0.0])),
+               ("-fluid_bc_ylo_profile", profile), ("-fluid_bc_yhi", "outlet"),
+               ("-monitor_pressure_drop", "0.003,0.056"), ("-coupling_interval", "10"),
+               ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.5"), ("-monitor_every", "0.005")]
+    run = common.run_tsunagi(args.tsunagi, args.work, "ramp", options, timeout=900)
+    m = common.read_csv(os.path.join(run, "monitor.csv"))
+    t, dp, n = m["time"], m["pressure_drop"], m["particles"][-1]
+    U = U_MAX * np.clip((t - START) / RAMP, 0.0, 1.0)
+    volume = n * math.pi / 6 * D ** 3
+    weight = volume * (RHO_P - RHO_G) * G / (W * W)
+    ar = D ** 3 * RHO_G * (RHO_P - RHO_G) * G / MU ** 2
+    u_mf_wen_yu = (math.sqrt(33.7 ** 2 + 0.0408 * ar) - 33.7) * MU / (RHO_G * D)
+    ramping = t > START
+    # The plateau at the held velocity, after 0.2 s to settle into bubbling.
+    plateau_mask = t >= START + RAMP + 0.2
+    plateau = float(np.mean(dp[plateau_mask]))
+    fixed = ramping & (U > 0) & (dp < 0.7 * plateau)
+    # dp = a U + b U^2 by least squares.
+    A = np.vstack([U[fixed], U[fixed] ** 2]).T
+    (a, b), *_ = np.linalg.lstsq(A, dp[fixed], rcond=None)
+    u_mf = (-a + math.sqrt(a * a + 4 * b * plateau)) / (2 * b) if b > 0 else plateau / a
+    print("  %d particles, W/A = %.1f Pa, plateau %.1f Pa (%d samples); fixed-bed fit a = %.4g, b = %.4g; "
+          "U_mf %.4f m/s, Wen-Yu %.4f m/s" % (n, weight, plateau, int(np.count_nonzero(plateau_mask)), a, b,
+                                              u_mf, u_mf_wen_yu))
+    checks.less("plateau: |dp / (buoyant weight per area) - 1|", abs(plateau / weight - 1), 0.03)
+    checks.less("U_mf of the curve: |U_mf / Wen-Yu - 1|", abs(u_mf / u_mf_wen_yu - 1), 0.10)
+    with open(os.path.join(run, "fluidization.csv"), "w") as f:
+        f.write("time,superficial_velocity,pressure_drop\n")
+        for row in zip(t, U, dp):
+            f.write("%r,%r,%r\n" % row)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(U[ramping], dp[ramping], lw=0.8, label="Tsunagi (ramp over %g s)" % RAMP)
+        u = np.linspace(0, u_mf, 50)
+        ax.plot(u, a * u + b * u * u, "k--", lw=0.8, label="fixed-bed fit")
+        ax.axhline(weight, color="grey", lw=0.8, label="bed weight / area")
+        ax.axvline(u_mf_wen_yu, color="r", lw=0.8, label="U_mf, Wen & Yu (1966)")
+        ax.axvline(u_mf, color="b", lw=0.8, ls=":", label="U_mf of the curve")
+        ax.set_xlabel("superficial velocity U (m/s)")
+        ax.set_ylabel("pressure drop (Pa)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(run, "fluidization.png"), dpi=120)
+        print("  plot: %s" % os.path.join(run, "fluidization.png"))
+    except ImportError as e:
+        print("  no plot (%s)" % e)
+    return checks.finish("Fluidization curve", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
