@@ -93,6 +93,22 @@ private:
   double output_time_ = 0;
 };
 
+// Wall time and count of a scene's steps, for its summary.
+struct StepClock {
+  double seconds = 0;
+  PetscInt steps = 0;
+  template <class Step> PetscErrorCode time(Step &&step) {
+    PetscLogDouble t0, t1;
+    PetscFunctionBeginUser;
+    PetscCall(PetscTime(&t0));
+    PetscCall(step());
+    PetscCall(PetscTime(&t1));
+    seconds += t1 - t0;
+    ++steps;
+    PetscFunctionReturn(0);
+  }
+};
+
 // A scene with particles only (pure granular flow).
 class ParticleScene : public Simulation {
 public:
@@ -106,14 +122,7 @@ public:
     return dem_.stableTimeStep(dt, limit);
   }
   PetscErrorCode advance(PetscReal time, PetscReal dt) override {
-    PetscLogDouble t0, t1;
-    PetscFunctionBeginUser;
-    PetscCall(PetscTime(&t0));
-    PetscCall(dem_.advance(time, dt));
-    PetscCall(PetscTime(&t1));
-    step_time_ += t1 - t0;
-    ++steps_;
-    PetscFunctionReturn(0);
+    return clock_.time([&] { return dem_.advance(time, dt); });
   }
   std::vector<std::string> monitorColumns() const override {
     return {"particles", "kinetic_energy", "elastic_energy", "contacts", "max_overlap"};
@@ -134,8 +143,9 @@ public:
     PetscCall(dem_.diagnostics(&d));
     JsonObject particles;
     particles.set("count", d.particles).set("final_kinetic_energy", d.kinetic_energy)
-        .set("step_wall_time_s", step_time_)
-        .set("particle_steps_per_s", step_time_ > 0 ? (double)d.particles * (double)steps_ / step_time_ : 0.0);
+        .set("step_wall_time_s", clock_.seconds)
+        .set("particle_steps_per_s",
+             clock_.seconds > 0 ? (double)d.particles * (double)clock_.steps / clock_.seconds : 0.0);
     summary->set("particles", particles);
     PetscFunctionReturn(0);
   }
@@ -143,8 +153,7 @@ public:
 private:
   dem::DemSolver dem_;
   std::string dir_;
-  double step_time_ = 0;
-  PetscInt steps_ = 0;
+  StepClock clock_;
 };
 
 // Particles in gas (DEM-CFD, coupling/coupled_solver.h): one scene step is one gas step
@@ -161,14 +170,7 @@ public:
     return solver_.stableTimeStep(dt, limit);
   }
   PetscErrorCode advance(PetscReal time, PetscReal dt) override {
-    PetscLogDouble t0, t1;
-    PetscFunctionBeginUser;
-    PetscCall(PetscTime(&t0));
-    PetscCall(solver_.advance(time, dt));
-    PetscCall(PetscTime(&t1));
-    step_time_ += t1 - t0;
-    ++steps_;
-    PetscFunctionReturn(0);
+    return clock_.time([&] { return solver_.advance(time, dt); });
   }
   std::vector<std::string> monitorColumns() const override {
     std::vector<std::string> c = {"particles", "particle_kinetic_energy", "gas_kinetic_energy", "contacts",
@@ -209,8 +211,8 @@ public:
     PetscCall(solver_.dem().diagnostics(&d));
     PetscCall(solver_.diagnostics(&c));
     JsonObject coupled;
-    coupled.set("particles", d.particles).set("gas_steps", steps_).set("dem_steps_per_gas_step", solver_.interval())
-        .set("step_wall_time_s", step_time_).set("bounded_cell_steps", c.bounded_total)
+    coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps_per_gas_step", solver_.interval())
+        .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height);
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
@@ -219,8 +221,7 @@ public:
 private:
   coupling::CoupledSolver solver_;
   std::string dir_;
-  double step_time_ = 0;
-  PetscInt steps_ = 0;
+  StepClock clock_;
 };
 
 PetscErrorCode run() {

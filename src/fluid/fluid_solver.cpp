@@ -497,54 +497,46 @@ PetscErrorCode FluidSolver::velocityLocal(const Vec **local) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FluidSolver::kineticEnergy(double *energy) {
+template <class F> PetscErrorCode FluidSolver::forEachMomentumFace(F &&f) {
   PetscFunctionBeginUser;
-  const int dim = grid_.dim();
-  double cell_volume = 1.0, local = 0.0;
-  for (int a = 0; a < dim; ++a) cell_volume *= grid_.spacing(a);
   ArrayView eps;
   PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
-  for (int d = 0; d < dim; ++d) {
-    ArrayView u;
-    PetscCall(grid_.getReadView(grid_.faceDM(d), velocity_[d], false, &u));
-    const IndexBox box = grid_.ownedFaces(d);
-    forEachIndex(box, [&](PetscInt i, PetscInt j, PetscInt k) {
-      const Index p = {i, j, k};
-      // Boundary faces carry half a momentum cell.
-      const bool on_boundary = !grid_.spec().periodic[d] && (p[d] == 0 || p[d] == grid_.spec().cells[d]);
-      const double weight = on_boundary ? 0.5 : 1.0;
-      local += weight * faceVoidFraction(eps, p, d) * u(p) * u(p);
-    });
-    PetscCall(grid_.restoreReadView(velocity_[d], &u));
-  }
-  PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
-  double total;
-  PetscCallMPI(MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, comm_));
-  *energy = 0.5 * params_.density * total * cell_volume;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode FluidSolver::momentum(double momentum[3]) {
-  PetscFunctionBeginUser;
-  const int dim = grid_.dim();
-  double cell_volume = 1.0, local[3] = {0, 0, 0};
-  for (int a = 0; a < dim; ++a) cell_volume *= grid_.spacing(a);
-  ArrayView eps;
-  PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
-  for (int d = 0; d < dim; ++d) {
+  for (int d = 0; d < grid_.dim(); ++d) {
     ArrayView u;
     PetscCall(grid_.getReadView(grid_.faceDM(d), velocity_[d], false, &u));
     forEachIndex(grid_.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
       const Index p = {i, j, k};
-      // As kineticEnergy: a boundary face carries half a momentum cell.
+      // Boundary faces carry half a momentum cell.
       const bool on_boundary = !grid_.spec().periodic[d] && (p[d] == 0 || p[d] == grid_.spec().cells[d]);
-      local[d] += (on_boundary ? 0.5 : 1.0) * faceVoidFraction(eps, p, d) * u(p);
+      f(d, (on_boundary ? 0.5 : 1.0) * faceVoidFraction(eps, p, d), u(p));
     });
     PetscCall(grid_.restoreReadView(velocity_[d], &u));
   }
   PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));
+  PetscFunctionReturn(0);
+}
+
+double FluidSolver::cellVolume() const {
+  double volume = 1.0;
+  for (int a = 0; a < grid_.dim(); ++a) volume *= grid_.spacing(a);
+  return volume;
+}
+
+PetscErrorCode FluidSolver::kineticEnergy(double *energy) {
+  double local = 0.0, total;
+  PetscFunctionBeginUser;
+  PetscCall(forEachMomentumFace([&](int, double eps_weight, double u) { local += eps_weight * u * u; }));
+  PetscCallMPI(MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, comm_));
+  *energy = 0.5 * params_.density * total * cellVolume();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::momentum(double momentum[3]) {
+  double local[3] = {0, 0, 0};
+  PetscFunctionBeginUser;
+  PetscCall(forEachMomentumFace([&](int d, double eps_weight, double u) { local[d] += eps_weight * u; }));
   PetscCallMPI(MPI_Allreduce(local, momentum, 3, MPI_DOUBLE, MPI_SUM, comm_));
-  for (int d = 0; d < 3; ++d) momentum[d] *= params_.density * cell_volume;
+  for (int d = 0; d < 3; ++d) momentum[d] *= params_.density * cellVolume();
   PetscFunctionReturn(0);
 }
 

@@ -116,6 +116,10 @@ private:
   PetscErrorCode updateVelocityGhosts(Vec global[3], double time);
   // One Heun stage: u = P[base + dt_eff T(local_)], boundary values at time_new.
   PetscErrorCode stage(Vec base[3], double dt_eff, double time_new);
+  // Calls f(d, w ε_f, u_f) for every owned face of every component d, w = ½ on a boundary
+  // face (half a momentum cell), else 1: the sums of the kinetic energy and the momentum.
+  template <class F> PetscErrorCode forEachMomentumFace(F &&f);
+  double cellVolume() const; // m³ (m² in 2D)
   // Refuses a ∂ε/∂t whose integral would change the gas volume of a closed box.
   PetscErrorCode checkVoidFractionRate(double dt);
 

@@ -4,6 +4,7 @@
 // the drag impulse balance and a Brinkman channel with implicit viscosity and drag.
 #include "core/options.h"
 #include "fluid/fluid_solver.h"
+#include "fluid_test_support.h"
 #include "fluid/stencil.h"
 
 #include <catch2/catch.hpp>
@@ -20,16 +21,7 @@ namespace {
 
 using Field = std::function<double(double x, double y, double z)>;
 
-// Builds a gas solver from an options string (replacing the database).
-PetscErrorCode makeSolver(const std::string &text, FluidSolver &solver) {
-  PetscFunctionBeginUser;
-  PetscCall(PetscOptionsClear(nullptr));
-  PetscCall(PetscOptionsInsertString(nullptr, text.c_str()));
-  OptionRegistry options(PETSC_COMM_WORLD);
-  PetscCall(solver.setUp(PETSC_COMM_WORLD, options));
-  PetscCall(options.checkAllUsed());
-  PetscFunctionReturn(0);
-}
+using testing::makeSolver;
 
 // Runs f with errors coming back as codes, without PETSc's traceback.
 template <class F> PetscErrorCode quietly(F &&f) {

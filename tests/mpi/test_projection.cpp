@@ -1,6 +1,7 @@
 // The projection and the MAC layout on 1, 2 and 3 ranks.
 #include "core/options.h"
 #include "fluid/fluid_solver.h"
+#include "fluid_test_support.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -10,16 +11,7 @@ using namespace tsunagi::fluid;
 
 namespace {
 
-// Builds a gas solver from an options string (replacing the database).
-PetscErrorCode makeSolver(const std::string &text, FluidSolver &solver) {
-  PetscFunctionBeginUser;
-  PetscCall(PetscOptionsClear(nullptr));
-  PetscCall(PetscOptionsInsertString(nullptr, text.c_str()));
-  OptionRegistry options(PETSC_COMM_WORLD);
-  PetscCall(solver.setUp(PETSC_COMM_WORLD, options));
-  PetscCall(options.checkAllUsed());
-  PetscFunctionReturn(0);
-}
+using testing::makeSolver;
 
 // Projects u* = u_sol + ∇φ on the unit square (walls) and returns the largest error of the
 // projected velocity against the solenoidal part u_sol at a lattice of interior points.
