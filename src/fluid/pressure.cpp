@@ -58,6 +58,10 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(PCHYPRESetType(pc, "boomeramg"));
   PetscCall(KSPSetFromOptions(ksp_));
   PetscCall(KSPGetTolerances(ksp_, &rtol_, &atol_, nullptr, nullptr));
+  PetscBool given;
+  PetscCall(PetscOptionsGetInt(nullptr, "fluid_pressure_", "-pc_rebuild_every", &rebuild_every_, &given));
+  PetscCheck(rebuild_every_ >= 1, comm, PETSC_ERR_USER_INPUT,
+             "-fluid_pressure_pc_rebuild_every must be >= 1 (1: a new preconditioner for every operator)");
   PetscCall(configureMultigrid());
   PetscFunctionReturn(0);
 }
@@ -142,6 +146,13 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *m
       }
   PetscCall(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
+  // A coupled run rebuilds the operator every stage (ε and the drag mobility change); the
+  // preconditioner's set-up (BoomerAMG) then cost more than the solves (measured: 68 % of the
+  // pressure time of the jet bed on 2 ranks). The operator changes little from one stage to
+  // the next, so the preconditioner is rebuilt only every -fluid_pressure_pc_rebuild_every
+  // assemblies; CG still solves with the current operator to the same tolerance.
+  PetscCall(KSPSetReusePreconditioner(ksp_, assemblies_ % rebuild_every_ == 0 ? PETSC_FALSE : PETSC_TRUE));
+  ++assemblies_;
   PetscFunctionReturn(0);
 }
 

@@ -72,6 +72,7 @@ private:
   KSP ksp_ = nullptr;
   Vec rhs_ = nullptr, phi_ = nullptr, work_ = nullptr; // on dm_
   PetscReal rtol_ = 1e-8, atol_ = 1e-50;              // as the user set them
+  PetscInt rebuild_every_ = 10, assemblies_ = 0; // preconditioner set-up every so many operators
   Vec phi_cell_ = nullptr, phi_local_ = nullptr; // the same φ on the cell DMDA, for ghosts
   PressureStats stats_;
 };
