@@ -34,7 +34,12 @@ struct ConstantRollingResistance {
       return;
     }
     double magnitude = mu_r_ * pair.radius * detail::positivePart(normal_force);
-    if (dt > 0) magnitude = std::fmin(magnitude, inertia * rate / dt);
+    // The smaller of the two (not std::fmin: GCC calls libm for it, in the contact loop);
+    // both are finite and >= 0 here.
+    if (dt > 0) {
+      const double stopping = inertia * rate / dt;
+      if (stopping < magnitude) magnitude = stopping;
+    }
     for (int c = 0; c < 3; ++c) m[c] = -magnitude * omega_rel[c] / rate;
   }
 
