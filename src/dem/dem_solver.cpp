@@ -767,8 +767,6 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
-  PetscReal *history = pair_history_.state.data();
-  char *touching = pair_history_.touching.data();
   // Each pair once, its force applied to both particles (Newton's third law).
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
     const double *hi = &hot[kHot * i], *hj = &hot[kHot * j];
@@ -797,24 +795,13 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       const double n_po[3] = {sign * normal[0], sign * normal[1], sign * normal[2]};
       // Lever arms to the middle of the overlap.
       const double r_p = i_keeps ? r_i : r_j, r_o = i_keeps ? r_j : r_i;
-      PetscReal *state = nullptr;
-      if (W > 0) {
-        state = &history[(size_t)(W * q)];
-        touching[q] = 1;
-      }
-      frictionForces(law, pair, p, o, state, n_po, overlap, r_p - 0.5 * overlap, r_o - 0.5 * overlap, f, dt);
+      frictionForces(law, pair, p, o, pair_history_.touch((size_t)q, W), n_po, overlap, r_p - 0.5 * overlap,
+                     r_o - 0.5 * overlap, f, dt);
     }
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
   };
-  // A contact that ended forgets its history.
-  auto miss = [&](int q) {
-    if (W > 0 && touching[q]) {
-      touching[q] = 0;
-      std::fill_n(&history[(size_t)(W * q)], W, 0.0);
-    }
-  };
-  forEachPairContact(visit, miss);
+  forEachPairContact(visit, [&](int q) { pair_history_.release((size_t)q, W); });
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
 }
@@ -838,23 +825,13 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
-      PetscReal *state = nullptr;
-      if (W > 0) {
-        state = &history->state[(size_t)W * c];
-        history->touching[c] = 1;
-      }
-      frictionForces(law, pair, p, -1, state, n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f, dt);
+      frictionForces(law, pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f,
+                     dt);
     }
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
-  auto miss = [&](size_t c) {
-    if (W > 0 && history->touching[c]) {
-      history->touching[c] = 0;
-      std::fill_n(&history->state[(size_t)W * c], W, 0.0);
-    }
-  };
-  forEachWallContact(walls, candidates, visit, miss);
+  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); });
 }
 
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {

@@ -101,6 +101,18 @@ private:
       state.assign(candidates * (size_t)width, 0.0);
       touching.assign(width > 0 ? candidates : 0, 0);
     }
+    // Candidate c is in contact: its history (null when the models keep none).
+    PetscReal *touch(size_t c, PetscInt width) {
+      if (width == 0) return nullptr;
+      touching[c] = 1;
+      return &state[c * (size_t)width];
+    }
+    // Candidate c is not in contact: a contact that ended forgets its history.
+    void release(size_t c, PetscInt width) {
+      if (width == 0 || !touching[c]) return;
+      touching[c] = 0;
+      std::fill_n(&state[c * (size_t)width], width, 0.0);
+    }
   };
 
   PetscErrorCode readParameters(OptionRegistry &options);
