@@ -96,13 +96,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   if (name == "gaussian" || options.helpRequested())
     PetscCall(options.getReal("-coupling_gaussian_width", 0.0, "m", "sigma of the gaussian projection kernel",
                               &sigma, Bound::nonNegative()));
-  cells_.dim = g.dim;
-  for (int a = 0; a < 3; ++a) {
-    cells_.origin[(size_t)a] = g.origin[(size_t)a];
-    cells_.h[(size_t)a] = grid.spacing(a);
-    cells_.cells[(size_t)a] = (int)g.cells[(size_t)a];
-    cells_.periodic[(size_t)a] = g.periodic[(size_t)a];
-  }
+  cells_ = cellGridOf(grid);
   double r_max = 0;
   for (PetscInt p = 0; p < dem_.particles().local; ++p) r_max = std::max(r_max, (double)dem_.particles().radius[p]);
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &r_max, 1, MPI_DOUBLE, MPI_MAX, comm_));
@@ -112,8 +106,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCheck(kernel, comm_, PETSC_ERR_USER_INPUT, "-coupling_projection: %s", message.c_str());
   kernel_ = *kernel;
   PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
-  cell_volume_ = g.dim == 2 ? depth_ : 1.0;
-  for (int a = 0; a < g.dim; ++a) cell_volume_ *= grid.spacing(a);
+  cell_volume_ = projection_.cellVolume();
 
   PetscCall(options.getInt("-coupling_interval", interval_, "DEM steps per gas step", &interval_,
                            Bound::closed(1, 1000000)));
@@ -149,17 +142,9 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
                  'x' + vertical_, lo, hi);
   }
 
-  std::array<double, 3> origin, h;
-  std::array<int, 3> count;
-  std::array<bool, 3> periodic;
-  for (int a = 0; a < 3; ++a) {
-    origin[(size_t)a] = g.origin[(size_t)a];
-    h[(size_t)a] = grid.spacing(a);
-    count[(size_t)a] = (int)g.cells[(size_t)a];
-    periodic[(size_t)a] = g.periodic[(size_t)a];
-  }
-  cell_lattice_ = StaggeredLattice::cellCentres(g.dim, origin, h, count, periodic);
-  for (int d = 0; d < g.dim; ++d) face_lattice_[d] = StaggeredLattice::faces(d, g.dim, origin, h, count, periodic);
+  cell_lattice_ = StaggeredLattice::cellCentres(g.dim, cells_.origin, cells_.h, cells_.cells, cells_.periodic);
+  for (int d = 0; d < g.dim; ++d)
+    face_lattice_[d] = StaggeredLattice::faces(d, g.dim, cells_.origin, cells_.h, cells_.cells, cells_.periodic);
 
   PetscCall(DMCreateGlobalVector(grid.cellDM(), &solid_));
   for (Vec *v : {&eps_, &eps_previous_, &eps_rate_}) PetscCall(VecDuplicate(solid_, v));
@@ -185,13 +170,10 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
   PetscCall(dem_.stableTimeStep(&dt_dem, &dem_limit));
   const double dt_particles = interval_ * dt_dem;
   // Drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
+  // From the β_p of the last step (the particles have been re-sorted since: not re-indexed).
   double dt_relax = INFINITY;
-  if (!particles_implicit_) {
-    const dem::ParticleSet &set = dem_.particles();
-    for (PetscInt p = 0; p < set.local && p < (PetscInt)particle_beta_.size(); ++p)
-      if (particle_beta_[(size_t)p] > 0) dt_relax = std::min(dt_relax, set.mass[p] / particle_beta_[(size_t)p]);
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &dt_relax, 1, MPI_DOUBLE, MPI_MIN, comm_));
-  }
+  if (!particles_implicit_)
+    PetscCallMPI(MPI_Allreduce(&relaxation_time_, &dt_relax, 1, MPI_DOUBLE, MPI_MIN, comm_));
   if (std::isnan(dt_gas) || std::isnan(dt_dem)) {
     *dt = NAN;
     *limit = std::isnan(dt_gas) ? gas_limit : dem_limit;
@@ -243,12 +225,14 @@ PetscErrorCode CoupledSolver::computeDrag() {
   PetscCall(grid.getReadView(grid.cellDM(), eps_local_, true, &eps));
   for (int d = 0; d < dim; ++d) {
     PetscCall(grid.getReadView(grid.faceDM(d), velocity[d], true, &u[d]));
+    if (!two_way_) continue; // the gas gets no drag: no face sums
     PetscCall(VecSet(beta_local_[d], 0.0));
     PetscCall(VecSet(beta_velocity_local_[d], 0.0));
     PetscCall(grid.getView(grid.faceDM(d), beta_local_[d], true, &beta[d]));
     PetscCall(grid.getView(grid.faceDM(d), beta_velocity_local_[d], true, &beta_v[d]));
   }
   particle_beta_.assign((size_t)set.local, 0.0);
+  relaxation_time_ = INFINITY;
   std::visit(
       [&](const auto &law) {
         for (PetscInt p = 0; p < set.local; ++p) {
@@ -262,6 +246,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
           }
           const double b = law.beta(void_fraction, 2.0 * set.radius[(size_t)p], std::sqrt(slip2), rho, mu);
           particle_beta_[(size_t)p] = b;
+          if (b > 0) relaxation_time_ = std::min(relaxation_time_, set.mass[(size_t)p] / b);
           // The transpose of the interpolation: what the particle takes from a face's gas,
           // the face gives, so the exchange conserves momentum.
           if (two_way_)
@@ -276,6 +261,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
   PetscCall(grid.restoreReadView(eps_local_, &eps));
   for (int d = 0; d < dim; ++d) {
     PetscCall(grid.restoreReadView(velocity[d], &u[d]));
+    if (!two_way_) continue;
     PetscCall(grid.restoreView(beta_local_[d], &beta[d]));
     PetscCall(grid.restoreView(beta_velocity_local_[d], &beta_v[d]));
     PetscCall(VecSet(beta_[d], 0.0));

@@ -39,6 +39,7 @@
 #include "dem/dem_solver.h"
 #include "fluid/fluid_solver.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,7 @@ private:
   Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}, drag_velocity_local_[3] = {nullptr, nullptr, nullptr};
   Vec pressure_local_ = nullptr;
   std::vector<double> particle_beta_; // β_p of the owned particles at step 2 (their order then)
+  double relaxation_time_ = INFINITY; // smallest m_p/β_p of the owned particles at step 2 (s)
   double last_dt_ = 0;                // the previous gas step (0: none yet)
   PetscInt bounded_ = 0, bounded_total_ = 0;
 };

@@ -6,19 +6,31 @@ namespace tsunagi::coupling {
 
 SolidProjection::~SolidProjection() { VecDestroy(&local_); }
 
+CellGrid cellGridOf(const fluid::MacGrid &grid) {
+  const fluid::GridSpec &spec = grid.spec();
+  CellGrid cells;
+  cells.dim = spec.dim;
+  for (int a = 0; a < 3; ++a) {
+    cells.origin[a] = spec.origin[a];
+    cells.h[a] = grid.spacing(a);
+    cells.cells[a] = (int)spec.cells[a];
+    cells.periodic[a] = spec.periodic[a];
+  }
+  return cells;
+}
+
+double SolidProjection::cellVolume() const {
+  double volume = grid_->dim() == 2 ? depth_ : 1.0;
+  for (int a = 0; a < grid_->dim(); ++a) volume *= grid_->spacing(a);
+  return volume;
+}
+
 PetscErrorCode SolidProjection::setUp(const fluid::MacGrid &grid, const ProjectionKernel &kernel, double depth) {
   PetscFunctionBeginUser;
   grid_ = &grid;
   depth_ = depth;
   kernel_ = kernel;
-  const fluid::GridSpec &spec = grid.spec();
-  cells_.dim = spec.dim;
-  for (int a = 0; a < 3; ++a) {
-    cells_.origin[a] = spec.origin[a];
-    cells_.h[a] = grid.spacing(a);
-    cells_.cells[a] = (int)spec.cells[a];
-    cells_.periodic[a] = spec.periodic[a];
-  }
+  cells_ = cellGridOf(grid);
   PetscCall(VecDestroy(&local_));
   PetscCall(DMCreateLocalVector(grid.cellDM(), &local_));
   PetscFunctionReturn(0);
@@ -62,8 +74,7 @@ PetscErrorCode SolidProjection::voidFraction(Vec solid, double eps_min, Vec eps,
   const PetscScalar *s;
   PetscScalar *e;
   PetscFunctionBeginUser;
-  double cell_volume = grid_->dim() == 2 ? depth_ : 1.0;
-  for (int a = 0; a < grid_->dim(); ++a) cell_volume *= grid_->spacing(a);
+  const double cell_volume = cellVolume();
   PetscCall(VecGetLocalSize(solid, &n));
   PetscCall(VecGetArrayRead(solid, &s));
   PetscCall(VecGetArray(eps, &e));

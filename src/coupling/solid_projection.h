@@ -18,6 +18,9 @@
 
 namespace tsunagi::coupling {
 
+// The gas grid's cells as the projection kernels see them.
+CellGrid cellGridOf(const fluid::MacGrid &grid);
+
 class SolidProjection {
 public:
   SolidProjection() = default;
@@ -33,6 +36,8 @@ public:
   PetscErrorCode projectVolume(const dem::ParticleSet &particles, Vec solid);
   // ε from `solid`, bounded below by eps_min; `bounded` = cells where the bound acted.
   PetscErrorCode voidFraction(Vec solid, double eps_min, Vec eps, PetscInt *bounded) const;
+  // m³: the cells' volume, `depth` deep in 2D.
+  double cellVolume() const;
 
 private:
   const fluid::MacGrid *grid_ = nullptr;

@@ -17,6 +17,9 @@
      the gas with that of the gas step's start);
    - explicit at the same step is refused before it starts, with a message that names the
      limit and -coupling_scheme semi_implicit.
+   - a gas step of 6 ms, longer than the particles' drag relaxation time m_p/beta_p (about
+     4 ms): semi-implicit (the particles' drag held over the step) is refused at its first
+     step with the limit named; implicit runs it, bounded.
 2. The jet bed of examples/tsuji1993_jet.opts for 0.2 s with the void fraction bounded at
    0.55, above the packed bed's: the bound acts (bounded cells counted in monitor.csv) and
    the run goes on to the end with finite values.
@@ -84,6 +87,31 @@ def main():
                 0 if refused else 1, 0.5)
     if not refused:
         print(text[-2000:])
+
+    # A gas step longer than the particles' drag relaxation time (about 4 ms): the held drag
+    # of the default scheme is refused at the first step it would apply (naming the limit),
+    # the implicit scheme runs it.
+    long_step = [(o, v) for o, v in options if o not in ("-coupling_interval", "-dt", "-end_time", "-output_every",
+                                                         "-monitor_every")]
+    long_step += [("-fluid_viscous", "implicit"), ("-coupling_interval", "4600"), ("-dt", "6e-3"),
+                  ("-end_time", "0.012"), ("-output_every", "0.012")]
+    command = [args.tsunagi]
+    for o, v in long_step:
+        command += [o] if v is None else [o, str(v)]
+    command += ["-output_dir", os.path.join(args.work, "long_step"), "-quiet"]
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    text = result.stdout + result.stderr
+    refused = result.returncode != 0 and "drag relaxation" in text and "Use -dt" in text
+    checks.less("semi-implicit, step 1.5 relaxation times: refused, naming the drag relaxation limit",
+                0 if refused else 1, 0.5)
+    if not refused:
+        print(text[-2000:])
+    run = common.run_tsunagi(args.tsunagi, args.work, "long_step_implicit",
+                             long_step + [("-coupling_scheme", "implicit")], timeout=300)
+    m = common.read_csv(os.path.join(run, "monitor.csv"))
+    checks.less("implicit, step 1.5 relaxation times: particle kinetic energy / free-fall bound",
+                m["particle_kinetic_energy"][-1] / (0.5 * m["particles"][-1] * RHO_P * math.pi / 6 * D ** 3
+                                                    * (G * m["time"][-1]) ** 2), 1.0)
 
     # A bed packed beyond the bound.
     bed = common.run_tsunagi(args.tsunagi, args.work, "bounded", [
