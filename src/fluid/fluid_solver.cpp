@@ -341,10 +341,11 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
 
   PetscCall(PetscLogStagePush(stage_pressure_));
   // With the semi-implicit drag the operator's face weight ε_f m_f, m_f = 1/(1 + α_f),
-  // depends on the stage's h (Δt, then Δt/2): it is rebuilt every stage, which costs two
-  // assemblies and two preconditioner set-ups (the BoomerAMG hierarchy) per step, about as
-  // much as the solves. Keeping the two stages' operators would pay only with a fixed Δt and
-  // fixed β, which a coupled run does not have (β changes as the particles move).
+  // depends on the stage's h (Δt, then Δt/2): it is assembled every stage (two assemblies
+  // per step). The preconditioner is set up again only every -fluid_pressure_pc_rebuild_every
+  // assemblies (pressure.cpp), since its set-up costs more than the solves. Keeping the two
+  // stages' operators would pay only with a fixed Δt and fixed β, which a coupled run does not
+  // have (β changes as the particles move).
   ArrayView mobility[3];
   if (implicit_drag) {
     PetscCall(drag_.updateMobility(dt_eff, params_.density, eps));
