@@ -60,6 +60,10 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
     PetscCall(options.getReal("-fluid_viscous_number", p.viscous_number, "",
                               "explicit viscous step limit dt*nu*sum(1/h^2) (stable below 0.5)",
                               &p.viscous_number, Bound::leftOpen(0, 0.5)));
+  PetscCall(options.getInt("-fluid_pressure_pc_rebuild_every", p.pressure_pc_rebuild_every,
+                           "set up the pressure preconditioner again every N operator assemblies (a coupled "
+                           "run assembles every stage; 1: at each)",
+                           &p.pressure_pc_rebuild_every, Bound::closed(1, 1000000)));
   std::vector<std::string> limiter_names;
   for (const LimiterEntry &e : advectionLimiters()) limiter_names.push_back(e.name);
   PetscCall(options.getChoice("-fluid_advection_limiter", p.limiter, limiter_names,
@@ -141,7 +145,7 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCall(grid_.restoreView(void_fraction_local_, &eps));
   PetscCall(DMCreateGlobalVector(grid_.cellVectorDM(), &cell_velocity_));
 
-  PetscCall(pressure_.create(grid_, bc_));
+  PetscCall(pressure_.create(grid_, bc_, params_.pressure_pc_rebuild_every));
   PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &eps));
   PetscCall(pressure_.assemble(eps));
   PetscCall(grid_.restoreReadView(void_fraction_local_, &eps));

@@ -39,6 +39,7 @@ struct FluidParameters {
   PetscReal cfl = 0.5;
   PetscReal viscous_number = 0.4; // Δt ν Σ 1/h² for the explicit viscous term (stable below 0.5)
   bool implicit_viscous = false;
+  PetscInt pressure_pc_rebuild_every = 10; // operator assemblies per preconditioner set-up
   std::string limiter = "vanleer";
   std::array<PetscReal, 3> body_force = {0, 0, 0}; // m/s²
   std::array<PetscReal, 3> initial_velocity = {0, 0, 0};

@@ -18,7 +18,7 @@ PressureSolver::~PressureSolver() {
   DMDestroy(&dm_);
 }
 
-PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditions &bc) {
+PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditions &bc, PetscInt rebuild_every) {
   MPI_Comm comm;
   PetscFunctionBeginUser;
   grid_ = &grid;
@@ -58,10 +58,8 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(PCHYPRESetType(pc, "boomeramg"));
   PetscCall(KSPSetFromOptions(ksp_));
   PetscCall(KSPGetTolerances(ksp_, &rtol_, &atol_, nullptr, nullptr));
-  PetscBool given;
-  PetscCall(PetscOptionsGetInt(nullptr, "fluid_pressure_", "-pc_rebuild_every", &rebuild_every_, &given));
-  PetscCheck(rebuild_every_ >= 1, comm, PETSC_ERR_USER_INPUT,
-             "-fluid_pressure_pc_rebuild_every must be >= 1 (1: a new preconditioner for every operator)");
+  PetscCheck(rebuild_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "PressureSolver: rebuild_every must be >= 1");
+  rebuild_every_ = rebuild_every;
   PetscCall(configureMultigrid());
   PetscFunctionReturn(0);
 }

@@ -46,7 +46,8 @@ public:
   PressureSolver &operator=(const PressureSolver &) = delete;
   ~PressureSolver();
 
-  PetscErrorCode create(const MacGrid &grid, const BoundaryConditions &bc);
+  // `rebuild_every`: the preconditioner is set up again every so many assemble() calls (>= 1).
+  PetscErrorCode create(const MacGrid &grid, const BoundaryConditions &bc, PetscInt rebuild_every = 1);
   // Assembles the operator for the void fraction in `eps` (ghosted view, ghosts filled) and
   // the face mobility (ghosted views of each component, ghosts exchanged; null: m = 1).
   // Call again whenever ε or the mobility changes.
@@ -72,7 +73,7 @@ private:
   KSP ksp_ = nullptr;
   Vec rhs_ = nullptr, phi_ = nullptr, work_ = nullptr; // on dm_
   PetscReal rtol_ = 1e-8, atol_ = 1e-50;              // as the user set them
-  PetscInt rebuild_every_ = 10, assemblies_ = 0; // preconditioner set-up every so many operators
+  PetscInt rebuild_every_ = 1, assemblies_ = 0; // preconditioner set-up every so many operators
   Vec phi_cell_ = nullptr, phi_local_ = nullptr; // the same φ on the cell DMDA, for ghosts
   PressureStats stats_;
 };
