@@ -208,7 +208,11 @@ PetscErrorCode CoupledSolver::updateVoidFraction() {
     PetscCall(VecSet(eps_rate_, 0.0));
   }
   PetscCall(VecCopy(eps_, eps_previous_));
-  PetscCall(fluid_.setVoidFraction(eps_, eps_rate_));
+  // The first ε is the initial state (the gas velocity as given); later ones are changes in
+  // time, across which the gas keeps its momentum.
+  PetscCall(fluid_.setVoidFraction(eps_, eps_rate_,
+                                   last_dt_ > 0 ? fluid::FluidSolver::VoidFractionChange::KeepMomentum
+                                                : fluid::FluidSolver::VoidFractionChange::KeepVelocity));
   PetscFunctionReturn(0);
 }
 
@@ -291,7 +295,9 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
   }
   fluid::ArrayView ubar[3], p;
   for (int d = 0; d < dim; ++d) PetscCall(grid.getReadView(grid.faceDM(d), gas[d], true, &ubar[d]));
-  PetscCall(DMGlobalToLocal(grid.cellDM(), fluid_.pressure(), INSERT_VALUES, pressure_local_));
+  // The pressure that acted on the gas over its step (p̄, fluid_solver.h), so that the
+  // particles receive the reaction of the gas's pressure impulse, not a later pressure's.
+  PetscCall(DMGlobalToLocal(grid.cellDM(), fluid_.stepMeanPressure(), INSERT_VALUES, pressure_local_));
   PetscCall(grid.getReadView(grid.cellDM(), pressure_local_, true, &p));
   // ∂p/∂x_d at the low face of cell (i,j,k) along d, from the two cells it separates; a face
   // on a wall (no cell outside) takes the gradient of the first face inside. The cell's

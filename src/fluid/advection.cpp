@@ -86,33 +86,34 @@ template <class Limiter> void momentumTendency(const TendencyInput &in, int d, c
     const PetscScalar *E = eps.data + eps.offset(i, j, k);
     const PetscInt ed = se[d];
     const double eps_face = 0.5 * (E[-ed] + E[0]);
-    const double u_here = U[0];
-    double flux_divergence = 0.0, mass_divergence = 0.0;
+    double flux_divergence = 0.0;
     for (int a = 0; a < dim; ++a) {
       const PetscInt s = su[a];
-      double u_low, u_high, eps_low, eps_high;
+      // Mass fluxes (ε u)_a through the low and high faces of the momentum cell: the mean of
+      // the two pressure-cell face fluxes they lie between, so that their divergence is the
+      // mean of the two cells' continuity residuals (free-stream preserving) and the flux
+      // leaving one momentum cell is the one entering the next (conservative).
+      double m_low, m_high;
       if (a == d) {
         // Momentum-cell faces in direction d are the centres of cells p - e_d and p.
-        u_low = 0.5 * (U[-s] + U[0]);
-        u_high = 0.5 * (U[0] + U[s]);
-        eps_low = E[-ed];
-        eps_high = E[0];
+        const double eps_m = 0.5 * (E[-2 * ed] + E[-ed]), eps_0 = 0.5 * (E[-ed] + E[0]),
+                     eps_p = 0.5 * (E[0] + E[ed]);
+        m_low = 0.5 * (eps_m * U[-s] + eps_0 * U[0]);
+        m_high = 0.5 * (eps_0 * U[0] + eps_p * U[s]);
       } else {
-        // Edges between u_d(p - e_a), u_d(p) and u_d(p), u_d(p + e_a).
+        // Edges between u_d(p - e_a), u_d(p) and u_d(p), u_d(p + e_a): the a-faces of cells
+        // p - e_d and p, below and above.
         const ArrayView &ua = in.velocity[a];
         const PetscScalar *A = ua.data + ua.offset(i, j, k);
         const PetscInt ad = sa[a][d], aa = sa[a][a], ea = se[a];
-        u_low = 0.5 * (A[-ad] + A[0]);
-        u_high = 0.5 * (A[aa - ad] + A[aa]);
-        eps_low = 0.25 * (E[0] + E[-ed] + E[-ea] + E[-ea - ed]);
-        eps_high = 0.25 * (E[ea] + E[ea - ed] + E[0] + E[-ed]);
+        m_low = 0.25 * ((E[-ed - ea] + E[-ed]) * A[-ad] + (E[-ea] + E[0]) * A[0]);
+        m_high = 0.25 * ((E[-ed] + E[ea - ed]) * A[aa - ad] + (E[0] + E[ea]) * A[aa]);
       }
-      const double q_low = reconstruct(limit, U[-2 * s], U[-s], U[0], U[s], u_low);
-      const double q_high = reconstruct(limit, U[-s], U[0], U[s], U[2 * s], u_high);
-      flux_divergence += (eps_high * u_high * q_high - eps_low * u_low * q_low) * inv_h[a];
-      mass_divergence += (eps_high * u_high - eps_low * u_low) * inv_h[a];
+      const double q_low = reconstruct(limit, U[-2 * s], U[-s], U[0], U[s], m_low);
+      const double q_high = reconstruct(limit, U[-s], U[0], U[s], U[2 * s], m_high);
+      flux_divergence += (m_high * q_high - m_low * q_low) * inv_h[a];
     }
-    const double advection = (flux_divergence - u_here * mass_divergence) / eps_face;
+    const double advection = flux_divergence / eps_face;
     out(i, j, k) = -advection + in.body_force[d];
   });
 }

@@ -2,14 +2,17 @@
 // Momentum tendency of the MAC velocity: TVD advection (and the explicit viscous term).
 //
 // For component d at a face P, with ε the void fraction and ν the kinematic viscosity:
-//   ∂u_d/∂t = -(1/ε_P) [ ∇·(ε u u_d) - u_d ∇·(ε u) ] + (ν/ε_P) ∇·(ε ∇u_d) + f_d
-// The first bracket is the conservative flux form minus u_d times the discrete continuity
-// residual, i.e. ε u·∇u_d in the continuous sense: the convective form of the averaged
-// momentum equation ∂(εu)/∂t + ∇·(εuu) = ... once ∂ε/∂t + ∇·(εu) = 0 is used, so a
-// non-solenoidal ε u (moving particles) does not create spurious momentum.
+//   ∂u_d/∂t = -(1/ε_P) ∇·(ε u u_d) + (ν/ε_P) ∇·(ε ∇u_d) + f_d
+// with ε held over the step. This is the conservative form ∂(εu)/∂t + ∇·(εuu) = ... of the
+// averaged momentum equation divided by ε_P: the u ∂ε/∂t part of ∂(εu)/∂t is taken when ε
+// changes, by carrying ε_P u_d over to the new ε (FluidSolver::setVoidFraction). The sum of
+// ε_P u_d over the faces then changes only by the fluxes through the boundary and by the
+// forces, to round-off. The mass fluxes on the momentum cell's faces are means of the
+// pressure cells' face fluxes ε_f u_f, so that their divergence is the mean of the two cells'
+// continuity residuals and a uniform stream stays uniform.
 // The transported value at each momentum-cell face is a MUSCL reconstruction
 //   q = q_upwind + ½ ψ(r) (q_downwind - q_upwind),   r = upwind slope / downwind slope,
-// upwinded by the interpolated advecting velocity (Sweby 1984; van Leer 1974). ψ is the
+// upwinded by the sign of the mass flux (Sweby 1984; van Leer 1974). ψ is the
 // limiter, chosen by -fluid_advection_limiter. The viscous term is the ε-weighted Laplacian
 // (the ∇·(ε ν ∇uᵀ) part vanishes for ε = 1 and is neglected, as in CFDEM's and Tsuji's
 // formulations of the averaged equations).

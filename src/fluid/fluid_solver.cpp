@@ -17,9 +17,11 @@ FluidSolver::~FluidSolver() {
   }
   VecDestroy(&void_fraction_rate_);
   VecDestroy(&pressure_field_);
+  VecDestroy(&step_mean_pressure_);
   VecDestroy(&pressure_local_);
   VecDestroy(&void_fraction_);
   VecDestroy(&void_fraction_local_);
+  VecDestroy(&previous_void_fraction_local_);
   VecDestroy(&cell_velocity_);
 }
 
@@ -134,6 +136,8 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   }
   PetscCall(DMCreateGlobalVector(grid_.cellDM(), &pressure_field_));
   PetscCall(VecSet(pressure_field_, 0.0));
+  PetscCall(VecDuplicate(pressure_field_, &step_mean_pressure_));
+  PetscCall(VecSet(step_mean_pressure_, 0.0));
   PetscCall(DMCreateLocalVector(grid_.cellDM(), &pressure_local_));
   PetscCall(VecDuplicate(pressure_field_, &void_fraction_));
   PetscCall(VecSet(void_fraction_, 1.0)); // single phase; the coupling sets it
@@ -396,6 +400,7 @@ PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
   PetscCall(updateVelocityGhosts(velocity_, time));
   // Stage 1: u1 = P[u^n + Δt T(u^n)]
   PetscCall(stage(old_velocity_, dt, time + dt));
+  PetscCall(VecCopy(pressure_field_, step_mean_pressure_));
   if (drag && drag_.implicit())
     for (int d = 0; d < dim; ++d) {
       PetscCall(VecCopy(velocity_[d], drag_velocity_[d]));
@@ -407,6 +412,10 @@ PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
   if (drag && !drag_.implicit())
     for (int d = 0; d < dim; ++d) PetscCall(VecCopy(old_velocity_[d], drag_velocity_[d]));
   PetscCall(stage(old_velocity_, 0.5 * dt, time + dt));
+  // The pressure impulse over the step, by the same algebra: each stage's projection leaves
+  // its predictor's -∇p^old plus the increment as -∇p^new, so
+  //   u^{n+1} = u^n + ... - ½Δt (∇p1 + ∇p^{n+1})/ρ = u^n + ... - Δt ∇p̄/ρ,  p̄ = ½(p1 + p^{n+1}).
+  PetscCall(VecAXPBY(step_mean_pressure_, 0.5, 0.5, pressure_field_));
   if (drag && drag_.implicit())
     for (int d = 0; d < dim; ++d) PetscCall(VecAXPY(drag_velocity_[d], 0.5, velocity_[d]));
   drag_velocity_valid_ = drag;
@@ -415,7 +424,7 @@ PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate) {
+PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate, VoidFractionChange change) {
   PetscFunctionBeginUser;
   PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps, "setVoidFraction: eps", "grid().cellDM()"));
   PetscInt where_min, where_max;
@@ -431,12 +440,33 @@ PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate) {
     PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps_rate, "setVoidFraction: eps_rate",
                                      "grid().cellDM()"));
 
+  if (!previous_void_fraction_local_) PetscCall(VecDuplicate(void_fraction_local_, &previous_void_fraction_local_));
+  PetscCall(VecCopy(void_fraction_local_, previous_void_fraction_local_));
   PetscCall(VecCopy(eps, void_fraction_));
   PetscCall(DMGlobalToLocal(grid_.cellDM(), void_fraction_, INSERT_VALUES, void_fraction_local_));
   ArrayView view;
   PetscCall(grid_.getView(grid_.cellDM(), void_fraction_local_, true, &view));
   fillCellGhosts(grid_, bc_, CellGhostRule::ZeroGradient, 1.0, view);
   PetscCall(grid_.restoreView(void_fraction_local_, &view));
+  // The gas keeps its momentum ε_f u_f as ε changes: the u ∂ε/∂t part of ∂(εu)/∂t in the
+  // conservative momentum equation (advection.h). Faces a boundary fixes keep their value.
+  if (change == VoidFractionChange::KeepMomentum) {
+    ArrayView old_eps, new_eps;
+    PetscCall(grid_.getReadView(grid_.cellDM(), previous_void_fraction_local_, true, &old_eps));
+    PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &new_eps));
+    for (int d = 0; d < grid_.dim(); ++d) {
+      ArrayView u;
+      PetscCall(grid_.getView(grid_.faceDM(d), velocity_[d], false, &u));
+      forEachIndex(grid_.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
+        const Index p = {i, j, k};
+        if (isFixedFace(grid_, fixes_normal_, d, p)) return;
+        u(p) *= faceVoidFraction(old_eps, p, d) / faceVoidFraction(new_eps, p, d);
+      });
+      PetscCall(grid_.restoreView(velocity_[d], &u));
+    }
+    PetscCall(grid_.restoreReadView(void_fraction_local_, &new_eps));
+    PetscCall(grid_.restoreReadView(previous_void_fraction_local_, &old_eps));
+  }
   if (eps_rate) {
     if (!void_fraction_rate_) PetscCall(VecDuplicate(void_fraction_, &void_fraction_rate_));
     PetscCall(VecCopy(eps_rate, void_fraction_rate_));

@@ -64,11 +64,15 @@ public:
   PetscErrorCode advance(PetscReal time, PetscReal dt);
 
   // Coupling hooks (collective). Vectors are copied: the caller keeps ownership.
-  // ε (in (0, 1]) and ∂ε/∂t (1/s; null: 0), global vectors of grid().cellDM(). The pressure
+  // ε (in (0, 1]) and ∂ε/∂t (1/s; null: 0), global vectors of grid().cellDM(). With
+  // KeepMomentum (ε changed over time: particles moved) the gas keeps its momentum ε_f u_f,
+  // each face velocity scaled by ε_f^old/ε_f^new; with KeepVelocity (the initial state) the
+  // velocity is left as it is. The pressure
   // operator (and the implicit viscous one) is rebuilt before the next projection. In a box
   // without an outlet the gas volume cannot change: Σ ∂ε/∂t dV must vanish (the particles'
   // volume is conserved), which advance() checks.
-  PetscErrorCode setVoidFraction(Vec eps, Vec eps_rate);
+  enum class VoidFractionChange { KeepVelocity, KeepMomentum };
+  PetscErrorCode setVoidFraction(Vec eps, Vec eps_rate, VoidFractionChange change);
   // Particle drag per face, global vectors of grid().faceDM(d), d < dim: beta[d] = β_f
   // (kg m⁻³ s⁻¹, ≥ 0) and beta_velocity[d] = (βv)_f (kg m⁻² s⁻², β times the particle
   // velocity). implicit: semi-implicit (unconditionally stable, steady state exact for any
@@ -84,6 +88,11 @@ public:
   PetscErrorCode dragVelocity(Vec out[3]) const;
   // The gas pressure p (Pa), global vector of grid().cellDM() (read only).
   Vec pressure() const { return pressure_field_; }
+  // p̄, the pressure whose gradient acted on the gas over the last step, as Heun's stages
+  // weight it (fluid_solver.cpp): face f received -Δt V_f ε_f (∂p̄/∂x_d)_f. A force on the
+  // particles of -Δt Σ V_p ∇p̄ from the same face gradients then exchanges the pressure
+  // impulse exactly (read only, global vector of grid().cellDM()).
+  Vec stepMeanPressure() const { return step_mean_pressure_; }
   // The current velocity as ghosted local vectors of grid().faceDM(d) with the boundary
   // ghosts filled, refreshed by this call (collective), for interpolation to the particles.
   // Read only; valid until the next call that changes the state.
@@ -138,9 +147,11 @@ private:
   Vec work_[3] = {nullptr, nullptr, nullptr};       // tendency, then u*
   Vec local_[3] = {nullptr, nullptr, nullptr};      // ghosted
   Vec pressure_field_ = nullptr;                    // Pa, cell DMDA
+  Vec step_mean_pressure_ = nullptr;                // p̄ of the last step
   Vec pressure_local_ = nullptr;
   Vec void_fraction_ = nullptr, void_fraction_local_ = nullptr;
   Vec void_fraction_rate_ = nullptr;                // ∂ε/∂t, cell DMDA; null = 0
+  Vec previous_void_fraction_local_ = nullptr;      // scratch for the momentum remap
   ParticleDrag drag_;
   Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}; // ū of the last step
   bool drag_velocity_valid_ = false;

@@ -90,11 +90,11 @@ Field constant(double c) {
   return [c](double, double, double) { return c; };
 }
 
-// Sets a uniform void fraction (and a rate, if given).
+// Sets a uniform void fraction (and a rate, if given) as the initial state.
 void setVoidFraction(FluidSolver &solver, double eps, const Field &rate = nullptr) {
   Vec e = cellField(solver.grid(), constant(eps)),
       r = rate ? cellField(solver.grid(), rate) : nullptr;
-  REQUIRE(solver.setVoidFraction(e, r) == 0);
+  REQUIRE(solver.setVoidFraction(e, r, FluidSolver::VoidFractionChange::KeepVelocity) == 0);
   VecDestroy(&e);
   VecDestroy(&r);
 }
@@ -256,7 +256,9 @@ TEST_CASE("Void fractions outside (0, 1] and drags of the wrong layout are refus
   for (double bad : {0.0, 1.2, (double)NAN}) {
     INFO("eps " << bad);
     Vec e = cellField(grid, [&](double x, double, double) { return x < 0.5 ? 0.5 : bad; });
-    CHECK(quietly([&] { return solver.setVoidFraction(e, nullptr); }) != 0);
+    CHECK(quietly([&] {
+            return solver.setVoidFraction(e, nullptr, FluidSolver::VoidFractionChange::KeepVelocity);
+          }) != 0);
     VecDestroy(&e);
   }
   FaceFields negative(grid, {constant(-1.0), constant(1.0)}),
@@ -339,8 +341,8 @@ TEST_CASE("The drag impulse from dragVelocity balances the gas momentum", "[mpi]
   // particle velocity varying in space. Advection, viscosity and pressure conserve the
   // momentum Σ V_f ε_f ρ u_f, so over a step it changes by the drag impulse alone:
   //   ΔM = -Δt Σ_f V_f [β_f ū_f - (βv)_f]
-  // with ū from dragVelocity. Left: round-off of the sums, and the continuity residual times
-  // u in the convective form (advection.h), ~ the solver tolerance (rtol 1e-12).
+  // with ū from dragVelocity. Left: round-off of the sums (the momentum form is conservative,
+  // advection.h).
   const double eps = 0.5;
   const Field beta = [](double x, double y, double) {
     return 200.0 * (1.0 + 0.5 * std::sin(2 * M_PI * x) * std::cos(2 * M_PI * y));
@@ -457,4 +459,101 @@ TEST_CASE(
     REPORT("Brinkman, alpha " << alpha << ": max |u - u_exact| / u_max = " << worst / exact[n / 2]);
     CHECK(worst <= 1e-10 * exact[n / 2]);
   }
+}
+
+TEST_CASE("With a moving void fraction the gas momentum changes by the drag and pressure impulses",
+          "[mpi][conservation]") {
+  // Periodic box; ε(x, y, t) = 0.6 + 0.2 sin(2π(x - c t)) cos(2πy) moves with the particles
+  // (here prescribed), ∂ε/∂t its change over each step; a swirling gas with drag. The
+  // momentum Σ V_f ε_f ρ u_f is kept across each change of ε (KeepMomentum), and over a step
+  // changes only by the drag impulse and the pressure impulse on the gas,
+  //   ΔM = -Δt Σ_f V_f [β_f ū_f - (βv)_f]  -  Δt Σ_f V_f ε_f (∂p̄/∂x_d)_f,
+  // with ū from dragVelocity and p̄ from stepMeanPressure: the sums that the coupling gives the
+  // particles with the opposite sign. With a non-uniform ε the pressure impulse is not zero,
+  // and a convective (non-conservative) advection would leave an error of order u ∂ε/∂t.
+  const double c = 2.0, dt = 0.01;
+  auto eps_at = [&](double t) {
+    return [=](double x, double y, double) {
+      return 0.6 + 0.2 * std::sin(2 * M_PI * (x - c * t)) * std::cos(2 * M_PI * y);
+    };
+  };
+  const Field beta = [](double x, double y, double) {
+    return 20.0 * (1.0 + 0.5 * std::sin(2 * M_PI * x) * std::cos(2 * M_PI * y));
+  };
+  FluidSolver solver;
+  REQUIRE(makeSolver("-fluid_grid 16,16 -fluid_density 1 -fluid_viscosity 1e-3 -fluid_bc_xlo periodic "
+                     "-fluid_bc_xhi periodic -fluid_bc_ylo periodic -fluid_bc_yhi periodic "
+                     "-fluid_initial_u \"0.5+sin(2*pi*y)\" -fluid_initial_v \"-0.2+cos(2*pi*x)\" "
+                     "-fluid_pressure_ksp_rtol 1e-12",
+                     solver) == 0);
+  const MacGrid &grid = solver.grid();
+  {
+    Vec e = cellField(grid, eps_at(0.0));
+    REQUIRE(solver.setVoidFraction(e, nullptr, FluidSolver::VoidFractionChange::KeepVelocity) == 0);
+    VecDestroy(&e);
+  }
+  FaceFields b(grid, {beta, beta});
+  FaceFields bv(grid, {[&](double x, double y, double z) { return 0.3 * beta(x, y, z); },
+                       [&](double x, double y, double z) { return -0.1 * beta(x, y, z); }});
+  REQUIRE(solver.setParticleDrag(b.v, bv.v, true) == 0);
+  const double volume = grid.spacing(0) * grid.spacing(1);
+  Vec p_local;
+  DMCreateLocalVector(grid.cellDM(), &p_local);
+  double worst = 0, worst_remap = 0;
+  for (int step = 1; step <= 4; ++step) {
+    const double time = (step - 1) * dt;
+    // The particles moved: the new ε, its rate over the step, the gas keeping its momentum.
+    double before_change[2], before[2];
+    for (int d = 0; d < 2; ++d) before_change[d] = momentum(solver, d);
+    Vec e = cellField(grid, eps_at(step * dt)), old_e = cellField(grid, eps_at(time)), rate;
+    VecDuplicate(e, &rate);
+    VecWAXPY(rate, -1.0, old_e, e);
+    VecScale(rate, 1.0 / dt);
+    REQUIRE(solver.setVoidFraction(e, rate, FluidSolver::VoidFractionChange::KeepMomentum) == 0);
+    for (Vec *v : {&e, &old_e, &rate}) VecDestroy(v);
+    for (int d = 0; d < 2; ++d) {
+      before[d] = momentum(solver, d);
+      worst_remap = std::max(worst_remap, std::fabs(before[d] - before_change[d]) / std::fabs(before_change[d]));
+    }
+    REQUIRE(solver.advance(time, dt) == 0);
+    FaceFields mean(grid, {constant(0.0), constant(0.0)});
+    REQUIRE(solver.dragVelocity(mean.v) == 0);
+    DMGlobalToLocal(grid.cellDM(), solver.stepMeanPressure(), INSERT_VALUES, p_local);
+    ArrayView p, eps;
+    grid.getReadView(grid.cellDM(), p_local, true, &p);
+    grid.getReadView(grid.cellDM(), solver.voidFractionLocal(), true, &eps);
+    for (int d = 0; d < 2; ++d) {
+      ArrayView m, bb, bbv;
+      grid.getReadView(grid.faceDM(d), mean.v[d], false, &m);
+      grid.getReadView(grid.faceDM(d), b.v[d], false, &bb);
+      grid.getReadView(grid.faceDM(d), bv.v[d], false, &bbv);
+      double sum = 0, magnitude = 0;
+      forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
+        const Index f = {i, j, k};
+        const double drag = bb(f) * m(f) - bbv(f);
+        const double pressure = faceVoidFraction(eps, f, d) * (p(f) - p(shifted(f, d, -1))) / grid.spacing(d);
+        sum += drag + pressure;
+        magnitude += std::fabs(drag) + std::fabs(pressure);
+      });
+      grid.restoreReadView(bv.v[d], &bbv);
+      grid.restoreReadView(b.v[d], &bb);
+      grid.restoreReadView(mean.v[d], &m);
+      const double impulse = -dt * volume * globalSum(sum), scale = dt * volume * globalSum(magnitude);
+      const double change = momentum(solver, d) - before[d];
+      INFO("step " << step << ", component " << d << ": momentum change " << change << ", impulse " << impulse
+                   << ", scale " << scale);
+      CHECK(std::fabs(change - impulse) <= 1e-12 * scale);
+      worst = std::max(worst, std::fabs(change - impulse) / scale);
+    }
+    grid.restoreReadView(solver.voidFractionLocal(), &eps);
+    grid.restoreReadView(p_local, &p);
+  }
+  VecDestroy(&p_local);
+  REPORT("moving eps: |dM - J_drag - J_pressure| / (dt sum V (|drag| + |eps grad p|)) = "
+         << worst << "; momentum change across the eps updates " << worst_remap);
+  CHECK(worst_remap <= 1e-14);
+  double divergence;
+  REQUIRE(solver.maxDivergence(&divergence) == 0);
+  INFO("max |div(eps u) + deps/dt| = " << divergence);
+  CHECK(divergence <= 1e-9);
 }

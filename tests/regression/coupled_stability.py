@@ -11,10 +11,13 @@
      (particles implicit too) run 600 gas steps at that fixed step and stay bounded:
      every particle slower than free fall would make it (g t), the gas likewise;
      the total momentum of gas and particles grows only by gravity less buoyancy, (M_p -
-     rho_g V_p) g t: within 1e-6 semi-implicit (measured 1.6e-7: the exchange is exact; the rest is the
-     gas's convective momentum form, which conserves eps u only as eps changes smoothly),
+     rho_g V_p) g t: within 1e-10 semi-implicit (measured 1e-14: the drag and pressure
+     impulses are exchanged exactly and the gas momentum eps u is conserved, fluid/advection.h),
      within 1e-2 implicit (the particles feel the drag with their velocity of each DEM step,
-     the gas with that of the gas step's start);
+     the gas with that of the gas step's start: not conservative by design);
+   - the same semi-implicit case on 2 ranks with a force of 5 m/s2 upward on the gas
+     (-fluid_body_force, standing in for an imposed pressure gradient that only the gas
+     feels): the total momentum grows by (M_p - rho_g V_p) g t - rho_g V_gas f t, within 1e-10;
    - explicit at the same step is refused before it starts, with a message that names the
      limit and -coupling_scheme semi_implicit.
    - a gas step of 6 ms, longer than the particles' drag relaxation time m_p/beta_p (about
@@ -54,13 +57,27 @@ def main():
                ("-output_every", repr(steps * dt / 4)), ("-monitor_every", repr(steps * dt / 20))]
     for side in ("xlo", "xhi", "ylo", "yhi", "zlo", "zhi"):
         options.append(("-fluid_bc_" + side, "periodic"))
-    for scheme, tolerance in (("semi_implicit", 1e-6), ("implicit", 1e-2)):
-        run = common.run_tsunagi(args.tsunagi, args.work, scheme, options + [("-coupling_scheme", scheme)],
-                                 timeout=300)
+    gas_force = 5.0
+    cases = (("semi_implicit", "semi_implicit", 1e-10, [], None),
+             ("implicit", "implicit", 1e-2, [], None),
+             ("semi_implicit_2ranks_gas_force", "semi_implicit", 1e-10,
+              [("-fluid_body_force", "0,%r,0" % gas_force)], 2))
+    for name, scheme, tolerance, extra, ranks in cases:
+        run = common.run_tsunagi(args.tsunagi, args.work, name, options + [("-coupling_scheme", scheme)] + extra,
+                                 timeout=300, ranks=ranks)
         monitor = common.read_csv(os.path.join(run, "monitor.csv"))
         t = monitor["time"][-1]
         n = monitor["particles"][-1]
         mass = n * RHO_P * math.pi / 6 * D ** 3
+        solid_volume = n * math.pi / 6 * D ** 3
+        expected = (mass - RHO_G * solid_volume) * G * t
+        if extra:
+            expected -= RHO_G * (box[0] * box[1] * box[2] - solid_volume) * gas_force * t
+        momentum = monitor["particle_momentum_y"][-1] + monitor["gas_momentum_y"][-1]
+        checks.less("%s: |total momentum / ((M_p - rho_g V_p) g t%s) - 1|"
+                    % (name, " - rho_g V_gas f t" if extra else ""), abs(-momentum / expected - 1), tolerance)
+        if extra:
+            continue
         # Kinetic energies bounded by free fall from rest over t (v <= g t for every body).
         bound = 0.5 * mass * (G * t) ** 2
         finite = bool(np.all(np.isfinite(monitor["particle_kinetic_energy"])))
@@ -69,10 +86,6 @@ def main():
         gas_mass = RHO_G * box[0] * box[1] * box[2] * (1 - 0.3)
         checks.less("%s: gas kinetic energy / its free-fall bound" % scheme,
                     monitor["gas_kinetic_energy"][-1] / (0.5 * gas_mass * (G * t) ** 2), 1.0)
-        expected = (mass - n * RHO_G * math.pi / 6 * D ** 3) * G * t
-        momentum = monitor["particle_momentum_y"][-1] + monitor["gas_momentum_y"][-1]
-        checks.less("%s: |total momentum / ((M_p - rho_g V_p) g t) - 1|" % scheme, abs(-momentum / expected - 1),
-                    tolerance)
 
     # Explicit at the same step: refused up front.
     explicit = [(o, v) for o, v in options] + [("-coupling_scheme", "explicit")]
