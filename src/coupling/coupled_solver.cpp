@@ -116,6 +116,14 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
                               "reaction), implicit (also the particles implicit: for particles that relax "
                               "faster than a gas step), explicit (both explicit)",
                               &scheme));
+  std::string model;
+  PetscCall(options.getChoice("-coupling_model", "A", {"A", "B"},
+                              "averaged momentum equations: A (the gas carries -eps grad p, the particles the "
+                              "drag and -V_p grad p), B (the gas carries -grad p, the particles the drag / eps "
+                              "and no pressure gradient); Zhou et al. 2010 sets I and II",
+                              &model));
+  model_b_ = model == "B";
+  fluid_.setMomentumModel(model_b_ ? fluid::FluidSolver::MomentumModel::B : fluid::FluidSolver::MomentumModel::A);
   gas_implicit_ = scheme != "explicit";
   particles_implicit_ = scheme == "implicit";
   PetscBool two_way = PETSC_TRUE;
@@ -248,7 +256,9 @@ PetscErrorCode CoupledSolver::computeDrag() {
             const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return u[d](i, j, k); });
             slip2 += (gas - v[d]) * (gas - v[d]);
           }
-          const double b = law.beta(void_fraction, 2.0 * set.radius[(size_t)p], std::sqrt(slip2), rho, mu);
+          // Model B: the particle takes the drag law's force divided by ε.
+          const double b = law.beta(void_fraction, 2.0 * set.radius[(size_t)p], std::sqrt(slip2), rho, mu) /
+                           (model_b_ ? void_fraction : 1.0);
           particle_beta_[(size_t)p] = b;
           if (b > 0) relaxation_time_ = std::min(relaxation_time_, set.mass[(size_t)p] / b);
           // The transpose of the interpolation: what the particle takes from a face's gas,
@@ -328,9 +338,11 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
     PetscReal *e = &external[dem::kExternalWidth * P];
     for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
     double grad[3] = {0, 0, 0};
-    kernel_.weights(cells_, x, r, &weights);
-    for (const CellWeight &w : weights)
-      for (int d = 0; d < dim; ++d) grad[d] += w.weight * cellGradient(d, w.cell);
+    if (!model_b_) { // model B: the gas carries the whole pressure gradient
+      kernel_.weights(cells_, x, r, &weights);
+      for (const CellWeight &w : weights)
+        for (int d = 0; d < dim; ++d) grad[d] += w.weight * cellGradient(d, w.cell);
+    }
     for (int d = 0; d < dim; ++d) {
       const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return ubar[d](i, j, k); });
       e[dem::kExternalF + d] = -volume * grad[d] - rho * volume * gravity_[(size_t)d];

@@ -1,7 +1,13 @@
 #pragma once
 // The coupled scene's engine: DEM particles in the locally averaged gas (Anderson & Jackson
-// 1967; Tsuji, Kawaguchi & Tanaka 1993, "model A": the gas momentum equation carries -ε∇p,
-// the particles the drag β_p (u - v) plus the pressure-gradient force -V_p ∇p; drag.h).
+// 1967; Tsuji, Kawaguchi & Tanaka 1993). -coupling_model chooses the form of the averaged
+// momentum equations (Zhou, Kuang, Chu & Yu 2010, J. Fluid Mech. 661, sets I and II):
+//   A (default): gas ερ Du/Dt = -ε∇p - Σ f_d/V + ...; particle m dv/dt = f_d - V_p ∇p + ...
+//   B:           gas ερ Du/Dt = -∇p  - Σ (f_d/ε)/V + ...; particle m dv/dt = f_d/ε + ...
+// with f_d = β_p (u - v) the drag law's force (drag.h) and p without its hydrostatic part
+// (both models add the buoyancy -ρ_g V_p g to the particles). For a uniform bed both give
+// -∇p = n (m - ρ_g V_p) g; they differ where ε and p vary over a particle's surroundings. Below,
+// model B reads β_p/ε_p for β_p and drops the pressure-gradient force.
 //
 // One gas step Δt carries n = -coupling_interval DEM steps of Δt/n:
 //   1. ε^n from the particles' volume (solid_projection.h, -coupling_projection kernel),
@@ -12,8 +18,8 @@
 //      gas faces with the same trilinear weights, per unit volume: β_f, (βv)_f.
 //   3. The gas step with the drag -β_f (u - v_f)/(ε ρ) in its momentum equation, implicit
 //      (-coupling_scheme semi_implicit, default, and implicit) or explicit (fluid_solver.h).
-//   4. Each particle's forcing for its n steps: the pressure-gradient force -V_p ∇p^{n+1}
-//      and the buoyancy -ρ_g V_p g (the gas pressure excludes the hydrostatic ρ_g g part),
+//   4. Each particle's forcing for its n steps: the pressure-gradient force -V_p ∇p̄ (model
+//      A; p̄ the pressure that acted on the gas over its step, fluid_solver.h) and the buoyancy -ρ_g V_p g (the gas pressure excludes the hydrostatic ρ_g g part),
 //      and the drag with ū the gas velocity the gas's own drag acted on over the step,
 //      interpolated with the weights of step 2:
 //        semi_implicit, explicit: β_p (ū - v_p^n), held over the n steps. Summed over the
@@ -94,6 +100,7 @@ private:
   PetscInt interval_ = 10;
   bool gas_implicit_ = true, particles_implicit_ = false; // -coupling_scheme
   bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
+  bool model_b_ = false; // -coupling_model B
   double eps_min_ = 0.3;
   double depth_ = 1.0;       // m: the cells' depth in 2D (the DEM box's z extent)
   double cell_volume_ = 1.0; // m³

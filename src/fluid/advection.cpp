@@ -158,7 +158,8 @@ void addViscousTendency(const TendencyInput &in, int d, const ArrayView &out) {
 }
 
 void subtractPressureGradient(const MacGrid &grid, const bool fixes_normal[6], int d,
-                              const ArrayView &pressure, double scale, const ArrayView &out) {
+                              const ArrayView &pressure, double scale, const ArrayView &out,
+                              const ArrayView *divide_by) {
   const IndexBox box = grid.ownedFaces(d);
   const FixedFaces fixed(grid, fixes_normal, d);
   const PetscInt sp = pressure.stride(d);
@@ -167,7 +168,8 @@ void subtractPressureGradient(const MacGrid &grid, const bool fixes_normal[6], i
     const PetscInt index[3] = {i, j, k};
     if (fixed.contains(index[d])) return;
     const PetscScalar *P = pressure.data + pressure.offset(i, j, k);
-    out(i, j, k) -= factor * (P[0] - P[-sp]);
+    const double gradient = factor * (P[0] - P[-sp]);
+    out(i, j, k) -= divide_by ? gradient / faceVoidFraction(*divide_by, {i, j, k}, d) : gradient;
   });
 }
 

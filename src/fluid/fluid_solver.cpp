@@ -304,7 +304,8 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
     ArrayView out;
     PetscCall(grid_.getView(grid_.faceDM(d), work_[d], false, &out));
     advection_kernel_(in, d, out);
-    subtractPressureGradient(grid_, fixes_normal_, d, p, 1.0 / params_.density, out);
+    subtractPressureGradient(grid_, fixes_normal_, d, p, 1.0 / params_.density, out,
+                             model_ == MomentumModel::B ? &eps : nullptr);
     if (explicit_drag) PetscCall(drag_.addTendency(d, params_.density, eps, in.velocity[d], out));
     PetscCall(grid_.restoreView(work_[d], &out));
   }
@@ -354,9 +355,11 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
   // assemblies (pressure.cpp), since its set-up costs more than the solves. Keeping the two
   // stages' operators would pay only with a fixed Δt and fixed β, which a coupled run does not
   // have (β changes as the particles move).
+  // Model B's -∇p/(ερ) is a mobility 1/ε_f of its own, also without a drag.
   ArrayView mobility[3];
-  if (implicit_drag) {
-    PetscCall(drag_.updateMobility(dt_eff, params_.density, eps));
+  const bool has_mobility = implicit_drag || model_ == MomentumModel::B;
+  if (has_mobility) {
+    PetscCall(drag_.updateMobility(dt_eff, params_.density, eps, model_ == MomentumModel::B));
     PetscCall(drag_.getMobilityViews(mobility));
     PetscCall(pressure_.assemble(eps, mobility));
     pressure_has_mobility_ = true;
@@ -367,8 +370,8 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
     pressure_stale_ = false;
   }
   PetscCall(pressure_.project(dt_eff, params_.density, eps, local_, velocity_, void_fraction_rate_,
-                              pressure_field_, true, implicit_drag ? mobility : nullptr));
-  if (implicit_drag) PetscCall(drag_.restoreMobilityViews(mobility));
+                              pressure_field_, true, has_mobility ? mobility : nullptr));
+  if (has_mobility) PetscCall(drag_.restoreMobilityViews(mobility));
   PetscCall(PetscLogStagePop());
   PetscCall(PetscTime(&t1));
   timings_.pressure += t1 - t0;

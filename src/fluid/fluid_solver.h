@@ -16,7 +16,11 @@
 // sets the void fraction ε and its rate ∂ε/∂t (setVoidFraction), so that the projection
 // enforces ∂ε/∂t + ∇·(ε u) = 0, and the particle drag -β (u - v)/(ε ρ) per face
 // (setParticleDrag, particle_drag.h), semi-implicit within each stage or explicit in T.
-// Both stay in force, unchanged, until set again.
+// Both stay in force, unchanged, until set again. The pressure force on the gas is -ε∇p in
+// model A (the interstitial form above, -∇p/ρ per unit gas mass) and -∇p in model B (set II
+// of Zhou et al. 2010, J. Fluid Mech. 661: the particles then feel no pressure gradient and
+// the drag divided by ε), chosen by setMomentumModel; B's -∇p/(ερ) scales the predictor's
+// pressure gradient and the projection's mobility by 1/ε_f.
 #include "core/options.h"
 #include "core/output.h"
 #include "fluid/advection.h"
@@ -79,6 +83,13 @@ public:
   // Δt), else explicit (limits the step to Δt ≤ ε_f ρ / β_f). beta == nullptr removes it.
   // Ignored on faces a boundary fixes (walls, inlets): the gas there is not updated.
   PetscErrorCode setParticleDrag(Vec beta[3], Vec beta_velocity[3], bool implicit);
+  // Model A (the default) or B of the averaged momentum equation, for the next steps.
+  enum class MomentumModel { A, B };
+  void setMomentumModel(MomentumModel model) {
+    if (model != model_) pressure_stale_ = true;
+    model_ = model;
+  }
+  MomentumModel momentumModel() const { return model_; }
   // ū_f, the face velocity the drag acted on during the last step, averaged as Heun's two
   // stages weight it (fluid_solver.cpp derives it): the gas received the drag impulse
   //     J = -Δt Σ_f V_f [β_f ū_f - (βv)_f]      (N s; N s/m per unit depth in 2D)
@@ -89,9 +100,10 @@ public:
   // The gas pressure p (Pa), global vector of grid().cellDM() (read only).
   Vec pressure() const { return pressure_field_; }
   // p̄, the pressure whose gradient acted on the gas over the last step, as Heun's stages
-  // weight it (fluid_solver.cpp): face f received -Δt V_f ε_f (∂p̄/∂x_d)_f. A force on the
-  // particles of -Δt Σ V_p ∇p̄ from the same face gradients then exchanges the pressure
-  // impulse exactly (read only, global vector of grid().cellDM()).
+  // weight it (fluid_solver.cpp): face f received -Δt V_f ε_f (∂p̄/∂x_d)_f in model A (a
+  // force on the particles of -Δt Σ V_p ∇p̄ from the same face gradients then exchanges the
+  // pressure impulse exactly), -Δt V_f (∂p̄/∂x_d)_f in model B (read only, global vector of
+  // grid().cellDM()).
   Vec stepMeanPressure() const { return step_mean_pressure_; }
   // The current velocity as ghosted local vectors of grid().faceDM(d) with the boundary
   // ghosts filled, refreshed by this call (collective), for interpolation to the particles.
@@ -141,6 +153,7 @@ private:
   ImplicitViscousSolver viscous_;
   TendencyKernel advection_kernel_ = nullptr;
   bool fixes_normal_[6] = {false, false, false, false, false, false};
+  MomentumModel model_ = MomentumModel::A;
 
   Vec velocity_[3] = {nullptr, nullptr, nullptr};  // state, face DMDAs
   Vec old_velocity_[3] = {nullptr, nullptr, nullptr};

@@ -124,17 +124,20 @@ PetscErrorCode ParticleDrag::relax(double h, double density, const ArrayView &ep
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleDrag::updateMobility(double h, double density, const ArrayView &eps) {
+PetscErrorCode ParticleDrag::updateMobility(double h, double density, const ArrayView &eps,
+                                            bool divide_by_void_fraction) {
   PetscFunctionBeginUser;
   const MacGrid &grid = *grid_;
   for (int d = 0; d < grid.dim(); ++d) {
     ArrayView b, m;
     PetscCall(grid.getReadView(grid.faceDM(d), beta_[d], false, &b));
     PetscCall(grid.getView(grid.faceDM(d), mobility_[d], false, &m));
-    // m_f = 1 / (1 + h β_f/(ε_f ρ)); 1 on fixed faces (β = 0 there).
+    // m_f = c_f / (1 + h β_f/(ε_f ρ)); c_f on fixed faces (β = 0 there).
+    const double relaxing = active_ && implicit_ ? h : 0.0;
     forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
       const Index p = {i, j, k};
-      m(p) = 1.0 / (1.0 + h * b(p) / (faceVoidFraction(eps, p, d) * density));
+      const double eps_f = faceVoidFraction(eps, p, d);
+      m(p) = (divide_by_void_fraction ? 1.0 / eps_f : 1.0) / (1.0 + relaxing * b(p) / (eps_f * density));
     });
     PetscCall(grid.restoreView(mobility_[d], &m));
     PetscCall(grid.restoreReadView(beta_[d], &b));

@@ -51,9 +51,12 @@ public:
   // Semi-implicit form without an implicit viscous term: u ← (u + h βv/(ε_f ρ)) / (1 + α)
   // on the owned faces of the global vectors u.
   PetscErrorCode relax(double h, double density, const ArrayView &eps, Vec u[3]) const;
-  // m_f = 1/(1 + α_f) for step h into ghosted face vectors (ghosts exchanged): the mobility
-  // the projection uses after relax(); getMobilityViews() gives read views of them.
-  PetscErrorCode updateMobility(double h, double density, const ArrayView &eps);
+  // m_f = c_f/(1 + α_f) for step h into ghosted face vectors (ghosts exchanged): the mobility
+  // the projection uses after relax(); getMobilityViews() gives read views of them. α_f = 0
+  // unless the drag is active and semi-implicit; c_f = 1/ε_f with divide_by_void_fraction
+  // (model B's pressure force, fluid_solver.h), else 1.
+  PetscErrorCode updateMobility(double h, double density, const ArrayView &eps,
+                                bool divide_by_void_fraction);
   PetscErrorCode getMobilityViews(ArrayView views[3]) const;
   PetscErrorCode restoreMobilityViews(ArrayView views[3]) const;
   // Largest explicit step, min over faces with β > 0 of ε_f ρ / β_f (INFINITY if none);

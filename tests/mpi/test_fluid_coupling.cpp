@@ -134,7 +134,8 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
   // A 2D channel with slip walls, inlet at xlo, outlet (p = 0) at xhi, filled with a bed of
   // ε = 0.4. The superficial velocity U = 0.1 m/s is an interstitial u = U/ε = 0.25 m/s, which
   // the inlet imposes (it sets the face velocity, the interstitial one). At steady state
-  // -∂p/∂x = β (u - v)/ε on every face. The semi-implicit step is exact for any α: after
+  // -∂p/∂x = β (u - v)/ε on every face (model A; model B, whose gas carries -∇p: β (u - v)).
+  // The semi-implicit step is exact for any α: after
   // the first stage already, up to the pressure solver's tolerance (rtol 1e-12; the
   // gradient is a difference of pressures ~20 times larger, so 1e-8 leaves 1e4 of margin).
   const double eps = 0.4, u = 0.25, rho = 1.0, beta0 = 500.0;
@@ -144,13 +145,16 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
     bool implicit;
     bool varying; // β = β0 (1 + x) and v = 0.1 m/s instead of uniform β0, v = 0
     const char *extra;
+    bool model_b = false; // -∇p on the gas: dp/dx = -β (u - v), not -β (u - v)/ε
   };
   const Case cases[] = {{"semi-implicit, alpha 0.01", 0.01, true, false, ""},
                         {"semi-implicit, alpha 100", 100, true, false, ""},
                         {"explicit, alpha 0.01", 0.01, false, false, ""},
                         {"semi-implicit, alpha 100, beta(x), v = 0.1", 100, true, true, ""},
                         {"semi-implicit with implicit viscosity, alpha 100", 100, true, true,
-                         " -fluid_viscous implicit"}};
+                         " -fluid_viscous implicit"},
+                        {"model B, semi-implicit, alpha 100, beta(x), v = 0.1", 100, true, true, "", true},
+                        {"model B, explicit, alpha 0.01", 0.01, false, false, "", true}};
   for (const Case &c : cases) {
     INFO(c.name);
     FluidSolver solver;
@@ -163,6 +167,7 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
                 solver) == 0);
     const MacGrid &grid = solver.grid();
     setVoidFraction(solver, eps);
+    if (c.model_b) solver.setMomentumModel(FluidSolver::MomentumModel::B);
     const double v = c.varying ? 0.1 : 0.0;
     const Field beta = [&](double x, double, double) {
       return beta0 * (c.varying ? 1.0 + x : 1.0);
@@ -199,7 +204,7 @@ TEST_CASE("Packed column: the pressure gradient balances the drag for any step",
     forEachIndex(grid.ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
       auto check = [&](PetscInt face, double high, double low) {
         const double x = grid.facePosition(0, 0, face);
-        const double expected = -beta(x, 0, 0) * (u - v) / eps;
+        const double expected = -beta(x, 0, 0) * (u - v) / (c.model_b ? 1.0 : eps);
         worst = std::max(worst, std::fabs((high - low) / h - expected) / std::fabs(expected));
       };
       if (i > 0)

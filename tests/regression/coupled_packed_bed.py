@@ -16,7 +16,11 @@ Measured: -monitor_pressure_drop between y = 20 mm and y = 40 mm (inside the bed
 from its ends), divided by 20 mm, after the flow is steady (the last two monitor rows agree
 to 1e-6). Tolerance 3 % (the issue's). Re = rho U d / mu (superficial).
 Also, the semi-implicit drag's answer must not depend on the time step: the Re = 100 case is
-run again at a quarter of the step (the same pressure drop within 1e-6 relative).
+run again at a quarter of the step (the same pressure drop within 1e-6 relative). And model B
+of the averaged equations (-coupling_model B: the gas carries -grad p and the drag beta_p/eps
+per particle) has the same uniform-bed balance, -dp/dy = n (beta_p/eps) (U/eps): the Re = 10
+case again with it gives the same drop within 1e-6 relative (a wrong eps factor in the
+gas's pressure force or in the drag would change it by a factor eps = 0.48).
 """
 import math
 import os
@@ -40,7 +44,8 @@ def main():
     checks = common.Checks()
     rows = []
     drops = {}
-    for re, dt_scale in ((1.0, 1.0), (10.0, 1.0), (100.0, 1.0), (100.0, 0.25)):
+    for re, dt_scale, model in ((1.0, 1.0, "A"), (10.0, 1.0, "A"), (100.0, 1.0, "A"), (100.0, 0.25, "A"),
+                                (10.0, 1.0, "B")):
         U = re * MU / (RHO * D)
         # A fixed step below the CFL limit of the bed (interstitial U/eps).
         dt = dt_scale * 0.25 * H / (U / EPS)
@@ -54,24 +59,27 @@ def main():
                    ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U, 0.0])),
                    ("-fluid_bc_yhi", "outlet"),
                    ("-monitor_pressure_drop", "0.020,0.040"),
-                   ("-dt", repr(dt)), ("-end_time", repr(40 * dt / dt_scale)), ("-output_every", repr(5 * dt))]
-        name = "bed_re%g%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale)
+                   ("-dt", repr(dt)), ("-end_time", repr(40 * dt / dt_scale)), ("-output_every", repr(5 * dt)),
+                   ("-coupling_model", model)]
+        name = "bed_re%g%s%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale, "" if model == "A" else "_B")
         run = common.run_tsunagi(args.tsunagi, args.work, name, options, timeout=300)
         monitor = common.read_csv(os.path.join(run, "monitor.csv"))
         drop = monitor["pressure_drop"]
         measured = drop[-1] / 0.020
         expected = ergun(U)
         steady = abs(drop[-1] - drop[-2]) / abs(drop[-1])
-        drops[(re, dt_scale)] = drop[-1]
-        rows.append(("%g" % re, "%g" % dt_scale, "%.5g" % U, "%.6g" % expected, "%.6g" % measured,
+        drops[(re, dt_scale, model)] = drop[-1]
+        rows.append(("%g" % re, "%g" % dt_scale, model, "%.5g" % U, "%.6g" % expected, "%.6g" % measured,
                      "%.2e" % (measured / expected - 1)))
-        if dt_scale == 1.0:
+        if dt_scale == 1.0 and model == "A":
             checks.less("Re = %g: |(-dp/dy) / Ergun - 1|" % re, abs(measured / expected - 1), 0.03)
             checks.less("Re = %g: steady (last change of the drop, relative)" % re, steady, 1e-6)
     checks.less("Re = 100: the drop at dt/4 against dt (relative)",
-                abs(drops[(100.0, 0.25)] / drops[(100.0, 1.0)] - 1), 1e-6)
+                abs(drops[(100.0, 0.25, "A")] / drops[(100.0, 1.0, "A")] - 1), 1e-6)
+    checks.less("Re = 10: the drop of model B against model A (relative)",
+                abs(drops[(10.0, 1.0, "B")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
     print()
-    common.print_table(("Re", "dt scale", "U (m/s)", "Ergun (Pa/m)", "measured (Pa/m)", "relative error"), rows)
+    common.print_table(("Re", "dt scale", "model", "U (m/s)", "Ergun (Pa/m)", "measured (Pa/m)", "relative error"), rows)
     return checks.finish("Fixed packed bed against Ergun", started)
 
 

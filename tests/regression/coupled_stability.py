@@ -18,6 +18,8 @@
    - the same semi-implicit case on 2 ranks with a force of 5 m/s2 upward on the gas
      (-fluid_body_force, standing in for an imposed pressure gradient that only the gas
      feels): the total momentum grows by (M_p - rho_g V_p) g t - rho_g V_gas f t, within 1e-10;
+   - the semi-implicit case with model B (-coupling_model B: the gas takes -grad p, the
+     particles the drag / eps and no pressure gradient): momentum as above, within 1e-10;
    - explicit at the same step is refused before it starts, with a message that names the
      limit and -coupling_scheme semi_implicit.
    - a gas step of 6 ms, longer than the particles' drag relaxation time m_p/beta_p (about
@@ -61,7 +63,8 @@ def main():
     cases = (("semi_implicit", "semi_implicit", 1e-10, [], None),
              ("implicit", "implicit", 1e-2, [], None),
              ("semi_implicit_2ranks_gas_force", "semi_implicit", 1e-10,
-              [("-fluid_body_force", "0,%r,0" % gas_force)], 2))
+              [("-fluid_body_force", "0,%r,0" % gas_force)], 2),
+             ("semi_implicit_model_B", "semi_implicit", 1e-10, [("-coupling_model", "B")], None))
     for name, scheme, tolerance, extra, ranks in cases:
         run = common.run_tsunagi(args.tsunagi, args.work, name, options + [("-coupling_scheme", scheme)] + extra,
                                  timeout=300, ranks=ranks)
@@ -71,11 +74,12 @@ def main():
         mass = n * RHO_P * math.pi / 6 * D ** 3
         solid_volume = n * math.pi / 6 * D ** 3
         expected = (mass - RHO_G * solid_volume) * G * t
-        if extra:
+        if name.endswith("gas_force"):
             expected -= RHO_G * (box[0] * box[1] * box[2] - solid_volume) * gas_force * t
         momentum = monitor["particle_momentum_y"][-1] + monitor["gas_momentum_y"][-1]
         checks.less("%s: |total momentum / ((M_p - rho_g V_p) g t%s) - 1|"
-                    % (name, " - rho_g V_gas f t" if extra else ""), abs(-momentum / expected - 1), tolerance)
+                    % (name, " - rho_g V_gas f t" if name.endswith("gas_force") else ""),
+                    abs(-momentum / expected - 1), tolerance)
         if extra:
             continue
         # Kinetic energies bounded by free fall from rest over t (v <= g t for every body).
