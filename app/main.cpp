@@ -200,7 +200,9 @@ public:
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
     PetscFunctionBeginUser;
-    PetscCall(solver_.fluid().writeFields(dir_, index, time));
+    std::vector<fluid::FluidSolver::OutputField> solid;
+    PetscCall(solver_.outputFields(&solid));
+    PetscCall(solver_.fluid().writeFields(dir_, index, time, solid));
     PetscCall(solver_.dem().writeParticles(dir_, index, time));
     PetscFunctionReturn(0);
   }

@@ -21,7 +21,10 @@ std::string joinReals(const std::vector<double> &values) {
 } // namespace
 
 CoupledSolver::~CoupledSolver() {
-  for (Vec *v : {&solid_, &eps_, &eps_previous_, &eps_rate_, &eps_local_, &pressure_local_}) VecDestroy(v);
+  for (Vec *v : {&solid_, &eps_, &eps_previous_, &eps_rate_, &eps_local_, &pressure_local_, &output_fraction_,
+                 &output_velocity_})
+    VecDestroy(v);
+  for (Vec &v : output_component_) VecDestroy(&v);
   for (int d = 0; d < 3; ++d)
     for (Vec *v : {&beta_[d], &beta_velocity_[d], &beta_local_[d], &beta_velocity_local_[d], &drag_velocity_[d],
                    &drag_velocity_local_[d]})
@@ -365,6 +368,25 @@ PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
   const double dt_particles = dt / (double)interval_;
   for (PetscInt s = 0; s < interval_; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
   last_dt_ = dt;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::outputFields(std::vector<fluid::FluidSolver::OutputField> *fields) {
+  PetscFunctionBeginUser;
+  const fluid::MacGrid &grid = fluid_.grid();
+  if (!output_fraction_) {
+    PetscCall(DMCreateGlobalVector(grid.cellDM(), &output_fraction_));
+    PetscCall(DMCreateGlobalVector(grid.cellVectorDM(), &output_velocity_));
+    for (Vec &v : output_component_) PetscCall(VecDuplicate(output_fraction_, &v));
+  }
+  PetscCall(projection_.projectVolume(dem_.particles(), output_fraction_));
+  PetscCall(projection_.solidVelocity(dem_.particles(), output_fraction_, output_component_));
+  PetscCall(VecScale(output_fraction_, 1.0 / cell_volume_));
+  PetscCall(VecSet(output_velocity_, 0.0));
+  for (int d = 0; d < grid.dim(); ++d) PetscCall(VecStrideScatter(output_component_[d], d, output_velocity_, INSERT_VALUES));
+  fields->clear();
+  fields->push_back({"solid_fraction", output_fraction_, 1});
+  fields->push_back({"solid_velocity", output_velocity_, 3});
   PetscFunctionReturn(0);
 }
 

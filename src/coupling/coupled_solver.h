@@ -74,6 +74,11 @@ public:
   PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
   PetscErrorCode advance(PetscReal time, PetscReal dt);
   PetscErrorCode diagnostics(CouplingDiagnostics *d);
+  // The particles' fields on the gas cells for the output, from the current particles with
+  // the -coupling_projection kernel: solid_fraction (V_solid/V_cell, not bounded) and
+  // solid_velocity (the solid-volume-weighted mean particle velocity, 0 where no solid).
+  // Valid until the next call.
+  PetscErrorCode outputFields(std::vector<fluid::FluidSolver::OutputField> *fields);
   bool monitorsPressureDrop() const { return has_pressure_planes_; }
   PetscInt interval() const { return interval_; }
   fluid::FluidSolver &fluid() { return fluid_; }
@@ -115,6 +120,8 @@ private:
   Vec beta_local_[3] = {nullptr, nullptr, nullptr}, beta_velocity_local_[3] = {nullptr, nullptr, nullptr};
   Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}, drag_velocity_local_[3] = {nullptr, nullptr, nullptr};
   Vec pressure_local_ = nullptr;
+  Vec output_fraction_ = nullptr, output_velocity_ = nullptr; // outputFields(): cellDM, cellVectorDM
+  Vec output_component_[3] = {nullptr, nullptr, nullptr};
   std::vector<double> particle_beta_; // β_p of the owned particles at step 2 (their order then)
   double relaxation_time_ = INFINITY; // smallest m_p/β_p of the owned particles at step 2 (s)
   double last_dt_ = 0;                // the previous gas step (0: none yet)

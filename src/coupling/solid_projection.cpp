@@ -36,17 +36,16 @@ PetscErrorCode SolidProjection::setUp(const fluid::MacGrid &grid, const Projecti
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles, Vec solid) {
-  const double pi = 3.14159265358979323846;
+PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
+                                        const std::function<double(PetscInt)> &quantity, Vec out) {
   fluid::ArrayView view;
   PetscFunctionBeginUser;
   PetscCall(VecSet(local_, 0.0));
   PetscCall(grid_->getView(grid_->cellDM(), local_, true, &view));
   PetscInt outside = -1;
   for (PetscInt p = 0; p < particles.local && outside < 0; ++p) {
-    const double r = particles.radius[p];
-    const double volume = 4.0 / 3.0 * pi * r * r * r;
-    kernel_.weights(cells_, &particles.position[3 * p], r, &weights_);
+    const double q = quantity(p);
+    kernel_.weights(cells_, &particles.position[3 * p], particles.radius[p], &weights_);
     for (const CellWeight &w : weights_) {
       bool in = true;
       for (int a = 0; a < 3; ++a) in = in && w.cell[a] >= view.start[a] && w.cell[a] < view.start[a] + view.size[a];
@@ -54,18 +53,46 @@ PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles,
         outside = p;
         break;
       }
-      view(w.cell[0], w.cell[1], w.cell[2]) += w.weight * volume;
+      view(w.cell[0], w.cell[1], w.cell[2]) += w.weight * q;
     }
   }
   PetscCall(grid_->restoreView(local_, &view));
   PetscInt any = outside;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)solid)));
-  PetscCheck(any < 0, PetscObjectComm((PetscObject)solid), PETSC_ERR_ARG_OUTOFRANGE,
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)out)));
+  PetscCheck(any < 0, PetscObjectComm((PetscObject)out), PETSC_ERR_ARG_OUTOFRANGE,
              "A particle's projection reaches beyond the ghost cells of its rank (particle drifted too far "
              "from its block between migrations, or a kernel wider than the stencil): use larger gas cells, "
              "a smaller -dem_skin or the pcm kernel");
-  PetscCall(VecSet(solid, 0.0));
-  PetscCall(DMLocalToGlobal(grid_->cellDM(), local_, ADD_VALUES, solid));
+  PetscCall(VecSet(out, 0.0));
+  PetscCall(DMLocalToGlobal(grid_->cellDM(), local_, ADD_VALUES, out));
+  PetscFunctionReturn(0);
+}
+
+static double sphereVolume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+
+PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles, Vec solid) {
+  PetscFunctionBeginUser;
+  PetscCall(project(particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]); }, solid));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SolidProjection::solidVelocity(const dem::ParticleSet &particles, Vec solid, Vec velocity[3]) {
+  PetscFunctionBeginUser;
+  for (int d = 0; d < grid_->dim(); ++d) {
+    PetscCall(project(
+        particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]) * particles.velocity[3 * p + d]; },
+        velocity[d]));
+    // Momentum per solid volume where there is solid.
+    PetscInt n;
+    const PetscScalar *s;
+    PetscScalar *v;
+    PetscCall(VecGetLocalSize(solid, &n));
+    PetscCall(VecGetArrayRead(solid, &s));
+    PetscCall(VecGetArray(velocity[d], &v));
+    for (PetscInt c = 0; c < n; ++c) v[c] = s[c] > 0 ? v[c] / s[c] : 0.0;
+    PetscCall(VecRestoreArray(velocity[d], &v));
+    PetscCall(VecRestoreArrayRead(solid, &s));
+  }
   PetscFunctionReturn(0);
 }
 

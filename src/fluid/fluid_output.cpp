@@ -8,9 +8,16 @@
 
 namespace tsunagi::fluid {
 
-PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, double time) {
+PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, double time,
+                                        const std::vector<OutputField> &extra) {
   PetscFunctionBeginUser;
   const int dim = grid_.dim();
+  std::string names;
+  for (const OutputField &f : extra) names += f.name + ",";
+  PetscCheck(!xdmf_ || names == extra_output_names_, comm_, PETSC_ERR_PLIB,
+             "writeFields: the extra fields changed between outputs (%s, then %s)", extra_output_names_.c_str(),
+             names.c_str());
+  extra_output_names_ = names;
   if (!xdmf_) {
     XdmfGrid g;
     g.dim = dim;
@@ -19,10 +26,10 @@ PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, 
       g.origin[a] = grid_.spec().origin[a];
       g.spacing[a] = grid_.spacing(a);
     }
-    xdmf_ = std::make_unique<XdmfTimeSeries>(
-        g, std::vector<XdmfAttribute>{{"velocity", "/velocity", 3},
-                                      {"pressure", "/pressure", 1},
-                                      {"void_fraction", "/void_fraction", 1}});
+    std::vector<XdmfAttribute> attributes{
+        {"velocity", "/velocity", 3}, {"pressure", "/pressure", 1}, {"void_fraction", "/void_fraction", 1}};
+    for (const OutputField &f : extra) attributes.push_back({f.name, "/" + f.name, f.components});
+    xdmf_ = std::make_unique<XdmfTimeSeries>(g, attributes);
   }
   PetscCall(updateVelocityGhosts(velocity_, time_));
   // Velocity at cell centres: the mean of the two faces of each component.
@@ -61,6 +68,10 @@ PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, 
   PetscCall(VecView(pressure_field_, viewer));
   PetscCall(PetscObjectSetName((PetscObject)void_fraction_, "void_fraction"));
   PetscCall(VecView(void_fraction_, viewer));
+  for (const OutputField &f : extra) {
+    PetscCall(PetscObjectSetName((PetscObject)f.field, f.name.c_str()));
+    PetscCall(VecView(f.field, viewer));
+  }
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_REAL, &time));
   PetscCall(PetscViewerDestroy(&viewer));
   PetscCall(xdmf_->addStep(comm_, dir + "/fields.xmf", time, name));

@@ -122,8 +122,17 @@ public:
   // one value per name in `names` (u, v[, w], p, void_fraction).
   PetscErrorCode sample(const std::vector<std::array<double, 3>> &points,
                         std::vector<std::string> *names, std::vector<double> *values);
-  // Writes <dir>/fields_<index>.h5 and updates <dir>/fields.xmf.
-  PetscErrorCode writeFields(const std::string &dir, PetscInt index, double time);
+  // A cell field another module adds to the output: a global vector of grid().cellDM()
+  // (1 component) or grid().cellVectorDM() (3), shown in ParaView under `name`.
+  struct OutputField {
+    std::string name;
+    Vec field;
+    int components;
+  };
+  // Writes <dir>/fields_<index>.h5 (velocity, pressure, void fraction, then `extra`) and
+  // updates <dir>/fields.xmf. `extra` must name the same fields at every call.
+  PetscErrorCode writeFields(const std::string &dir, PetscInt index, double time,
+                             const std::vector<OutputField> &extra = {});
 
   const MacGrid &grid() const { return grid_; }
   const FluidParameters &parameters() const { return params_; }
@@ -173,6 +182,7 @@ private:
   bool pressure_stale_ = false, pressure_has_mobility_ = false;
   Vec cell_velocity_ = nullptr;                     // output: velocity at cell centres
   std::unique_ptr<XdmfTimeSeries> xdmf_;
+  std::string extra_output_names_; // the extra output fields of the first call
 
   double time_ = 0; // time of the state in velocity_
   FluidTimings timings_;

@@ -42,6 +42,8 @@ TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]")
     if (decomposition.owner(p.data()) != rank) continue;
     set.position.insert(set.position.end(), {p[0], p[1], p[2]});
     set.radius.push_back(p[3]);
+    // A velocity varying from particle to particle (for the solid velocity).
+    set.velocity.insert(set.velocity.end(), {p[1] - 0.05, 2.0 * p[0], -p[2]});
     ++set.local;
   }
   const double pi = 3.14159265358979323846;
@@ -98,6 +100,39 @@ TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]")
     PetscReal lowest;
     VecMin(eps, nullptr, &lowest);
     CHECK(lowest == Approx(eps_min));
+
+    // Another quantity through the same weights (a heat source, say): its total too.
+    Vec source;
+    VecDuplicate(solid, &source);
+    REQUIRE(projection.project(set, [&](PetscInt q) { return 1.0 + 10.0 * set.position[(size_t)(3 * q)]; },
+                               source) == 0);
+    double source_total = 0;
+    for (const auto &p : all) source_total += 1.0 + 10.0 * p[0];
+    VecSum(source, &sum);
+    CHECK(sum == Approx(source_total).epsilon(1e-13));
+    // Solid velocity: Σ_c V_solid,c u_s,c is the particles' Σ V_p v_p, per component.
+    Vec velocity[3];
+    for (Vec &v : velocity) VecDuplicate(solid, &v);
+    REQUIRE(projection.solidVelocity(set, solid, velocity) == 0);
+    for (int d = 0; d < 3; ++d) {
+      double expected = 0, magnitude = 0;
+      for (const auto &p : all) {
+        const double v = d == 0 ? p[1] - 0.05 : d == 1 ? 2.0 * p[0] : -p[2];
+        const double volume = 4.0 / 3.0 * pi * p[3] * p[3] * p[3];
+        expected += volume * v;
+        magnitude += volume * std::fabs(v);
+      }
+      Vec momentum;
+      VecDuplicate(solid, &momentum);
+      VecPointwiseMult(momentum, solid, velocity[d]);
+      PetscScalar measured;
+      VecSum(momentum, &measured);
+      INFO("component " << d << ": solid momentum " << measured << ", particles " << expected);
+      CHECK(std::fabs(measured - expected) <= 1e-13 * magnitude);
+      VecDestroy(&momentum);
+    }
+    for (Vec &v : velocity) VecDestroy(&v);
+    VecDestroy(&source);
     VecDestroy(&solid);
     VecDestroy(&eps);
   }

@@ -37,21 +37,36 @@ import common
 
 RHO_G, MU, G = 1.2, 1.8e-5, 9.81
 D, RHO_P = 1e-3, 2500.0
-W, HEIGHT = 8e-3, 60e-3
-START, RAMP, U_MAX, HOLD = 0.15, 2.0, 1.0, 1.0
+HEIGHT = 60e-3
+START, RAMP = 0.15, 2.0
+
+
+def add_arguments(parser):
+    parser.add_argument("--cells", type=int, default=4, help="gas cells (2 mm) across the column, each way")
+    parser.add_argument("--source", choices=("lattice", "random"), default="lattice",
+                        help="initial particles: a loose lattice, or a random packing at solid fraction 0.3")
+    parser.add_argument("--bed", type=float, default=0.025, help="height of the initial particle region (m)")
+    parser.add_argument("--hold", type=float, default=1.0, help="time held at U_max after the ramp (s)")
+    parser.add_argument("--ranks", type=int, default=None, help="MPI ranks")
+    parser.add_argument("--u-max", type=float, default=1.0, help="superficial velocity at the end of the ramp (m/s)")
 
 
 def main():
-    args = common.parse_arguments(__doc__.splitlines()[0])
+    args = common.parse_arguments(__doc__.splitlines()[0], add_arguments)
     started = time.monotonic()
     checks = common.Checks()
+    W, HOLD, U_MAX = 2e-3 * args.cells, args.hold, args.u_max
     profile = "max(0,min(1,(t-%r)/%r))" % (START, RAMP)
-    options = [("-particles", None), ("-fluid", None), ("-dem_source", "lattice"), ("-dem_lattice_gap", "0.05"),
+    if args.source == "lattice":
+        source = [("-dem_source", "lattice"), ("-dem_lattice_gap", "0.05")]
+    else:
+        source = [("-dem_source", "random"), ("-dem_solid_fraction", "0.3")]
+    options = [("-particles", None), ("-fluid", None)] + source + [
                ("-dem_size_parameters", repr(D)),
-               ("-dem_source_region", common.csv_list([0, 0.005, 0, W, 0.030, W])),
+               ("-dem_source_region", common.csv_list([0, 0.005, 0, W, 0.005 + args.bed, W])),
                ("-dem_wall_planes", "0,0.004,0,0,1,0"), ("-dem_density", repr(RHO_P)), ("-dem_young", "1e5"),
                ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
-               ("-fluid_grid", "4,30,4"), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
+               ("-fluid_grid", "%d,30,%d" % (args.cells, args.cells)), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
                ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),
                ("-fluid_bc_xlo", "periodic"), ("-fluid_bc_xhi", "periodic"),
                ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
@@ -59,7 +74,7 @@ def main():
                ("-fluid_bc_ylo_profile", profile), ("-fluid_bc_yhi", "outlet"),
                ("-monitor_pressure_drop", "0.003,0.056"), ("-coupling_interval", "10"),
                ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.5"), ("-monitor_every", "0.005")]
-    run = common.run_tsunagi(args.tsunagi, args.work, "ramp", options, timeout=900)
+    run = common.run_tsunagi(args.tsunagi, args.work, "ramp", options, timeout=3600, ranks=args.ranks)
     m = common.read_csv(os.path.join(run, "monitor.csv"))
     t, dp, n = m["time"], m["pressure_drop"], m["particles"][-1]
     U = U_MAX * np.clip((t - START) / RAMP, 0.0, 1.0)
@@ -79,6 +94,13 @@ def main():
     print("  %d particles, W/A = %.1f Pa, plateau %.1f Pa (%d samples); fixed-bed fit a = %.4g, b = %.4g; "
           "U_mf %.4f m/s, Wen-Yu %.4f m/s" % (n, weight, plateau, int(np.count_nonzero(plateau_mask)), a, b,
                                               u_mf, u_mf_wen_yu))
+    # The force balance of gas and particles over the plateau window: the distributor plate
+    # carries what the pressure drop and the momentum change do not.
+    w = plateau_mask
+    total_momentum = m["particle_momentum_y"] + m["gas_momentum_y"]
+    change = (total_momentum[w][-1] - total_momentum[w][0]) / (t[w][-1] - t[w][0]) / (W * W)
+    print("  plateau window: mean dp / W' = %.4f, momentum change / (A T W') = %.4f, left for the plate %.4f"
+          % (plateau / weight, change / weight, 1 - plateau / weight + change / weight))
     checks.less("plateau: |dp / (buoyant weight per area) - 1|", abs(plateau / weight - 1), 0.03)
     checks.less("U_mf of the curve: |U_mf / Wen-Yu - 1|", abs(u_mf / u_mf_wen_yu - 1), 0.10)
     with open(os.path.join(run, "fluidization.csv"), "w") as f:

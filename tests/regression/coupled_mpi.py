@@ -11,6 +11,10 @@ mask the comparison (at the default 1e-8 the runs differ by about 1e-8, the tole
 Checks, against the 1-rank run, by particle id: positions within 1e-12 m (2.5e-10 of a
 diameter), velocities within 1e-10 m/s (the jet is 40 m/s), the gas pressure within 1e-10
 of its largest value, the same number of gas steps, and no particle lost.
+The solid fields of the output on every rank count (solid_fraction, solid_velocity: the
+particles projected with the -coupling_projection kernel): sum V_cell solid_fraction is the
+particles' volume and sum V_cell solid_fraction solid_velocity their sum V_p v_p, each
+within 1e-12 relative (the projection conserves them; the cells are 10 x 10 x 4 mm).
 """
 import os
 import time
@@ -24,13 +28,30 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLE = os.path.join(HERE, "..", "..", "examples", "tsuji1993_jet.opts")
 
 
+CELL_VOLUME = 0.01 * 0.01 * 0.004
+
+
 def load(run):
     with h5py.File(os.path.join(run, "particles_000001.h5"), "r") as f:
         order = np.argsort(np.array(f["id"]))
-        particles = {k: np.array(f[k])[order] for k in ("id", "position", "velocity")}
+        particles = {k: np.array(f[k])[order] for k in ("id", "position", "velocity", "radius")}
     with h5py.File(os.path.join(run, "fields_000001.h5"), "r") as f:
         pressure = np.array(f["pressure"])
+        particles["solid_fraction"] = np.array(f["solid_fraction"])
+        particles["solid_velocity"] = np.array(f["solid_velocity"])
     return particles, pressure
+
+
+def check_solid_fields(name, particles, checks):
+    volume = 4.0 / 3.0 * np.pi * particles["radius"] ** 3
+    solid = CELL_VOLUME * particles["solid_fraction"]
+    checks.less("%s: |sum V_cell solid_fraction / sum V_p - 1|" % name, abs(solid.sum() / volume.sum() - 1), 1e-12)
+    for d, axis in enumerate("xy"):
+        expected = np.sum(volume * particles["velocity"][:, d])
+        scale = np.sum(volume * np.abs(particles["velocity"][:, d]))
+        measured = np.sum(solid * particles["solid_velocity"][..., d])
+        checks.less("%s: |sum V_solid u_s%s - sum V_p v_p%s| / sum V_p |v_p%s|" % (name, axis, axis, axis),
+                    abs(measured - expected) / scale, 1e-12)
 
 
 def main():
@@ -47,9 +68,11 @@ def main():
                                             options + [("-fluid_processors", "1,3")], 300, ranks=3),
     }
     reference, p_reference = load(runs["1 rank"])
+    check_solid_fields("1 rank", reference, checks)
     steps = {name: common.read_csv(os.path.join(run, "monitor.csv"))["step"][-1] for name, run in runs.items()}
     for name in ("2 ranks (2,1)", "3 ranks (1,3)"):
         particles, pressure = load(runs[name])
+        check_solid_fields(name, particles, checks)
         checks.less("%s: particles (2400)" % name, abs(len(particles["id"]) - 2400), 0.5)
         if len(particles["id"]) != len(reference["id"]) or np.any(particles["id"] != reference["id"]):
             checks.less("%s: the same particle ids" % name, 1, 0)
