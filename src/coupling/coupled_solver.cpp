@@ -21,7 +21,7 @@ std::string joinReals(const std::vector<double> &values) {
 } // namespace
 
 CoupledSolver::~CoupledSolver() {
-  for (Vec *v : {&solid_, &eps_, &eps_previous_, &eps_rate_, &eps_local_, &pressure_local_, &output_fraction_,
+  for (Vec *v : {&solid_, &eps_, &solid_previous_, &eps_rate_, &eps_local_, &pressure_local_, &output_fraction_,
                  &output_velocity_})
     VecDestroy(v);
   for (Vec &v : output_component_) VecDestroy(&v);
@@ -158,7 +158,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
     face_lattice_[d] = StaggeredLattice::faces(d, g.dim, cells_.origin, cells_.h, cells_.cells, cells_.periodic);
 
   PetscCall(DMCreateGlobalVector(grid.cellDM(), &solid_));
-  for (Vec *v : {&eps_, &eps_previous_, &eps_rate_}) PetscCall(VecDuplicate(solid_, v));
+  for (Vec *v : {&eps_, &solid_previous_, &eps_rate_}) PetscCall(VecDuplicate(solid_, v));
   PetscCall(DMCreateLocalVector(grid.cellDM(), &eps_local_));
   PetscCall(DMCreateLocalVector(grid.cellDM(), &pressure_local_));
   for (int d = 0; d < g.dim; ++d) {
@@ -213,12 +213,16 @@ PetscErrorCode CoupledSolver::updateVoidFraction() {
     PetscFunctionReturn(0); // ε stays 1 in the gas; the particles see the projected ε
   }
   if (last_dt_ > 0) {
-    PetscCall(VecWAXPY(eps_rate_, -1.0, eps_previous_, eps_));
-    PetscCall(VecScale(eps_rate_, 1.0 / last_dt_));
+    // From the solid volume, not from the bounded ε: -Δ(V_solid)/(V_cell Δt) is the same
+    // where the bound does not act, and sums to zero over the box wherever it does (the
+    // particles' volume is conserved), as a box without an outlet needs. A cell held at the
+    // bound while particles crowd in still pushes its gas out.
+    PetscCall(VecWAXPY(eps_rate_, -1.0, solid_, solid_previous_));
+    PetscCall(VecScale(eps_rate_, 1.0 / (cell_volume_ * last_dt_)));
   } else {
     PetscCall(VecSet(eps_rate_, 0.0));
   }
-  PetscCall(VecCopy(eps_, eps_previous_));
+  PetscCall(VecCopy(solid_, solid_previous_));
   // The first ε is the initial state (the gas velocity as given); later ones are changes in
   // time, across which the gas keeps its momentum.
   PetscCall(fluid_.setVoidFraction(eps_, eps_rate_,

@@ -11,8 +11,9 @@
 //
 // One gas step Δt carries n = -coupling_interval DEM steps of Δt/n:
 //   1. ε^n from the particles' volume (solid_projection.h, -coupling_projection kernel),
-//      bounded below by -coupling_void_fraction_min; ∂ε/∂t ≈ (ε^n - ε^{n-1})/Δt^{n-1}
-//      (lagged one step: the particles move after the gas) in the continuity constraint.
+//      bounded below by -coupling_void_fraction_min; ∂ε/∂t ≈ -(V_s^n - V_s^{n-1})/(V_cell
+//      Δt^{n-1}) from the unbounded solid volume V_s (lagged one step: the particles move
+//      after the gas) in the continuity constraint.
 //   2. Each particle's drag coefficient β_p (-coupling_drag) from the gas at its centre
 //      (u^n and ε interpolated trilinearly, interpolation.h); β_p and β_p v_p spread to the
 //      gas faces with the same trilinear weights, per unit volume: β_f, (βv)_f.
@@ -115,7 +116,7 @@ private:
   double pressure_planes_[2] = {0, 0};
   StaggeredLattice cell_lattice_, face_lattice_[3];
 
-  Vec solid_ = nullptr, eps_ = nullptr, eps_previous_ = nullptr, eps_rate_ = nullptr, eps_local_ = nullptr;
+  Vec solid_ = nullptr, eps_ = nullptr, solid_previous_ = nullptr, eps_rate_ = nullptr, eps_local_ = nullptr;
   Vec beta_[3] = {nullptr, nullptr, nullptr}, beta_velocity_[3] = {nullptr, nullptr, nullptr};
   Vec beta_local_[3] = {nullptr, nullptr, nullptr}, beta_velocity_local_[3] = {nullptr, nullptr, nullptr};
   Vec drag_velocity_[3] = {nullptr, nullptr, nullptr}, drag_velocity_local_[3] = {nullptr, nullptr, nullptr};

@@ -28,6 +28,10 @@
 2. The jet bed of examples/tsuji1993_jet.opts for 0.2 s with the void fraction bounded at
    0.55, above the packed bed's: the bound acts (bounded cells counted in monitor.csv) and
    the run goes on to the end with finite values.
+3. The periodic suspension of 1. (a box without an outlet) with the bound at 0.72, above
+   its mean void fraction 0.7: the bound acts in most cells, yet the gas volume of the box
+   stays balanced (the continuity takes d(eps)/dt from the unbounded solid volume), and the
+   run goes to the end with finite values.
 """
 import math
 import os
@@ -139,6 +143,16 @@ def main():
     checks.less("bounded bed: reached the end time (s short of 0.2)", 0.2 - m["time"][-1], 1e-9)
     checks.less("bounded bed: all monitored values finite (non-finite count)",
                 float(sum(np.count_nonzero(~np.isfinite(v)) for v in m.values())), 0.5)
+
+    # A box without an outlet, most of it at the bound.
+    closed = common.run_tsunagi(args.tsunagi, args.work, "bounded_closed_box",
+                                options + [("-coupling_void_fraction_min", "0.72")], timeout=300)
+    m = common.read_csv(os.path.join(closed, "monitor.csv"))
+    checks.at_least("closed box: cells at the bound (of 128)", float(m["bounded_cells"].max()), 30)
+    checks.less("closed box: reached the end time (s short)", steps * dt - m["time"][-1], 1e-12)
+    checks.less("closed box: all monitored values finite (non-finite count)",
+                float(sum(np.count_nonzero(~np.isfinite(v)) for v in m.values())), 0.5)
+    checks.less("closed box: max |div(eps u) + deps/dt| (1/s)", float(m["max_divergence"].max()), 1e-3)
     return checks.finish("Stiff drag and the void fraction bound", started)
 
 
