@@ -213,7 +213,8 @@ public:
     PetscCall(solver_.dem().diagnostics(&d));
     PetscCall(solver_.diagnostics(&c));
     JsonObject coupled;
-    coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps_per_gas_step", solver_.interval())
+    coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", solver_.demSteps())
+        .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)solver_.demSteps() / (double)clock_.steps : 0.0)
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height);
     summary->set("coupled", coupled);

@@ -111,8 +111,10 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
   cell_volume_ = projection_.cellVolume();
 
-  PetscCall(options.getInt("-coupling_interval", interval_, "DEM steps per gas step", &interval_,
-                           Bound::closed(1, 1000000)));
+  PetscCall(options.getInt("-coupling_interval", interval_,
+                           "DEM steps per gas step (0: chosen at every step from the gas step and the DEM "
+                           "contact limit)",
+                           &interval_, Bound::closed(0, 1000000)));
   std::string scheme;
   PetscCall(options.getChoice("-coupling_scheme", "semi_implicit", {"semi_implicit", "implicit", "explicit"},
                               "drag integration: semi_implicit (gas implicit, particles the gas's exact "
@@ -179,7 +181,9 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
   std::string gas_limit, dem_limit;
   PetscCall(fluid_.stableTimeStep(&dt_gas, &gas_limit));
   PetscCall(dem_.stableTimeStep(&dt_dem, &dem_limit));
-  const double dt_particles = interval_ * dt_dem;
+  dem_limit_ = dt_dem;
+  // With the interval chosen from the limits, the DEM takes as many steps as the gas step needs.
+  const double dt_particles = interval_ > 0 ? interval_ * dt_dem : INFINITY;
   // Drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
   // From the β_p of the last step (the particles have been re-sorted since: not re-indexed).
   double dt_relax = INFINITY;
@@ -369,8 +373,21 @@ PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
   PetscCall(computeDrag());
   PetscCall(fluid_.advance(time, dt));
   PetscCall(setParticleForcing());
-  const double dt_particles = dt / (double)interval_;
-  for (PetscInt s = 0; s < interval_; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
+  PetscInt n = interval_;
+  if (n == 0) {
+    // The fewest equal DEM steps within the contact limit (the relative 1e-12 keeps a step
+    // that is a whole multiple of the limit from taking one more for round-off).
+    PetscCheck(dem_limit_ > 0, comm_, PETSC_ERR_ORDER, "CoupledSolver::advance: call stableTimeStep first");
+    const double steps = std::ceil(dt / dem_limit_ * (1.0 - 1e-12));
+    PetscCheck(steps < 1e9, comm_, PETSC_ERR_USER_INPUT,
+               "-coupling_interval 0: a gas step of %g s would need %g DEM steps of the contact limit %g s; "
+               "bound the gas step (-dt_max) or give -coupling_interval",
+               (double)dt, steps, dem_limit_);
+    n = std::max<PetscInt>(1, (PetscInt)steps);
+  }
+  const double dt_particles = dt / (double)n;
+  for (PetscInt s = 0; s < n; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
+  dem_steps_ += n;
   last_dt_ = dt;
   PetscFunctionReturn(0);
 }

@@ -81,7 +81,8 @@ public:
   // Valid until the next call.
   PetscErrorCode outputFields(std::vector<fluid::FluidSolver::OutputField> *fields);
   bool monitorsPressureDrop() const { return has_pressure_planes_; }
-  PetscInt interval() const { return interval_; }
+  PetscInt interval() const { return interval_; } // 0: chosen at every step
+  PetscInt demSteps() const { return dem_steps_; } // DEM steps taken so far
   fluid::FluidSolver &fluid() { return fluid_; }
   dem::DemSolver &dem() { return dem_; }
 
@@ -104,6 +105,8 @@ private:
   CellGrid cells_; // the gas cells as the kernels see them
   SolidProjection projection_;
   PetscInt interval_ = 10;
+  double dem_limit_ = 0;   // the DEM's stable step at the last stableTimeStep (s)
+  PetscInt dem_steps_ = 0;
   bool gas_implicit_ = true, particles_implicit_ = false; // -coupling_scheme
   bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
   bool model_b_ = false; // -coupling_model B

@@ -48,6 +48,7 @@ def add_arguments(parser):
     parser.add_argument("--bed", type=float, default=0.025, help="height of the initial particle region (m)")
     parser.add_argument("--hold", type=float, default=1.0, help="time held at U_max after the ramp (s)")
     parser.add_argument("--ranks", type=int, default=None, help="MPI ranks")
+    parser.add_argument("--young", type=float, default=1e5, help="Young's modulus of the particles (Pa)")
     parser.add_argument("--u-max", type=float, default=1.0, help="superficial velocity at the end of the ramp (m/s)")
 
 
@@ -64,7 +65,7 @@ def main():
     options = [("-particles", None), ("-fluid", None)] + source + [
                ("-dem_size_parameters", repr(D)),
                ("-dem_source_region", common.csv_list([0, 0.005, 0, W, 0.005 + args.bed, W])),
-               ("-dem_wall_planes", "0,0.004,0,0,1,0"), ("-dem_density", repr(RHO_P)), ("-dem_young", "1e5"),
+               ("-dem_wall_planes", "0,0.004,0,0,1,0"), ("-dem_density", repr(RHO_P)), ("-dem_young", repr(args.young)),
                ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
                ("-fluid_grid", "%d,30,%d" % (args.cells, args.cells)), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
                ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),

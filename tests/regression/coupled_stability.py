@@ -18,6 +18,10 @@
    - the same semi-implicit case on 2 ranks with a force of 5 m/s2 upward on the gas
      (-fluid_body_force, standing in for an imposed pressure gradient that only the gas
      feels): the total momentum grows by (M_p - rho_g V_p) g t - rho_g V_gas f t, within 1e-10;
+   - the semi-implicit case with -coupling_interval 0 (the DEM steps per gas step chosen from
+     the DEM contact limit at every step; the DEM refuses a step above its limit, so finishing
+     shows the choice safe): momentum as above within 1e-10, and no more DEM steps per gas
+     step than the fixed case's 12, which are within the limit (measured 11; summary.json);
    - the semi-implicit case with model B (-coupling_model B: the gas takes -grad p, the
      particles the drag / eps and no pressure gradient): momentum as above, within 1e-10;
    - explicit at the same step is refused before it starts, with a message that names the
@@ -33,6 +37,7 @@
    stays balanced (the continuity takes d(eps)/dt from the unbounded solid volume), and the
    run goes to the end with finite values.
 """
+import json
 import math
 import os
 import subprocess
@@ -68,7 +73,8 @@ def main():
              ("implicit", "implicit", 1e-2, [], None),
              ("semi_implicit_2ranks_gas_force", "semi_implicit", 1e-10,
               [("-fluid_body_force", "0,%r,0" % gas_force)], 2),
-             ("semi_implicit_model_B", "semi_implicit", 1e-10, [("-coupling_model", "B")], None))
+             ("semi_implicit_model_B", "semi_implicit", 1e-10, [("-coupling_model", "B")], None),
+             ("semi_implicit_interval_auto", "semi_implicit", 1e-10, [("-coupling_interval", "0")], None))
     for name, scheme, tolerance, extra, ranks in cases:
         run = common.run_tsunagi(args.tsunagi, args.work, name, options + [("-coupling_scheme", scheme)] + extra,
                                  timeout=300, ranks=ranks)
@@ -84,6 +90,15 @@ def main():
         checks.less("%s: |total momentum / ((M_p - rho_g V_p) g t%s) - 1|"
                     % (name, " - rho_g V_gas f t" if name.endswith("gas_force") else ""),
                     abs(-momentum / expected - 1), tolerance)
+        if name.endswith("interval_auto"):
+            with open(os.path.join(run, "summary.json")) as f:
+                coupled = json.load(f)["coupled"]
+            # The fixed-interval case takes 12 steps of dt/12, within the contact limit: the
+            # chosen count can be no larger.
+            checks.less("%s: DEM steps per gas step (at most the fixed case's 12)" % name,
+                        coupled["dem_steps_per_gas_step"], 12.0 + 1e-12)
+            checks.at_least("%s: DEM steps per gas step" % name, coupled["dem_steps_per_gas_step"], 1.0)
+            print("  %s: %.3f DEM steps per gas step" % (name, coupled["dem_steps_per_gas_step"]))
         if extra:
             continue
         # Kinetic energies bounded by free fall from rest over t (v <= g t for every body).
