@@ -125,13 +125,15 @@ public:
     return clock_.time([&] { return dem_.advance(time, dt); });
   }
   std::vector<std::string> monitorColumns() const override {
-    return {"particles", "kinetic_energy", "elastic_energy", "contacts", "max_overlap"};
+    return {"particles", "kinetic_energy", "elastic_energy", "contacts", "max_overlap",
+            "wall_impulse_x", "wall_impulse_y", "wall_impulse_z"};
   }
   PetscErrorCode monitorValues(std::vector<double> *values) override {
     dem::DemDiagnostics d;
     PetscFunctionBeginUser;
     PetscCall(dem_.diagnostics(&d));
-    *values = {(double)d.particles, d.kinetic_energy, d.elastic_energy, (double)d.contacts, d.max_overlap};
+    *values = {(double)d.particles, d.kinetic_energy, d.elastic_energy, (double)d.contacts, d.max_overlap,
+               d.wall_impulse[0], d.wall_impulse[1], d.wall_impulse[2]};
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
@@ -177,7 +179,7 @@ public:
                                   "void_fraction_min", "void_fraction_max", "bounded_cells", "bed_height",
                                   "max_divergence", "pressure_iterations", "particle_momentum_x",
                                   "particle_momentum_y", "particle_momentum_z", "gas_momentum_x", "gas_momentum_y",
-                                  "gas_momentum_z"};
+                                  "gas_momentum_z", "wall_impulse_x", "wall_impulse_y", "wall_impulse_z"};
     if (solver_.monitorsPressureDrop()) c.push_back("pressure_drop");
     return c;
   }
@@ -195,6 +197,7 @@ public:
                (double)solver_.fluid().pressureSolver().stats().iterations};
     for (double m : c.particle_momentum) values->push_back(m);
     for (double m : c.gas_momentum) values->push_back(m);
+    for (double m : d.wall_impulse) values->push_back(m);
     if (solver_.monitorsPressureDrop()) values->push_back(c.pressure_drop);
     PetscFunctionReturn(0);
   }

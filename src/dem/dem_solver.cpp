@@ -884,8 +884,21 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   // The normal law is resolved once here, not per contact.
   contact_->visit([&](const auto &law) {
     pairForces(law, dt);
+    // The walls' share of the accumulated forces, for the wall impulse: the sums before and
+    // after the wall loops (their candidates may repeat a particle; the difference does not).
+    const bool walls = dt > 0 && (!plane_candidates_.empty() || !box_candidates_.empty());
+    double before[3] = {0, 0, 0};
+    if (walls)
+      for (size_t p = 0; p < total; ++p)
+        for (int c = 0; c < 3; ++c) before[c] += acc_[kAcc * p + kAccF + c];
     wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
     wallForces(law, boxes_, box_candidates_, &box_history_, dt);
+    if (walls)
+      for (int c = 0; c < 3; ++c) {
+        double after = 0;
+        for (size_t p = 0; p < total; ++p) after += acc_[kAcc * p + kAccF + c];
+        wall_impulse_[c] += (after - before[c]) * dt;
+      }
   });
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
@@ -1037,6 +1050,7 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   double overlap = max_overlap_;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overlap, 1, MPI_DOUBLE, MPI_MAX, comm_));
   PetscCall(elasticEnergy(&d->elastic_energy));
+  PetscCallMPI(MPI_Allreduce(wall_impulse_, d->wall_impulse, 3, MPI_DOUBLE, MPI_SUM, comm_));
   d->kinetic_energy = totals[0];
   d->contacts = (PetscInt)totals[1];
   d->particles = (PetscInt)totals[2];

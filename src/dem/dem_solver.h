@@ -57,6 +57,10 @@ struct DemDiagnostics {
   PetscInt contacts = 0;     // particle-particle and particle-wall contacts in force
   double max_overlap = 0;    // largest overlap / smaller radius of the pair
   PetscInt particles = 0;
+  // N s: the impulse the walls (planes and boxes) have given the particles since the start,
+  // Σ over the force evaluations of F_wall Δt (so ΔJ/Δt over a window is the mean wall force:
+  // the load on a distributor plate or a hopper's walls).
+  double wall_impulse[3] = {0, 0, 0};
 };
 
 // What a scene that embeds the DEM (the coupled one) sets before setUp.
@@ -203,6 +207,7 @@ private:
   // Per force evaluation: contacts found, largest relative overlap.
   PetscInt contacts_ = 0;
   double max_overlap_ = 0;
+  double wall_impulse_[3] = {0, 0, 0}; // owned contacts of this rank, N s (diagnostics() sums)
   std::vector<double> xdmf_times_;
   std::vector<PetscInt> xdmf_counts_;
 };

@@ -9,7 +9,10 @@ for 0.4 s. Checks:
   packing of frictional spheres: Onoda & Liniger 1990; Scott & Kilgour 1969);
 - the bed is at rest: kinetic energy below 1e-4 of N m g d (the energy of lifting every
   particle by one diameter), down by more than 1e3 since the end of the pour (0.1 s);
-- no particle is lost and no overlap exceeds 5 % of the radius.
+- no particle is lost and no overlap exceeds 5 % of the radius;
+- the walls carry the bed: the mean wall force over 0.3-0.4 s (the change of the walls'
+  impulse in monitor.csv over that time) is the bed's weight N m g within 0.5 % (the bed at
+  rest changes its momentum by far less).
 """
 import os
 import time
@@ -57,6 +60,9 @@ def main():
     checks.less("kinetic energy decay (ratio 0.4 s / 0.1 s)", energy[-1] / energy[1], 1e-3)
     checks.less("particles lost", float(monitor["particles"][0] - n), 0.5)
     checks.less("max overlap / radius", float(monitor["max_overlap"][-1]), 0.05)
+    t, impulse = monitor["time"], monitor["wall_impulse_y"]
+    wall_force = (impulse[-1] - impulse[-2]) / (t[-1] - t[-2])
+    checks.less("|mean wall force (y, 0.3-0.4 s) / (N m g) - 1|", abs(wall_force / (n * mass * G) - 1), 5e-3)
     return checks.finish("Settled random bed of %d spheres" % n, started)
 
 
