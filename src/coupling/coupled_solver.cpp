@@ -128,6 +128,13 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
                               "and no pressure gradient); Zhou et al. 2010 sets I and II",
                               &model));
   model_b_ = model == "B";
+  std::string at_particle;
+  PetscCall(options.getChoice("-coupling_particle_void_fraction", "interpolated", {"interpolated", "cell"},
+                              "void fraction the drag law sees at a particle: interpolated trilinearly from the "
+                              "cell centres, or that of the cell holding its centre (Tsuji et al. 1993; no "
+                              "loosening of the layer next to a particle-free region)",
+                              &at_particle));
+  eps_of_cell_ = at_particle == "cell";
   fluid_.setMomentumModel(model_b_ ? fluid::FluidSolver::MomentumModel::B : fluid::FluidSolver::MomentumModel::A);
   gas_implicit_ = scheme != "explicit";
   particles_implicit_ = scheme == "implicit";
@@ -260,8 +267,18 @@ PetscErrorCode CoupledSolver::computeDrag() {
       [&](const auto &law) {
         for (PetscInt p = 0; p < set.local; ++p) {
           const double *x = &set.position[(size_t)(3 * p)], *v = &set.velocity[(size_t)(3 * p)];
-          const double void_fraction =
-              std::max(eps_min_, interpolate(cell_lattice_, x, [&](int i, int j, int k) { return eps(i, j, k); }));
+          double void_fraction;
+          if (eps_of_cell_) {
+            int c[3] = {0, 0, 0};
+            for (int a = 0; a < dim; ++a) {
+              c[a] = (int)std::floor((x[a] - cells_.origin[(size_t)a]) / cells_.h[(size_t)a]);
+              if (!cells_.periodic[(size_t)a]) c[a] = std::clamp(c[a], 0, cells_.cells[(size_t)a] - 1);
+            }
+            void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
+          } else {
+            void_fraction = interpolate(cell_lattice_, x, [&](int i, int j, int k) { return eps(i, j, k); });
+          }
+          void_fraction = std::max(eps_min_, void_fraction);
           double slip2 = 0;
           for (int d = 0; d < dim; ++d) {
             const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return u[d](i, j, k); });

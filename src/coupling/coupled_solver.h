@@ -110,6 +110,7 @@ private:
   bool gas_implicit_ = true, particles_implicit_ = false; // -coupling_scheme
   bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
   bool model_b_ = false; // -coupling_model B
+  bool eps_of_cell_ = false; // -coupling_particle_void_fraction cell
   double eps_min_ = 0.3;
   double depth_ = 1.0;       // m: the cells' depth in 2D (the DEM box's z extent)
   double cell_volume_ = 1.0; // m³
