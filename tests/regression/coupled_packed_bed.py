@@ -20,7 +20,11 @@ run again at a quarter of the step (the same pressure drop within 1e-6 relative)
 of the averaged equations (-coupling_model B: the gas carries -grad p and the drag beta_p/eps
 per particle) has the same uniform-bed balance, -dp/dy = n (beta_p/eps) (U/eps): the Re = 10
 case again with it gives the same drop within 1e-6 relative (a wrong eps factor in the
-gas's pressure force or in the drag would change it by a factor eps = 0.48).
+gas's pressure force or in the drag would change it by a factor eps = 0.48). The Re = 10 case
+with the drag law taking the void fraction of the particle's cell
+(-coupling_particle_void_fraction cell) instead of the interpolated one: inside the bed both
+are eps, so the same drop within 1e-6. This catches a cell index that lands outside the bed
+(wrong axis, origin or spacing: the free cells' eps = 1), not an index one cell off.
 """
 import math
 import os
@@ -45,7 +49,7 @@ def main():
     rows = []
     drops = {}
     for re, dt_scale, model in ((1.0, 1.0, "A"), (10.0, 1.0, "A"), (100.0, 1.0, "A"), (100.0, 0.25, "A"),
-                                (10.0, 1.0, "B")):
+                                (10.0, 1.0, "B"), (10.0, 1.0, "A cell")):
         U = re * MU / (RHO * D)
         # A fixed step below the CFL limit of the bed (interstitial U/eps).
         dt = dt_scale * 0.25 * H / (U / EPS)
@@ -60,8 +64,11 @@ def main():
                    ("-fluid_bc_yhi", "outlet"),
                    ("-monitor_pressure_drop", "0.020,0.040"),
                    ("-dt", repr(dt)), ("-end_time", repr(40 * dt / dt_scale)), ("-output_every", repr(5 * dt)),
-                   ("-coupling_model", model)]
-        name = "bed_re%g%s%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale, "" if model == "A" else "_B")
+                   ("-coupling_model", model[0])]
+        if model.endswith("cell"):
+            options.append(("-coupling_particle_void_fraction", "cell"))
+        name = "bed_re%g%s%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale,
+                                 "" if model == "A" else "_" + model.replace(" ", "_"))
         run = common.run_tsunagi(args.tsunagi, args.work, name, options, timeout=300)
         monitor = common.read_csv(os.path.join(run, "monitor.csv"))
         drop = monitor["pressure_drop"]
@@ -78,6 +85,8 @@ def main():
                 abs(drops[(100.0, 0.25, "A")] / drops[(100.0, 1.0, "A")] - 1), 1e-6)
     checks.less("Re = 10: the drop of model B against model A (relative)",
                 abs(drops[(10.0, 1.0, "B")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
+    checks.less("Re = 10: the drop with the cell's eps at the particles against the interpolated (relative)",
+                abs(drops[(10.0, 1.0, "A cell")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
     print()
     common.print_table(("Re", "dt scale", "model", "U (m/s)", "Ergun (Pa/m)", "measured (Pa/m)", "relative error"), rows)
     return checks.finish("Fixed packed bed against Ergun", started)
