@@ -429,16 +429,16 @@ PetscErrorCode CoupledSolver::outputFields(std::vector<fluid::FluidSolver::Outpu
 }
 
 double CoupledSolver::planePressure(const fluid::ArrayView &p, double z) const {
-  // Linear between the two cell layers around z (the nearest layer at the ends), averaged
+  // Linear between the two cell layers around z, extrapolated from the two end layers within
+  // half a cell of the box's faces (so that z on an inlet face gives its pressure), averaged
   // over the owned cells of those layers; the caller sums over the ranks.
   const fluid::MacGrid &grid = fluid_.grid();
   const fluid::GridSpec &g = grid.spec();
   const int a = vertical_;
   const double s = (z - g.origin[(size_t)a]) / grid.spacing(a) - 0.5;
-  int low = (int)std::floor(s);
-  double t = s - low;
-  if (low < 0) low = 0, t = 0.0;
-  if (low > (int)g.cells[(size_t)a] - 2) low = std::max(0, (int)g.cells[(size_t)a] - 2), t = g.cells[(size_t)a] > 1 ? 1.0 : 0.0;
+  const int n = (int)g.cells[(size_t)a];
+  const int low = n > 1 ? std::clamp((int)std::floor(s), 0, n - 2) : 0;
+  const double t = n > 1 ? s - low : 0.0; // < 0 or > 1 at the ends
   double sum = 0;
   fluid::forEachIndex(grid.ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
     const PetscInt index[3] = {i, j, k};

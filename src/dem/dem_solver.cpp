@@ -1074,6 +1074,16 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   std::vector<PetscReal> owner((size_t)n, (PetscReal)rank); // to see the decomposition in ParaView
   std::vector<PetscReal> species(set_.species.begin(), set_.species.begin() + n);
+  // An embedding scene's force on each particle (the gas's drag, pressure and buoyancy):
+  // F + β (u - v) with the particle's current v (particle_store.h).
+  const bool external = !set_.external_force.empty();
+  std::vector<PetscReal> external_force(external ? 3 * (size_t)n : 0);
+  for (PetscInt p = 0; p < (external ? n : 0); ++p) {
+    const PetscReal *e = &set_.external_force[kExternalWidth * (size_t)p];
+    for (int c = 0; c < 3; ++c)
+      external_force[3 * (size_t)p + c] =
+          e[kExternalF + c] + e[kExternalBeta] * (e[kExternalU + c] - set_.velocity[3 * (size_t)p + c]);
+  }
   // Plain MPI vectors wrapping the fields: datasets (N, 3) and (N), in rank order.
   struct Dataset {
     const char *name;
@@ -1083,7 +1093,9 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
                   {"angular_velocity", 3, set_.angular_velocity.data()}, {"radius", 1, set_.radius.data()},
                   {"id", 1, id.data()}, {"rank", 1, owner.data()},
                   {"species", 1, species.data()}};
-  for (const Dataset &d : datasets) {
+  std::vector<Dataset> all(std::begin(datasets), std::end(datasets));
+  if (external) all.push_back({"fluid_force", 3, external_force.data()});
+  for (const Dataset &d : all) {
     Vec v;
     PetscCall(VecCreateMPIWithArray(comm_, d.bs, d.bs * n, PETSC_DECIDE, d.data, &v));
     PetscCall(PetscObjectSetName((PetscObject)v, d.name));
@@ -1109,7 +1121,9 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
       << "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"" << count_s
       << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/position</DataItem>\n"
       << "    </Geometry>\n";
-    for (const char *f : {"velocity", "angular_velocity"})
+    std::vector<const char *> vectors = {"velocity", "angular_velocity"};
+    if (external) vectors.push_back("fluid_force");
+    for (const char *f : vectors)
       x << "    <Attribute Name=\"" << f << "\" AttributeType=\"Vector\" Center=\"Node\">\n     <DataItem Dimensions=\""
         << count_s << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << f
         << "</DataItem>\n    </Attribute>\n";

@@ -1,5 +1,7 @@
 #include "fluid/boundary.h"
 
+#include "fluid/stencil.h"
+
 #include <cmath>
 
 namespace tsunagi::fluid {
@@ -93,6 +95,13 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
           PetscCheck(Expression::compile(text, side.profile, error), PETSC_COMM_WORLD,
                      PETSC_ERR_USER_INPUT, "%s_profile: %s", prefix.c_str(), error.c_str());
         }
+        PetscBool superficial = PETSC_FALSE;
+        PetscCall(options.getBool(prefix + "_superficial", superficial,
+                                  "the inlet's normal velocity is superficial (volume flux per area): the "
+                                  "gas enters at it divided by the void fraction of the cells at the inlet, "
+                                  "for particles resting on the inlet (a distributor)",
+                                  &superficial));
+        side.superficial = superficial == PETSC_TRUE;
         std::vector<PetscReal> jet;
         PetscCall(options.getRealArray(prefix + "_jet_velocity", {}, "m/s",
                                        "velocity inside a rectangular jet patch of the inlet (ux,uy,uz)",
@@ -183,7 +192,7 @@ void forGhostLayer(const ArrayView &view, int axis, bool high, PetscInt boundary
 } // namespace
 
 void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double time, int d,
-                      const ArrayView &u) {
+                      const ArrayView &u, const ArrayView *eps) {
   const int dim = grid.dim();
   const IndexBox box = grid.ownedFaces(d);
   for (int high = 0; high < 2; ++high) {
@@ -198,7 +207,8 @@ void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double 
       std::array<PetscInt, 3> p = {i, j, k};
       const double x = grid.facePosition(d, 0, i), y = grid.facePosition(d, 1, j),
                    z = dim == 3 ? grid.facePosition(d, 2, k) : 0.0;
-      u(p) = side.velocityAt(dim, d, x, y, z, time)[d];
+      const double value = side.velocityAt(dim, d, x, y, z, time)[d];
+      u(p) = side.superficial && eps ? value / faceVoidFraction(*eps, p, d) : value;
     });
   }
 }

@@ -33,6 +33,9 @@ struct SideCondition {
   std::array<PetscReal, 2> jet_centre = {0, 0};      // m, along the side's tangential axes
   PetscReal jet_width = 0, jet_depth = 0;            // m; depth 0 = the whole second axis
   PetscReal pressure = 0;                            // Pa, outlet
+  // Inlet: the given normal velocity is superficial (volume flux per area, ε u), so the face
+  // velocity is it divided by the face void fraction (a bed resting on its distributor).
+  bool superficial = false;
 
   bool fixesNormalVelocity() const {
     return type != BoundaryType::Outlet && type != BoundaryType::Periodic;
@@ -53,9 +56,10 @@ const char *sideName(int axis, bool high);
 PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim,
                                       BoundaryConditions *conditions, std::array<bool, 3> *periodic);
 
-// Sets the fixed normal velocity on boundary faces of component d (global, owned view).
+// Sets the fixed normal velocity on boundary faces of component d (global, owned view);
+// on a superficial inlet divided by the face void fraction of `eps` (ghosted; null: ε = 1).
 void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double time, int d,
-                      const ArrayView &u);
+                      const ArrayView &u, const ArrayView *eps = nullptr);
 // Fills the ghosts of component d beyond non-periodic boundaries (local, ghosted view).
 void fillVelocityGhosts(const MacGrid &grid, const BoundaryConditions &bc, double time, int d,
                         const ArrayView &u);

@@ -329,7 +329,7 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
     PetscCall(VecAYPX(work_[d], dt_eff, base[d]));
     ArrayView u;
     PetscCall(grid_.getView(grid_.faceDM(d), work_[d], false, &u));
-    setBoundaryFaces(grid_, bc_, time_new, d, u);
+    setBoundaryFaces(grid_, bc_, time_new, d, u, &eps);
     PetscCall(grid_.restoreView(work_[d], &u));
   }
   // Semi-implicit drag: u** = (u* + h βv/(ε_f ρ))/(1 + α_f), inside the viscous solve when

@@ -30,20 +30,31 @@ Measured on 2026-12-14 (this machine, plate share = mean plate force / W'):
   4 x 4 cells, lattice start:              U_mf +22 % (an ordered, looser bed: eps ~0.445)
   E = 1 MPa, 4 x 4 random:                 U_mf +10.2 % (less compressed, looser bed)
 The force balance closes in every run (to 2e-4 - 6e-4 of W'): what the pressure drop
-misses is carried by the distributor, on which parts of the bed rest between bubbles (a
-load that never drops below 1 % of W' over 0.1 s windows). Neither the void fraction of the
-particle's cell instead of the interpolated one (-coupling_particle_void_fraction cell) nor
-model B changed that beyond the run-to-run scatter of about 1 %. U_mf depends on how the bed
-packs (E, the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
+misses is carried by the distributor (a load that never drops below 1 % of W' over 0.1 s
+windows). Where: the fluid force on each 1 mm layer of particles (fluid_force of the
+particle output, printed by layer) shows the bottom layer, in the gas cell next to the
+particle-free inlet cells, held only 70 % by the gas (the next 93 %): its cell-mean pressure
+gradient and its interpolated eps and gas velocity take in the free cell below. A bed of the
+same particles in water (rho 1000 kg/m3, mu 1e-3 Pa s, 2.5 U_mf, no bubbles) leaves the same
+3.3 % on the plate, so it is this edge of the bed, not slugging. Neither the void fraction of
+the particle's cell (-coupling_particle_void_fraction cell: 2.3 % in water, 4.2 % in air)
+nor model B nor a Gaussian kernel changed it beyond the run-to-run scatter of about 1 %.
+With the bed on the inlet itself (--distributor inlet, -fluid_bc_ylo_superficial) the
+bottom layers are held (plate 0.4 % in water) but the drag they spread onto the fixed inlet
+faces goes to the boundary, not to the gas, and the pressure drop to the inlet face is 5 %
+short (the balance check then fails by that much). U_mf depends on how the bed packs (E,
+the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
 Run it with
   /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz
 (--help lists the bed's options). Writes fluidization.png (the curve, the plateau and
 Wen-Yu's U_mf) and fluidization.csv in the run folder.
 """
+import glob
 import math
 import os
 import time
 
+import h5py
 import numpy as np
 
 import common
@@ -66,6 +77,12 @@ def add_arguments(parser):
     parser.add_argument("--particle-void-fraction", choices=("interpolated", "cell"), default="interpolated",
                         help="-coupling_particle_void_fraction")
     parser.add_argument("--model", choices=("A", "B"), default="A", help="-coupling_model")
+    parser.add_argument("--distributor", choices=("inlet", "plate"), default="plate",
+                        help="the bed rests on the gas inlet (a superficial-velocity inlet) or on a "
+                             "particle-only plate 4 mm above it (particle-free inlet cells)")
+    parser.add_argument("--projection", choices=("divided", "pcm", "gaussian"), default="divided",
+                        help="-coupling_projection")
+    parser.add_argument("--gaussian-width", type=float, default=None, help="-coupling_gaussian_width (m)")
     parser.add_argument("--processors", default=None, help="-fluid_processors px,py,pz (with --ranks)")
     parser.add_argument("--young", type=float, default=1e5, help="Young's modulus of the particles (Pa)")
     parser.add_argument("--u-max", type=float, default=1.0, help="superficial velocity at the end of the ramp (m/s)")
@@ -76,6 +93,7 @@ def main():
     started = time.monotonic()
     checks = common.Checks()
     W, HOLD, U_MAX = 2e-3 * args.cells, args.hold, args.u_max
+    BOTTOM = 0.004 if args.distributor == "plate" else 0.0  # where the bed rests
     profile = "max(0,min(1,(t-%r)/%r))" % (START, RAMP)
     if args.source == "lattice":
         source = [("-dem_source", "lattice"), ("-dem_lattice_gap", "0.05")]
@@ -83,8 +101,8 @@ def main():
         source = [("-dem_source", "random"), ("-dem_solid_fraction", "0.3")]
     options = [("-particles", None), ("-fluid", None)] + source + [
                ("-dem_size_parameters", repr(D)),
-               ("-dem_source_region", common.csv_list([0, 0.005, 0, W, 0.005 + args.bed, W])),
-               ("-dem_wall_planes", "0,0.004,0,0,1,0"), ("-dem_density", repr(RHO_P)), ("-dem_young", repr(args.young)),
+               ("-dem_source_region", common.csv_list([0, BOTTOM + 0.001, 0, W, BOTTOM + 0.001 + args.bed, W])),
+               ("-dem_density", repr(RHO_P)), ("-dem_young", repr(args.young)),
                ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
                ("-fluid_grid", "%d,30,%d" % (args.cells, args.cells)), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
                ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),
@@ -92,9 +110,17 @@ def main():
                ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
                ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U_MAX, 0.0])),
                ("-fluid_bc_ylo_profile", profile), ("-fluid_bc_yhi", "outlet"),
-               ("-monitor_pressure_drop", "0.003,0.056"), ("-coupling_interval", "10"),
-               ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.5"), ("-monitor_every", "0.005")]
-    options += [("-coupling_particle_void_fraction", args.particle_void_fraction), ("-coupling_model", args.model)]
+               ("-monitor_pressure_drop", "%r,0.056" % (0.003 if args.distributor == "plate" else 0.0)),
+               ("-coupling_interval", "10"),
+               ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.1"), ("-monitor_every", "0.005")]
+    options += [("-coupling_particle_void_fraction", args.particle_void_fraction), ("-coupling_model", args.model),
+                ("-coupling_projection", args.projection)]
+    if args.gaussian_width is not None:
+        options.append(("-coupling_gaussian_width", repr(args.gaussian_width)))
+    if args.distributor == "plate":
+        options.append(("-dem_wall_planes", "0,0.004,0,0,1,0"))
+    else:
+        options.append(("-fluid_bc_ylo_superficial", "true"))
     if args.processors:
         options.append(("-fluid_processors", args.processors))
     run = common.run_tsunagi(args.tsunagi, args.work, "ramp", options, timeout=3600, ranks=args.ranks)
@@ -128,6 +154,23 @@ def main():
                                                  1 - plateau / weight + change / weight, plate / weight))
     checks.less("force balance: |(mean dp A + plate force - momentum change) / W' - 1|",
                 abs(plateau / weight + plate / weight - change / weight - 1), 0.01)
+    # Where the gas carries the particles: the fluid force on the particles of each 1 mm layer
+    # above the plate against their buoyant weight, over the outputs of the plateau window.
+    layers = np.arange(BOTTOM, HEIGHT, 0.001)
+    lifted, weighed = np.zeros(len(layers)), np.zeros(len(layers))
+    m_buoyant = math.pi / 6 * D ** 3 * (RHO_P - RHO_G) * G
+    for path in sorted(glob.glob(os.path.join(run, "particles_*.h5"))):
+        with h5py.File(path, "r") as f:
+            if float(np.ravel(f.attrs["time"])[0]) < START + RAMP + 0.2 or "fluid_force" not in f:
+                continue
+            y, fy = np.array(f["position"])[:, 1], np.array(f["fluid_force"])[:, 1]
+        index = np.clip(((y - BOTTOM) / 0.001).astype(int), 0, len(layers) - 1)
+        np.add.at(lifted, index, fy)
+        np.add.at(weighed, index, m_buoyant)
+    rows = [(1e3 * layers[i], lifted[i] / weighed[i], int(round(weighed[i] / m_buoyant)))
+            for i in range(len(layers)) if weighed[i] > 0]
+    print("  fluid force / buoyant weight by layer above the plate (outputs of the plateau window):")
+    print("    " + "; ".join("%.0f mm: %.3f (%d)" % r for r in rows[:8]) + (" ..." if len(rows) > 8 else ""))
     if args.curve_only:
         print("  plateau: |dp / (buoyant weight per area) - 1| = %.4f (issue 4 asks < 0.03; not judged with "
               "--curve-only)" % abs(plateau / weight - 1))

@@ -24,11 +24,21 @@ gas's pressure force or in the drag would change it by a factor eps = 0.48). The
 with the drag law taking the void fraction of the particle's cell
 (-coupling_particle_void_fraction cell) instead of the interpolated one: inside the bed both
 are eps, so the same drop within 1e-6. This catches a cell index that lands outside the bed
-(wrong axis, origin or spacing: the free cells' eps = 1), not an index one cell off.
+(wrong axis, origin or spacing: the free cells' eps = 1), not an index one cell off. The Re = 10 bed again from y = 0, resting on the inlet,
+whose velocity is then given as superficial (-fluid_bc_ylo_superficial: the gas enters at
+U/eps): the same interior drop within 1e-6.
+The particles' fluid force in the output (fluid_force: drag, pressure-gradient force and
+buoyancy): at steady state the gas's momentum balance makes its sum less the buoyancy equal
+to the pressure force across the column, A (p_first cell - p_last cell) (the particle-free
+cells at the ends carry no gradient in this uniform flow), within 1e-6 (Re = 10, both models).
 """
+import glob
 import math
 import os
 import time
+
+import h5py
+import numpy as np
 
 import common
 
@@ -49,7 +59,7 @@ def main():
     rows = []
     drops = {}
     for re, dt_scale, model in ((1.0, 1.0, "A"), (10.0, 1.0, "A"), (100.0, 1.0, "A"), (100.0, 0.25, "A"),
-                                (10.0, 1.0, "B"), (10.0, 1.0, "A cell")):
+                                (10.0, 1.0, "B"), (10.0, 1.0, "A cell"), (10.0, 1.0, "A on the inlet")):
         U = re * MU / (RHO * D)
         # A fixed step below the CFL limit of the bed (interstitial U/eps).
         dt = dt_scale * 0.25 * H / (U / EPS)
@@ -67,6 +77,11 @@ def main():
                    ("-coupling_model", model[0])]
         if model.endswith("cell"):
             options.append(("-coupling_particle_void_fraction", "cell"))
+        if model.endswith("inlet"):
+            # The bed from y = 0 (on the inlet), its superficial velocity given.
+            moved = {"-dem_source_region": common.csv_list([0, 0.0, 0, 2 * H, 0.040, 2 * H]),
+                     "-monitor_pressure_drop": "0.010,0.030"}
+            options = [(o, moved.get(o, v)) for o, v in options] + [("-fluid_bc_ylo_superficial", "true")]
         name = "bed_re%g%s%s" % (re, "" if dt_scale == 1.0 else "_dt%g" % dt_scale,
                                  "" if model == "A" else "_" + model.replace(" ", "_"))
         run = common.run_tsunagi(args.tsunagi, args.work, name, options, timeout=300)
@@ -76,6 +91,19 @@ def main():
         expected = ergun(U)
         steady = abs(drop[-1] - drop[-2]) / abs(drop[-1])
         drops[(re, dt_scale, model)] = drop[-1]
+        # (Not for the bed on the inlet: the drag its bottom particles spread onto the fixed
+        # inlet faces, and their pressure-gradient force there, are taken by the boundary.)
+        if re == 10.0 and dt_scale == 1.0 and not model.endswith("inlet"):
+            last = sorted(glob.glob(os.path.join(run, "particles_*.h5")))[-1]
+            with h5py.File(last, "r") as f:
+                force = np.array(f["fluid_force"])
+                volume = float(np.sum(4.0 / 3.0 * np.pi * np.array(f["radius"]) ** 3))
+            with h5py.File(last.replace("particles_", "fields_"), "r") as f:
+                p = np.array(f["pressure"])  # (z, y, x)
+            across = (p[:, 0, :].mean() - p[:, -1, :].mean()) * (2 * H) ** 2
+            support = force[:, 1].sum() - RHO * volume * 9.81  # less the buoyancy (gravity -y)
+            checks.less("Re = 10, model %s: |sum fluid force - buoyancy| / (A dp across) - 1" % model,
+                        abs(support / across - 1), 1e-6)
         rows.append(("%g" % re, "%g" % dt_scale, model, "%.5g" % U, "%.6g" % expected, "%.6g" % measured,
                      "%.2e" % (measured / expected - 1)))
         if dt_scale == 1.0 and model == "A":
@@ -85,6 +113,8 @@ def main():
                 abs(drops[(100.0, 0.25, "A")] / drops[(100.0, 1.0, "A")] - 1), 1e-6)
     checks.less("Re = 10: the drop of model B against model A (relative)",
                 abs(drops[(10.0, 1.0, "B")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
+    checks.less("Re = 10, bed on a superficial inlet: the drop against the bed above a free layer (relative)",
+                abs(drops[(10.0, 1.0, "A on the inlet")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
     checks.less("Re = 10: the drop with the cell's eps at the particles against the interpolated (relative)",
                 abs(drops[(10.0, 1.0, "A cell")] / drops[(10.0, 1.0, "A")] - 1), 1e-6)
     print()
