@@ -418,6 +418,7 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
   std::vector<NewParticle> particles;
   PetscCall(makeParticles(options, &particles));
   PetscCall(createDecomposition(options, embedding));
+  external_forcing_ = embedding.external_force;
   PetscCall(store_.create(comm, dim_, history_width_ > 0 ? history_slots_ : 0, history_width_,
                           embedding.external_force));
   PetscCall(store_.add(particles, *decomposition_));
@@ -1076,7 +1077,8 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
   std::vector<PetscReal> species(set_.species.begin(), set_.species.begin() + n);
   // An embedding scene's force on each particle (the gas's drag, pressure and buoyancy):
   // F + β (u - v) with the particle's current v (particle_store.h).
-  const bool external = !set_.external_force.empty();
+  // The same on every rank (the datasets are collective), also on a rank without particles.
+  const bool external = external_forcing_;
   std::vector<PetscReal> external_force(external ? 3 * (size_t)n : 0);
   for (PetscInt p = 0; p < (external ? n : 0); ++p) {
     const PetscReal *e = &set_.external_force[kExternalWidth * (size_t)p];

@@ -208,6 +208,7 @@ private:
   PetscInt contacts_ = 0;
   double max_overlap_ = 0;
   double wall_impulse_[3] = {0, 0, 0}; // owned contacts of this rank, N s (diagnostics() sums)
+  bool external_forcing_ = false;      // the embedding scene forces the particles (DemEmbedding)
   std::vector<double> xdmf_times_;
   std::vector<PetscInt> xdmf_counts_;
 };
