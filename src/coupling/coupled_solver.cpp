@@ -163,8 +163,17 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   }
 
   cell_lattice_ = StaggeredLattice::cellCentres(g.dim, cells_.origin, cells_.h, cells_.cells, cells_.periodic);
-  for (int d = 0; d < g.dim; ++d)
+  for (int d = 0; d < g.dim; ++d) {
     face_lattice_[d] = StaggeredLattice::faces(d, g.dim, cells_.origin, cells_.h, cells_.cells, cells_.periodic);
+    // Faces a boundary fixes (walls, inlets) are not gas nodes: a particle next to one takes
+    // the first interior face's gas and gives its drag to it, so that the gas, not the
+    // boundary, receives the reaction.
+    if (!cells_.periodic[(size_t)d] && cells_.cells[(size_t)d] >= 2) {
+      const fluid::BoundaryConditions &bc = fluid_.boundaryConditions();
+      if (bc.side(d, false).fixesNormalVelocity()) face_lattice_[d].first[(size_t)d] = 1;
+      if (bc.side(d, true).fixesNormalVelocity()) face_lattice_[d].nodes[(size_t)d] = cells_.cells[(size_t)d];
+    }
+  }
 
   PetscCall(DMCreateGlobalVector(grid.cellDM(), &solid_));
   for (Vec *v : {&eps_, &solid_previous_, &eps_rate_}) PetscCall(VecDuplicate(solid_, v));

@@ -10,8 +10,9 @@
 // each coordinate, and the weights are those of the cloud-in-cell projection, so a force
 // interpolated and a momentum source spread with the same weights conserve momentum.
 // Near a wall the lattice index is clamped so that only nodes inside the domain are used
-// (a face on the wall itself is a node); along a periodic axis the indices run into the
-// ghost layer (the caller's array view must cover it: DMDA stencil width >= 1).
+// (a face on the wall itself is a node, unless the lattice leaves it out: first/last); along
+// a periodic axis the indices run into the ghost layer (the caller's array view must cover
+// it: DMDA stencil width >= 1).
 #include <array>
 #include <cmath>
 
@@ -23,6 +24,10 @@ struct StaggeredLattice {
   std::array<int, 3> nodes = {1, 1, 1};   // nodes along each axis (N cells: N+1 faces or N centres)
   std::array<double, 3> offset = {0.5, 0.5, 0.5}; // node n sits at origin + (n + offset) h
   std::array<bool, 3> periodic = {false, false, false};
+  // Nodes first..nodes-1 are used (beyond them the value is held): a lattice of faces whose
+  // boundary faces a condition fixes leaves them out (first = 1, nodes = N), so that a drag
+  // spread with these weights never lands on a face the gas does not update.
+  std::array<int, 3> first = {0, 0, 0};
 
   // The lattice of cell centres of a grid of `cells`, and of the faces of component d.
   static StaggeredLattice cellCentres(int dim, const std::array<double, 3> &origin, const std::array<double, 3> &h,
@@ -54,12 +59,13 @@ template <class F> inline void forEachInterpolationNode(const StaggeredLattice &
     int n = (int)std::floor(s);
     double t = s - n;
     if (!l.periodic[a]) {
-      // Keep both nodes inside [0, nodes - 1]; beyond the outer nodes the value is held.
-      if (n < 0) n = 0, t = 0.0;
+      // Keep both nodes inside [first, nodes - 1]; beyond the outer nodes the value is held.
+      const int lo = l.first[a];
+      if (n < lo) n = lo, t = 0.0;
       if (n > l.nodes[a] - 2) {
         n = l.nodes[a] - 2;
         t = 1.0;
-        if (n < 0) n = 0, t = 0.0; // a single node
+        if (n < lo) n = lo, t = 0.0; // a single node
       }
     }
     base[a] = n;

@@ -135,6 +135,7 @@ public:
                              const std::vector<OutputField> &extra = {});
 
   const MacGrid &grid() const { return grid_; }
+  const BoundaryConditions &boundaryConditions() const { return bc_; }
   const FluidParameters &parameters() const { return params_; }
   const PressureSolver &pressureSolver() const { return pressure_; }
   const ImplicitViscousSolver &viscousSolver() const { return viscous_; }

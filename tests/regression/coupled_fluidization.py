@@ -40,9 +40,13 @@ same particles in water (rho 1000 kg/m3, mu 1e-3 Pa s, 2.5 U_mf, no bubbles) lea
 the particle's cell (-coupling_particle_void_fraction cell: 2.3 % in water, 4.2 % in air)
 nor model B nor a Gaussian kernel changed it beyond the run-to-run scatter of about 1 %.
 With the bed on the inlet itself (--distributor inlet, -fluid_bc_ylo_superficial) the
-bottom layers are held (plate 0.4 % in water) but the drag they spread onto the fixed inlet
-faces goes to the boundary, not to the gas, and the pressure drop to the inlet face is 5 %
-short (the balance check then fails by that much). U_mf depends on how the bed packs (E,
+bottom layers are held (plate 0.2 % in water), and since the particles next to a fixed face
+give their drag to the first interior face (interpolation.h: first/nodes), the gas feels it:
+the plateau is +0.4 % in air and +3.0 % in water, measured to the inlet face (extrapolated).
+But the balance is then 3.2 % off: the particles in the half cell at the inlet take a
+pressure-gradient force that no gas face gives (the inlet face has no momentum equation), so
+the pressure to the inlet face overstates the support by about that. The two distributors
+bracket W'/A (-5 % and +0.4 to +3 %). U_mf depends on how the bed packs (E,
 the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
 Run it with
   /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz

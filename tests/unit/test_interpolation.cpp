@@ -64,3 +64,37 @@ TEST_CASE("Staggered interpolation near walls and across periodic faces", "[unit
   });
   CHECK(count == 4);
 }
+
+TEST_CASE("Face lattices without their fixed boundary faces", "[unit][interpolation]") {
+  // Faces of component 1 with both boundary faces left out (first = 1, nodes = N): no weight
+  // ever lands on face 0 or N; between a boundary and the first interior face the interior
+  // face's value is held (weight 1); inside, the weights are the full lattice's.
+  const std::array<bool, 3> walls = {false, false, false};
+  StaggeredLattice full = StaggeredLattice::faces(1, 3, origin, h, cells, walls), inner = full;
+  inner.first[1] = 1;
+  inner.nodes[1] = cells[1];
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int near_boundary = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double x[3] = {origin[0] + u(rng) * cells[0] * h[0], origin[1] + u(rng) * cells[1] * h[1],
+                         origin[2] + u(rng) * cells[2] * h[2]};
+    double weights = 0, on_boundary = 0;
+    forEachInterpolationNode(inner, x, [&](int, int j, int, double w) {
+      weights += w;
+      if (j == 0 || j == cells[1]) on_boundary += w;
+    });
+    CHECK(weights == Approx(1.0).epsilon(1e-14));
+    CHECK(on_boundary == 0.0);
+    // The value along y: held at the interior face next to a boundary, as the full lattice inside.
+    auto value = [](int, int j, int) { return (double)j; };
+    const double s = (x[1] - origin[1]) / h[1];
+    if (s < 1.0 || s > cells[1] - 1.0) {
+      ++near_boundary;
+      CHECK(interpolate(inner, x, value) == Approx(s < 1.0 ? 1.0 : cells[1] - 1.0).epsilon(1e-14));
+    } else {
+      CHECK(interpolate(inner, x, value) == Approx(interpolate(full, x, value)).epsilon(1e-14));
+    }
+  }
+  CHECK(near_boundary > 50);
+}
