@@ -46,7 +46,15 @@ the plateau is +0.4 % in air and +3.0 % in water, measured to the inlet face (ex
 But the balance is then 3.2 % off: the particles in the half cell at the inlet take a
 pressure-gradient force that no gas face gives (the inlet face has no momentum equation), so
 the pressure to the inlet face overstates the support by about that. The two distributors
-bracket W'/A (-5 % and +0.4 to +3 %). U_mf depends on how the bed packs (E,
+bracket W'/A (-5 % and +0.4 to +3 %).
+Model B on the inlet (--distributor inlet --dp-from 0.001 --model B) has neither defect:
+its particles feel no pressure gradient, and the drag of the inlet's half cell goes to the
+first interior face, so the pressure from the first cell centre (1 mm) carries the bed. In
+water (2.5 U_mf) the plateau is -0.3 % and the plate carries 0.01 %. In air, at 2.2 U_mf,
+hold 3 s: plateau -2.6 %, -2.3 % and -3.2 % (three random packings: seeds default, 7, 13),
+U_mf -7.7 %, -6.7 %, -8.7 %, balance within 0.6 %; the plate still carries 2.2-2.3 % (the
+bed slugs in this narrow column, which water does not). So the 3 % criterion is met on
+average but not by every packing. U_mf depends on how the bed packs (E,
 the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
 Run it with
   /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz
@@ -84,10 +92,13 @@ def add_arguments(parser):
     parser.add_argument("--distributor", choices=("inlet", "plate"), default="plate",
                         help="the bed rests on the gas inlet (a superficial-velocity inlet) or on a "
                              "particle-only plate 4 mm above it (particle-free inlet cells)")
+    parser.add_argument("--dp-from", type=float, default=0.0,
+                        help="with --distributor inlet: the lower pressure plane (m; 0 = the inlet face)")
     parser.add_argument("--projection", choices=("divided", "pcm", "gaussian"), default="divided",
                         help="-coupling_projection")
     parser.add_argument("--gaussian-width", type=float, default=None, help="-coupling_gaussian_width (m)")
     parser.add_argument("--processors", default=None, help="-fluid_processors px,py,pz (with --ranks)")
+    parser.add_argument("--seed", type=int, default=None, help="-dem_seed of the random packing")
     parser.add_argument("--young", type=float, default=1e5, help="Young's modulus of the particles (Pa)")
     parser.add_argument("--u-max", type=float, default=1.0, help="superficial velocity at the end of the ramp (m/s)")
 
@@ -114,13 +125,15 @@ def main():
                ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
                ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U_MAX, 0.0])),
                ("-fluid_bc_ylo_profile", profile), ("-fluid_bc_yhi", "outlet"),
-               ("-monitor_pressure_drop", "%r,0.056" % (0.003 if args.distributor == "plate" else 0.0)),
+               ("-monitor_pressure_drop", "%r,0.056" % (0.003 if args.distributor == "plate" else args.dp_from)),
                ("-coupling_interval", "10"),
                ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.1"), ("-monitor_every", "0.005")]
     options += [("-coupling_particle_void_fraction", args.particle_void_fraction), ("-coupling_model", args.model),
                 ("-coupling_projection", args.projection)]
     if args.gaussian_width is not None:
         options.append(("-coupling_gaussian_width", repr(args.gaussian_width)))
+    if args.seed is not None:
+        options.append(("-dem_seed", str(args.seed)))
     if args.distributor == "plate":
         options.append(("-dem_wall_planes", "0,0.004,0,0,1,0"))
     else:
