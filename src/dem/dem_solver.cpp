@@ -815,6 +815,10 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
   const PetscInt W = history_width_;
   ContactPair pair;
   auto visit = [&](size_t c, PetscInt p, const double n[3], double overlap) {
+    // The wall impulse (DemDiagnostics) takes what this contact adds to the particle's
+    // force, friction included.
+    double *force = &acc_[kAcc * p + kAccF];
+    const double before[3] = {force[0], force[1], force[2]};
     pair.young = moduli_.young_pw[(size_t)a.species[p]];
     pair.shear = moduli_.shear_pw[(size_t)a.species[p]];
     double approach = 0; // the wall is at rest
@@ -829,6 +833,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
       frictionForces(law, pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f,
                      dt);
     }
+    for (int k = 0; k < 3; ++k) wall_impulse_[k] += (force[k] - before[k]) * dt;
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
@@ -885,21 +890,8 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   // The normal law is resolved once here, not per contact.
   contact_->visit([&](const auto &law) {
     pairForces(law, dt);
-    // The walls' share of the accumulated forces, for the wall impulse: the sums before and
-    // after the wall loops (their candidates may repeat a particle; the difference does not).
-    const bool walls = dt > 0 && (!plane_candidates_.empty() || !box_candidates_.empty());
-    double before[3] = {0, 0, 0};
-    if (walls)
-      for (size_t p = 0; p < total; ++p)
-        for (int c = 0; c < 3; ++c) before[c] += acc_[kAcc * p + kAccF + c];
     wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
     wallForces(law, boxes_, box_candidates_, &box_history_, dt);
-    if (walls)
-      for (int c = 0; c < 3; ++c) {
-        double after = 0;
-        for (size_t p = 0; p < total; ++p) after += acc_[kAcc * p + kAccF + c];
-        wall_impulse_[c] += (after - before[c]) * dt;
-      }
   });
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
