@@ -278,11 +278,8 @@ PetscErrorCode CoupledSolver::computeDrag() {
           const double *x = &set.position[(size_t)(3 * p)], *v = &set.velocity[(size_t)(3 * p)];
           double void_fraction;
           if (eps_of_cell_) {
-            int c[3] = {0, 0, 0};
-            for (int a = 0; a < dim; ++a) {
-              c[a] = (int)std::floor((x[a] - cells_.origin[(size_t)a]) / cells_.h[(size_t)a]);
-              if (!cells_.periodic[(size_t)a]) c[a] = std::clamp(c[a], 0, cells_.cells[(size_t)a] - 1);
-            }
+            int c[3];
+            cells_.cellContaining(x, c);
             void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
           } else {
             void_fraction = interpolate(cell_lattice_, x, [&](int i, int j, int k) { return eps(i, j, k); });

@@ -41,6 +41,19 @@ struct CellGrid {
   std::array<double, 3> origin = {0, 0, 0}, h = {1, 1, 1};
   std::array<int, 3> cells = {1, 1, 1};
   std::array<bool, 3> periodic = {false, false, false};
+
+  // The cell holding the point x (0 along the axes beyond dim); clamped into the edge cells
+  // on a non-periodic axis, possibly outside [0, cells) on a periodic one (a ghost).
+  void cellContaining(const double x[3], int cell[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      if (a >= dim) {
+        cell[a] = 0;
+        continue;
+      }
+      cell[a] = (int)std::floor((x[a] - origin[a]) / h[a]);
+      if (!periodic[a]) cell[a] = std::clamp(cell[a], 0, cells[a] - 1);
+    }
+  }
 };
 
 struct CellWeight {
@@ -104,14 +117,7 @@ struct ProjectionKernel {
   void weights(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
     out->clear();
     int centre[3];
-    for (int a = 0; a < 3; ++a) {
-      if (a >= grid.dim) {
-        centre[a] = 0;
-        continue;
-      }
-      centre[a] = (int)std::floor((x[a] - grid.origin[a]) / grid.h[a]);
-      if (!grid.periodic[a]) centre[a] = std::clamp(centre[a], 0, grid.cells[a] - 1);
-    }
+    grid.cellContaining(x, centre);
     if (kind == ProjectionKind::pcm) {
       out->push_back({{centre[0], centre[1], centre[2]}, 1.0});
       return;
