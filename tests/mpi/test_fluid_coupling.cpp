@@ -128,6 +128,37 @@ double momentum(FluidSolver &solver, int d) {
   return globalSum(sum) * volume * solver.parameters().density;
 }
 
+// What the gas received on component d over a step of dt (2D), and the sum of the
+// magnitudes of its terms (the scale of the round-off): the drag impulse
+//   -Δt Σ_f V_f [β_f ū_f - (βv)_f]   (ū from dragVelocity, in `mean`)
+// and, with `pressure` and `eps` (ghosted views of p̄ and ε), the pressure impulse
+//   -Δt Σ_f V_f ε_f (∂p̄/∂x_d)_f.
+struct Impulse {
+  double value, scale;
+};
+Impulse gasImpulse(const MacGrid &grid, int d, double dt, const FaceFields &mean, const FaceFields &b,
+                   const FaceFields &bv, const ArrayView *pressure = nullptr, const ArrayView *eps = nullptr) {
+  ArrayView m, bb, bbv;
+  grid.getReadView(grid.faceDM(d), mean.v[d], false, &m);
+  grid.getReadView(grid.faceDM(d), b.v[d], false, &bb);
+  grid.getReadView(grid.faceDM(d), bv.v[d], false, &bbv);
+  double sum = 0, magnitude = 0;
+  forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
+    const Index f = {i, j, k};
+    const double drag = bb(f) * m(f) - bbv(f);
+    const double gradient =
+        pressure ? faceVoidFraction(*eps, f, d) * ((*pressure)(f) - (*pressure)(shifted(f, d, -1))) / grid.spacing(d)
+                 : 0.0;
+    sum += drag + gradient;
+    magnitude += std::fabs(drag) + std::fabs(gradient);
+  });
+  grid.restoreReadView(bv.v[d], &bbv);
+  grid.restoreReadView(b.v[d], &bb);
+  grid.restoreReadView(mean.v[d], &m);
+  const double volume = grid.spacing(0) * grid.spacing(1);
+  return {-dt * volume * globalSum(sum), dt * volume * globalSum(magnitude)};
+}
+
 } // namespace
 
 TEST_CASE("Packed column: the pressure gradient balances the drag for any step", "[mpi]") {
@@ -381,23 +412,10 @@ TEST_CASE("The drag impulse from dragVelocity balances the gas momentum", "[mpi]
       time += dt;
       FaceFields mean(grid, {constant(0.0), constant(0.0)});
       REQUIRE(solver.dragVelocity(mean.v) == 0);
-      const double volume = grid.spacing(0) * grid.spacing(1);
       for (int d = 0; d < 2; ++d) {
-        ArrayView m, bb, bbv;
-        grid.getReadView(grid.faceDM(d), mean.v[d], false, &m);
-        grid.getReadView(grid.faceDM(d), b.v[d], false, &bb);
-        grid.getReadView(grid.faceDM(d), bv.v[d], false, &bbv);
-        double sum = 0, magnitude = 0;
-        forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
-          const double f = bb(i, j, k) * m(i, j, k) - bbv(i, j, k);
-          sum += f;
-          magnitude += std::fabs(f);
-        });
-        grid.restoreReadView(bv.v[d], &bbv);
-        grid.restoreReadView(b.v[d], &bb);
-        grid.restoreReadView(mean.v[d], &m);
-        impulse[d] = -dt * volume * globalSum(sum);
-        scale[d] = dt * volume * globalSum(magnitude);
+        const Impulse j = gasImpulse(grid, d, dt, mean, b, bv);
+        impulse[d] = j.value;
+        scale[d] = j.scale;
         const double change = momentum(solver, d) - before[d];
         INFO("step " << step << ", component " << d << ": momentum change " << change
                      << ", impulse " << impulse[d] << ", scale " << scale[d]);
@@ -501,7 +519,6 @@ TEST_CASE("With a moving void fraction the gas momentum changes by the drag and 
   FaceFields bv(grid, {[&](double x, double y, double z) { return 0.3 * beta(x, y, z); },
                        [&](double x, double y, double z) { return -0.1 * beta(x, y, z); }});
   REQUIRE(solver.setParticleDrag(b.v, bv.v, true) == 0);
-  const double volume = grid.spacing(0) * grid.spacing(1);
   Vec p_local;
   DMCreateLocalVector(grid.cellDM(), &p_local);
   double worst = 0, worst_remap = 0;
@@ -528,22 +545,8 @@ TEST_CASE("With a moving void fraction the gas momentum changes by the drag and 
     grid.getReadView(grid.cellDM(), p_local, true, &p);
     grid.getReadView(grid.cellDM(), solver.voidFractionLocal(), true, &eps);
     for (int d = 0; d < 2; ++d) {
-      ArrayView m, bb, bbv;
-      grid.getReadView(grid.faceDM(d), mean.v[d], false, &m);
-      grid.getReadView(grid.faceDM(d), b.v[d], false, &bb);
-      grid.getReadView(grid.faceDM(d), bv.v[d], false, &bbv);
-      double sum = 0, magnitude = 0;
-      forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
-        const Index f = {i, j, k};
-        const double drag = bb(f) * m(f) - bbv(f);
-        const double pressure = faceVoidFraction(eps, f, d) * (p(f) - p(shifted(f, d, -1))) / grid.spacing(d);
-        sum += drag + pressure;
-        magnitude += std::fabs(drag) + std::fabs(pressure);
-      });
-      grid.restoreReadView(bv.v[d], &bbv);
-      grid.restoreReadView(b.v[d], &bb);
-      grid.restoreReadView(mean.v[d], &m);
-      const double impulse = -dt * volume * globalSum(sum), scale = dt * volume * globalSum(magnitude);
+      const Impulse j = gasImpulse(grid, d, dt, mean, b, bv, &p, &eps);
+      const double impulse = j.value, scale = j.scale;
       const double change = momentum(solver, d) - before[d];
       INFO("step " << step << ", component " << d << ": momentum change " << change << ", impulse " << impulse
                    << ", scale " << scale);

@@ -53,13 +53,10 @@ def csv_list(values):
 _LOOKS_LIKE_OPTION = re.compile(r"^-[A-Za-z_]")
 
 
-def run_tsunagi(executable, work, name, options, timeout=600, ranks=None):
-    """Runs tsunagi with `options` (a list of (option, value) pairs; value None for a flag)
-    in the fresh folder work/name and returns that folder.
-
-    The folder is emptied first: stale fields_NNNNNN.h5 files of an earlier, longer run
-    would otherwise pass for the final state of this one.
-    """
+def _prepare_run(executable, work, name, options, ranks):
+    """The fresh folder work/name (emptied: stale fields_NNNNNN.h5 files of an earlier,
+    longer run would otherwise pass for the final state of this one) and the command line,
+    also written to its command.txt."""
     run_dir = os.path.join(work, name)
     if os.path.isdir(run_dir):
         shutil.rmtree(run_dir)
@@ -78,6 +75,22 @@ def run_tsunagi(executable, work, name, options, timeout=600, ranks=None):
     command += ["-output_dir", run_dir, "-quiet"]
     with open(os.path.join(run_dir, "command.txt"), "w") as f:
         f.write(" ".join("'%s'" % c if re.search(r"[\s*()]", c) else c for c in command) + "\n")
+    return run_dir, command
+
+
+def run_tsunagi_refused(executable, work, name, options, timeout=300):
+    """Runs tsunagi with `options` (as run_tsunagi) in work/name, for a case it must refuse:
+    returns (exit status, stdout + stderr) without judging them."""
+    _, command = _prepare_run(executable, work, name, options, None)
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    return result.returncode, result.stdout + result.stderr
+
+
+def run_tsunagi(executable, work, name, options, timeout=600, ranks=None):
+    """Runs tsunagi with `options` (a list of (option, value) pairs; value None for a flag)
+    in the fresh folder work/name and returns that folder.
+    """
+    run_dir, command = _prepare_run(executable, work, name, options, ranks)
 
     start = time.monotonic()
     try:

@@ -40,7 +40,6 @@
 import json
 import math
 import os
-import subprocess
 import time
 
 import numpy as np
@@ -110,19 +109,18 @@ def main():
         checks.less("%s: gas kinetic energy / its free-fall bound" % scheme,
                     monitor["gas_kinetic_energy"][-1] / (0.5 * gas_mass * (G * t) ** 2), 1.0)
 
+    def refused(name, run_options, words, timeout):
+        """Runs a case the code must refuse; true if it exits non-zero naming all `words`."""
+        status, text = common.run_tsunagi_refused(args.tsunagi, args.work, name, run_options, timeout)
+        ok = status != 0 and all(w in text for w in words)
+        if not ok:
+            print(text[-2000:])
+        return ok
+
     # Explicit at the same step: refused up front.
-    explicit = [(o, v) for o, v in options] + [("-coupling_scheme", "explicit")]
-    command = [args.tsunagi]
-    for o, v in explicit:
-        command += [o] if v is None else [o, str(v)]
-    command += ["-output_dir", os.path.join(args.work, "explicit"), "-quiet"]
-    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120)
-    text = result.stdout + result.stderr
-    refused = result.returncode != 0 and "semi_implicit" in text and "Use -dt" in text
     checks.less("explicit at the same step: refused, naming the limit and -coupling_scheme semi_implicit",
-                0 if refused else 1, 0.5)
-    if not refused:
-        print(text[-2000:])
+                0 if refused("explicit", options + [("-coupling_scheme", "explicit")], ("semi_implicit", "Use -dt"),
+                             120) else 1, 0.5)
 
     # A gas step longer than the particles' drag relaxation time (about 4 ms): the held drag
     # of the default scheme is refused at the first step it would apply (naming the limit),
@@ -131,17 +129,8 @@ def main():
                                                          "-monitor_every")]
     long_step += [("-fluid_viscous", "implicit"), ("-coupling_interval", "4600"), ("-dt", "6e-3"),
                   ("-end_time", "0.012"), ("-output_every", "0.012")]
-    command = [args.tsunagi]
-    for o, v in long_step:
-        command += [o] if v is None else [o, str(v)]
-    command += ["-output_dir", os.path.join(args.work, "long_step"), "-quiet"]
-    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
-    text = result.stdout + result.stderr
-    refused = result.returncode != 0 and "drag relaxation" in text and "Use -dt" in text
     checks.less("semi-implicit, step 1.5 relaxation times: refused, naming the drag relaxation limit",
-                0 if refused else 1, 0.5)
-    if not refused:
-        print(text[-2000:])
+                0 if refused("long_step", long_step, ("drag relaxation", "Use -dt"), 300) else 1, 0.5)
     run = common.run_tsunagi(args.tsunagi, args.work, "long_step_implicit",
                              long_step + [("-coupling_scheme", "implicit")], timeout=300)
     m = common.read_csv(os.path.join(run, "monitor.csv"))
