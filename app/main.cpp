@@ -88,6 +88,9 @@ public:
     output_time_ += t1 - t0;
     PetscFunctionReturn(0);
   }
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return fluid_.writeCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return fluid_.readCheckpoint(file); }
+  bool checkpointReady() const override { return fluid_.checkpointReady(); }
   PetscErrorCode finish(JsonObject *summary) override {
     PetscFunctionBeginUser;
     PetscCall(fluid::writeProbeLines(fluid_, probes_, dir_));
@@ -173,6 +176,9 @@ public:
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
     return dem_.writeParticles(dir_, index, time);
   }
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return dem_.writeCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return dem_.readCheckpoint(file); }
+  std::string progressNote() const override { return std::to_string(dem_.particleCount()) + " particles"; }
   PetscErrorCode finish(JsonObject *summary) override {
     dem::DemDiagnostics d;
     PetscFunctionBeginUser;
@@ -267,6 +273,12 @@ public:
     PetscCall(solver_.dem().writeParticles(dir_, index, time));
     PetscFunctionReturn(0);
   }
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return solver_.writeCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return solver_.readCheckpoint(file); }
+  bool checkpointReady() const override { return solver_.checkpointReady(); }
+  std::string progressNote() const override {
+    return std::to_string(solver_.dem().particleCount()) + " particles";
+  }
   PetscErrorCode finish(JsonObject *summary) override {
     dem::DemDiagnostics d;
     coupling::CouplingDiagnostics c;
@@ -322,7 +334,7 @@ PetscErrorCode run() {
     PetscFunctionReturn(0);
   }
   PetscCall(options.checkAllUsed());
-  PetscCall(checkInitialTimeStep(comm, settings, scene));
+  if (settings.restart.empty()) PetscCall(checkInitialTimeStep(comm, settings, scene));
 
   PetscCall(makeOutputDirectory(comm, settings.output_dir));
   // A summary from an earlier run in the same folder must not make this one look complete.

@@ -1,5 +1,6 @@
 # Core: options, errors, output helpers, run loop. Knows no physics.
 add_library(tsunagi_core
+  checkpoint.cpp
   options.cpp
   error.cpp
   expression.cpp

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <sys/stat.h>
@@ -42,6 +43,7 @@ PetscErrorCode CsvWriter::open(MPI_Comm comm, const std::string &path,
   PetscFunctionBeginUser;
   comm_ = comm;
   columns_ = columns.size();
+  rows_ = 0;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   int error = 0;
   if (rank == 0) {
@@ -60,6 +62,44 @@ PetscErrorCode CsvWriter::open(MPI_Comm comm, const std::string &path,
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode CsvWriter::resume(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns,
+                                 PetscInt rows) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  std::vector<std::string> kept;
+  if (rank == 0) {
+    std::string header;
+    for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+    if (FILE *old = std::fopen(path.c_str(), "r")) {
+      std::string line;
+      bool first = true;
+      for (int c = std::fgetc(old);; c = std::fgetc(old)) {
+        if (c != '\n' && c != EOF) {
+          line += (char)c;
+          continue;
+        }
+        if (first && line != header) break; // another table: start anew
+        if (!first && !line.empty()) kept.push_back(line);
+        first = false;
+        line.clear();
+        if (c == EOF || (PetscInt)kept.size() >= rows) break;
+      }
+      std::fclose(old);
+    }
+  }
+  PetscCall(open(comm, path, columns));
+  if (file_) {
+    for (const std::string &row : kept) std::fprintf(file_, "%s\n", row.c_str());
+    std::fflush(file_);
+  }
+  // Every rank knows how many rows the file holds (the next checkpoint records it).
+  PetscInt count = (PetscInt)kept.size();
+  PetscCallMPI(MPI_Bcast(&count, 1, MPIU_INT, 0, comm));
+  rows_ = count;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode CsvWriter::writeRow(const std::vector<double> &values) {
   PetscFunctionBeginUser;
   PetscCheck(values.size() == columns_, comm_, PETSC_ERR_PLIB, "CSV row has %zu values for %zu columns",
@@ -70,6 +110,7 @@ PetscErrorCode CsvWriter::writeRow(const std::vector<double> &values) {
     std::fprintf(file_, "\n");
     std::fflush(file_);
   }
+  ++rows_;
   PetscFunctionReturn(0);
 }
 

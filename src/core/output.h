@@ -23,6 +23,11 @@ public:
   ~CsvWriter();
   PetscErrorCode open(MPI_Comm comm, const std::string &path,
                       const std::vector<std::string> &columns);
+  // A restarted run's table: keeps the first `rows` rows of an existing file with the same
+  // columns (those written before the checkpoint), then appends; a new file otherwise.
+  PetscErrorCode resume(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns,
+                        PetscInt rows);
+  PetscInt rows() const { return rows_; } // data rows in the file so far
   PetscErrorCode writeRow(const std::vector<double> &values);
   PetscErrorCode close();
 
@@ -30,6 +35,7 @@ private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   FILE *file_ = nullptr;
   size_t columns_ = 0;
+  PetscInt rows_ = 0;
 };
 
 // An ordered JSON object built by value; str() gives the text.

@@ -1,6 +1,8 @@
 #pragma once
 #include <petscsys.h>
 
+#include <string>
+
 namespace tsunagi {
 
 // A progress line on rank 0: step, time, dt, percent done and estimated time left.
@@ -9,11 +11,12 @@ namespace tsunagi {
 class ProgressLine {
 public:
   ProgressLine(MPI_Comm comm, bool quiet, double start_time, double end_time);
-  void update(PetscInt step, double time, double dt);
+  // `note`: what the scene adds (e.g. its particle count); must be cheap and local.
+  void update(PetscInt step, double time, double dt, const std::string &note = "");
   void finish(PetscInt step, double time);
 
 private:
-  void print(PetscInt step, double time, double dt, bool final_line);
+  void print(PetscInt step, double time, double dt, bool final_line, const std::string &note = "");
   bool active_ = false;
   bool terminal_ = false;
   double start_time_, end_time_;

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <sys/stat.h>
 
 namespace tsunagi {
 
@@ -35,6 +38,22 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
                               &s->output_dir));
   PetscCheck(!s->output_dir.empty(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "-output_dir must not be empty");
+  PetscCall(options.getReal("-checkpoint_every", s->checkpoint_every, "s",
+                            "simulated time between checkpoints (0: none); each is written at the first step "
+                            "after its time at which the state restarts bit-for-bit (coupled scenes: when the "
+                            "pressure preconditioner is next rebuilt, see -fluid_pressure_pc_rebuild_every)",
+                            &s->checkpoint_every, Bound::nonNegative()));
+  PetscCall(options.getInt("-checkpoint_every_steps", s->checkpoint_every_steps,
+                           "steps between checkpoints (0: none), on the same terms as -checkpoint_every",
+                           &s->checkpoint_every_steps, Bound::nonNegative()));
+  PetscCall(options.getInt("-checkpoint_keep", s->checkpoints_kept,
+                           "how many of the run's newest checkpoints are kept (older ones are deleted)",
+                           &s->checkpoints_kept, Bound::positive()));
+  PetscCall(options.getString("-restart", s->restart,
+                              "continue from this checkpoint file, or from the newest checkpoint in this folder; "
+                              "give the options of the run that wrote it (-end_time and the output options may "
+                              "change)",
+                              &s->restart));
   PetscFunctionReturn(0);
 }
 
@@ -75,85 +94,249 @@ PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, 
   PetscFunctionReturn(0);
 }
 
+namespace {
+
+// Where the loop stands between two steps: everything it needs to continue from a checkpoint.
+struct LoopState {
+  double time = 0, dt = 0;
+  PetscInt step = 0, output_index = 0;
+  double next_output = 0, last_output_time = 0, next_monitor = 0, next_checkpoint = 0;
+  PetscInt next_checkpoint_step = 0;
+  // The settings the schedule above was made with: a restart that changes one recomputes it.
+  double output_every = 0, monitor_every = 0, checkpoint_every = 0;
+  PetscInt checkpoint_every_steps = 0;
+  double end_time = 0;
+  PetscInt monitor_rows = 0; // rows of monitor.csv written so far
+
+  std::vector<double> values() const {
+    return {time, dt, (double)step, (double)output_index, next_output, last_output_time, next_monitor,
+            next_checkpoint, (double)next_checkpoint_step, output_every, monitor_every, checkpoint_every,
+            (double)checkpoint_every_steps, end_time, (double)monitor_rows};
+  }
+  static constexpr PetscInt kValues = 15;
+  void setValues(const std::vector<double> &v) {
+    time = v[0], dt = v[1], step = (PetscInt)v[2], output_index = (PetscInt)v[3], next_output = v[4];
+    last_output_time = v[5], next_monitor = v[6], next_checkpoint = v[7], next_checkpoint_step = (PetscInt)v[8];
+    output_every = v[9], monitor_every = v[10], checkpoint_every = v[11], checkpoint_every_steps = (PetscInt)v[12];
+    end_time = v[13], monitor_rows = (PetscInt)v[14];
+  }
+};
+
+// The first multiple of `every` after `time` (by more than `tolerance`).
+double nextMultiple(double time, double every, double tolerance) {
+  double next = every * std::floor(time / every);
+  while (next <= time + tolerance) next += every;
+  return next;
+}
+
+// Whether two paths name the same folder (rank 0 compares, every rank gets the answer).
+PetscErrorCode sameFolder(MPI_Comm comm, const std::string &a, const std::string &b, bool *same) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  int result = 0;
+  if (rank == 0) {
+    char *ra = realpath(a.c_str(), nullptr), *rb = realpath(b.c_str(), nullptr);
+    result = ra && rb && std::string(ra) == std::string(rb);
+    std::free(ra);
+    std::free(rb);
+  }
+  PetscCallMPI(MPI_Bcast(&result, 1, MPI_INT, 0, comm));
+  *same = result != 0;
+  PetscFunctionReturn(0);
+}
+
+bool isFolder(const std::string &path) {
+  struct stat info;
+  return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
+}
+
+std::string folderOf(const std::string &path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+} // namespace
+
 PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation,
                        JsonObject *summary) {
   PetscLogDouble wall_start, wall_end;
+  PetscLogStage output_stage, checkpoint_stage;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&wall_start));
+  PetscCall(PetscLogStageRegister("Output", &output_stage));
+  PetscCall(PetscLogStageRegister("Checkpoint", &checkpoint_stage));
   const std::string dir = settings.output_dir;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  // Times closer than this to a target count as having reached it.
+  const double time_tolerance = 1e-12 * settings.end_time;
+  const double output_every = settings.output_every > 0 ? settings.output_every : settings.end_time;
+
+  LoopState s;
+  s.next_output = std::min(output_every, (double)settings.end_time);
+  s.next_monitor = settings.monitor_every;
+  s.next_checkpoint = settings.checkpoint_every;
+  s.next_checkpoint_step = settings.checkpoint_every_steps;
+  std::deque<std::string> checkpoints; // this run's, oldest first
+  std::string restart_path;
+  bool continue_series = false;
+  if (!settings.restart.empty()) {
+    // Rank 0 decides whether it is a folder; every rank follows.
+    int folder = rank == 0 ? (int)isFolder(settings.restart) : 0;
+    PetscCallMPI(MPI_Bcast(&folder, 1, MPI_INT, 0, comm));
+    restart_path = settings.restart;
+    if (folder) {
+      PetscCall(findLatestCheckpoint(comm, settings.restart, &restart_path));
+      PetscCheck(!restart_path.empty(), comm, PETSC_ERR_FILE_OPEN,
+                 "-restart %s: the folder holds no complete checkpoint (checkpoint_*.h5); a run writes them "
+                 "with -checkpoint_every or -checkpoint_every_steps",
+                 settings.restart.c_str());
+    }
+    PetscCall(sameFolder(comm, folderOf(restart_path), dir, &continue_series));
+    CheckpointReader file;
+    PetscCall(file.open(comm, restart_path));
+    std::vector<double> values;
+    PetscCall(file.pushGroup("/run"));
+    PetscCall(file.readValues("loop", &values, LoopState::kValues));
+    PetscCall(file.popGroup());
+    const LoopState saved = s;
+    s.setValues(values);
+    PetscCall(simulation.readCheckpoint(file, continue_series));
+    // A schedule whose setting changed starts from the restart time; an unchanged one goes
+    // on exactly (its accumulated times, so that the steps land where they did).
+    if (s.output_every != output_every || s.end_time != settings.end_time || s.next_output <= s.time + time_tolerance)
+      s.next_output = std::min(nextMultiple(s.time, output_every, time_tolerance), (double)settings.end_time);
+    if (s.monitor_every != settings.monitor_every)
+      s.next_monitor = settings.monitor_every > 0 ? nextMultiple(s.time, settings.monitor_every, time_tolerance) : 0;
+    if (s.checkpoint_every != settings.checkpoint_every)
+      s.next_checkpoint =
+          settings.checkpoint_every > 0 ? nextMultiple(s.time, settings.checkpoint_every, time_tolerance) : 0;
+    if (s.checkpoint_every_steps != settings.checkpoint_every_steps)
+      s.next_checkpoint_step = settings.checkpoint_every_steps > 0
+                                   ? (s.step / settings.checkpoint_every_steps + 1) * settings.checkpoint_every_steps
+                                   : 0;
+    if (!continue_series) s.output_index = saved.output_index;
+    else checkpoints.push_back(restart_path);
+    PetscCall(PetscPrintf(comm, "Restarting from %s at step %d, t = %s s%s\n", restart_path.c_str(), (int)s.step,
+                          formatReal(s.time).c_str(),
+                          continue_series ? " (continuing its outputs)" : " (new output series in -output_dir)"));
+  }
+  s.output_every = output_every;
+  s.monitor_every = settings.monitor_every;
+  s.checkpoint_every = settings.checkpoint_every;
+  s.checkpoint_every_steps = settings.checkpoint_every_steps;
+  s.end_time = settings.end_time;
+  const double start_time = s.time;
 
   std::vector<std::string> columns = {"time", "step", "dt"};
   for (const std::string &c : simulation.monitorColumns()) columns.push_back(c);
   CsvWriter monitor;
-  PetscCall(monitor.open(comm, dir + "/monitor.csv", columns));
-
-  double time = 0.0, dt = 0.0;
-  PetscInt step = 0, output_index = 0;
-  PetscCall(simulation.writeFields(output_index++, time));
-  PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
-  const double output_every = settings.output_every > 0 ? settings.output_every : settings.end_time;
-  double next_output = std::min(output_every, (double)settings.end_time);
-  double last_output_time = 0.0;
+  auto output = [&]() {
+    PetscFunctionBeginUser;
+    PetscCall(PetscLogStagePush(output_stage));
+    PetscCall(simulation.writeFields(s.output_index++, s.time));
+    PetscCall(PetscLogStagePop());
+    PetscCall(writeMonitorRow(monitor, simulation, s.time, s.step, s.dt));
+    s.last_output_time = s.time;
+    PetscFunctionReturn(0);
+  };
+  if (continue_series) {
+    PetscCall(monitor.resume(comm, dir + "/monitor.csv", columns, s.monitor_rows));
+  } else {
+    PetscCall(monitor.open(comm, dir + "/monitor.csv", columns));
+    PetscCall(output());
+  }
   const bool monitors_between = settings.monitor_every > 0;
-  double next_monitor = settings.monitor_every;
-  // Times closer than this to a target count as having reached it.
-  const double time_tolerance = 1e-12 * settings.end_time;
+  PetscInt checkpoints_written = 0;
+  auto checkpoint = [&]() {
+    PetscFunctionBeginUser;
+    PetscCall(PetscLogStagePush(checkpoint_stage));
+    char name[64];
+    std::snprintf(name, sizeof name, "checkpoint_%09d.h5", (int)s.step);
+    const std::string path = dir + "/" + name;
+    CheckpointWriter file;
+    PetscCall(file.open(comm, path));
+    s.monitor_rows = monitor.rows();
+    PetscCall(file.pushGroup("/run"));
+    PetscCall(file.writeValues("loop", s.values()));
+    PetscCall(file.popGroup());
+    PetscCall(simulation.writeCheckpoint(file));
+    PetscCall(file.commit());
+    ++checkpoints_written;
+    checkpoints.push_back(path);
+    while ((PetscInt)checkpoints.size() > settings.checkpoints_kept) {
+      if (rank == 0) std::remove(checkpoints.front().c_str());
+      checkpoints.pop_front();
+    }
+    PetscCall(PetscLogStagePop());
+    PetscFunctionReturn(0);
+  };
 
-  ProgressLine progress(comm, settings.quiet, 0.0, settings.end_time);
-  while (time < settings.end_time - time_tolerance) {
-    if (settings.max_steps > 0 && step >= settings.max_steps) break;
+  ProgressLine progress(comm, settings.quiet, start_time, settings.end_time);
+  while (s.time < settings.end_time - time_tolerance) {
+    if (settings.max_steps > 0 && s.step >= settings.max_steps) break;
     std::string limit;
     PetscReal stable_dt;
     PetscCall(simulation.stableTimeStep(&stable_dt, &limit));
     PetscCheck(std::isfinite(stable_dt) && stable_dt > 0, comm, PETSC_ERR_NOT_CONVERGED,
                "The solution diverged at step %d, t = %g s (no finite stable time step). The last "
-               "output in %s is intact. Reduce the time step (%s).",
-               (int)step, time, dir.c_str(), limit.c_str());
+               "output and checkpoint in %s are intact. Reduce the time step (%s).",
+               (int)s.step, s.time, dir.c_str(), limit.c_str());
     if (settings.dt_fixed > 0) {
       PetscCheck(settings.dt_fixed <= stable_dt, comm, PETSC_ERR_USER_INPUT,
                  "-dt %s s is above the %s of %s s at step %d (t = %s s). Use -dt %s or less, or "
                  "leave -dt out for an adaptive step.",
                  formatReal(settings.dt_fixed).c_str(), limit.c_str(), safeValue(stable_dt).c_str(),
-                 (int)step, formatReal(time).c_str(), safeValue(stable_dt).c_str());
-      dt = settings.dt_fixed;
+                 (int)s.step, formatReal(s.time).c_str(), safeValue(stable_dt).c_str());
+      s.dt = settings.dt_fixed;
     } else {
-      dt = stable_dt;
-      if (settings.dt_max > 0) dt = std::min(dt, (double)settings.dt_max);
+      s.dt = stable_dt;
+      if (settings.dt_max > 0) s.dt = std::min(s.dt, (double)settings.dt_max);
     }
     // Land exactly on output times; split the last stretch in two rather than leave a sliver.
-    const double remaining = next_output - time;
-    if (dt >= remaining - time_tolerance) dt = remaining;
-    else if (dt > 0.5 * remaining && settings.dt_fixed == 0) dt = 0.5 * remaining;
+    const double remaining = s.next_output - s.time;
+    if (s.dt >= remaining - time_tolerance) s.dt = remaining;
+    else if (s.dt > 0.5 * remaining && settings.dt_fixed == 0) s.dt = 0.5 * remaining;
 
-    PetscCall(simulation.advance(time, dt));
-    ++step;
-    time = (std::fabs(time + dt - next_output) <= time_tolerance) ? next_output : time + dt;
-    progress.update(step, time, dt);
+    PetscCall(simulation.advance(s.time, s.dt));
+    ++s.step;
+    s.time = (std::fabs(s.time + s.dt - s.next_output) <= time_tolerance) ? s.next_output : s.time + s.dt;
+    progress.update(s.step, s.time, s.dt, simulation.progressNote());
 
-    if (time >= next_output - time_tolerance) {
-      PetscCall(simulation.writeFields(output_index++, time));
-      PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
-      last_output_time = time;
-      next_output = std::min(next_output + output_every, (double)settings.end_time);
-    } else if (monitors_between && time >= next_monitor - time_tolerance) {
-      PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
+    if (s.time >= s.next_output - time_tolerance) {
+      PetscCall(output());
+      s.next_output = std::min(s.next_output + output_every, (double)settings.end_time);
+    } else if (monitors_between && s.time >= s.next_monitor - time_tolerance) {
+      PetscCall(writeMonitorRow(monitor, simulation, s.time, s.step, s.dt));
     }
     if (monitors_between)
-      while (next_monitor <= time + time_tolerance) next_monitor += settings.monitor_every;
+      while (s.next_monitor <= s.time + time_tolerance) s.next_monitor += settings.monitor_every;
+    // A checkpoint is due by time or by steps; it waits for a step the scene can restart from.
+    const bool due = (settings.checkpoint_every > 0 && s.time >= s.next_checkpoint - time_tolerance) ||
+                     (settings.checkpoint_every_steps > 0 && s.step >= s.next_checkpoint_step);
+    if (due && simulation.checkpointReady()) {
+      if (settings.checkpoint_every > 0)
+        while (s.next_checkpoint <= s.time + time_tolerance) s.next_checkpoint += settings.checkpoint_every;
+      if (settings.checkpoint_every_steps > 0)
+        while (s.next_checkpoint_step <= s.step) s.next_checkpoint_step += settings.checkpoint_every_steps;
+      PetscCall(checkpoint());
+    }
   }
-  if (time > last_output_time) {
+  if (s.time > s.last_output_time) {
     // Stopped by -max_steps between two output times: the final state is output too.
-    PetscCall(simulation.writeFields(output_index++, time));
-    PetscCall(writeMonitorRow(monitor, simulation, time, step, dt));
+    PetscCall(output());
   }
-  progress.finish(step, time);
+  progress.finish(s.step, s.time);
   PetscCall(monitor.close());
 
   PetscCall(PetscTime(&wall_end));
   summary->set("status", "completed");
-  summary->set("steps", step);
-  summary->set("end_time", time);
-  summary->set("outputs", output_index);
+  summary->set("steps", s.step);
+  summary->set("end_time", s.time);
+  summary->set("outputs", s.output_index);
+  summary->set("checkpoints_written", checkpoints_written);
+  if (!restart_path.empty()) summary->set("restarted_from", restart_path);
   summary->set("wall_time_s", (double)(wall_end - wall_start));
   PetscCall(simulation.finish(summary));
   PetscFunctionReturn(0);

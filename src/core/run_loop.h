@@ -1,6 +1,7 @@
 #pragma once
 // The time loop shared by every scene: adaptive or fixed step, output at fixed simulated-time
 // intervals, the monitor table, the progress line, the end-of-run summary.
+#include "core/checkpoint.h"
 #include "core/options.h"
 #include "core/output.h"
 
@@ -18,6 +19,14 @@ struct RunSettings {
   PetscInt max_steps = 0;       // 0 = no limit
   PetscBool quiet = PETSC_FALSE;
   std::string output_dir = "output";
+  // Checkpoints (checkpoint.h) every so much simulated time and/or every so many steps
+  // (0: never), written at the first step after each that Simulation::checkpointReady()
+  // allows; the last `checkpoints_kept` of the run are kept.
+  PetscReal checkpoint_every = 0.0; // s
+  PetscInt checkpoint_every_steps = 0;
+  PetscInt checkpoints_kept = 2;
+  // -restart: a checkpoint file, or a folder whose newest checkpoint is taken ("" = none).
+  std::string restart;
 };
 
 PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *settings);
@@ -34,13 +43,28 @@ public:
   // Values for the columns after time, step and dt (collective; same on every rank).
   virtual PetscErrorCode monitorValues(std::vector<double> *values) = 0;
   virtual PetscErrorCode writeFields(PetscInt index, PetscReal time) = 0;
+  // Checkpoint/restart: the scene's whole state, so that a restarted run continues
+  // bit-for-bit on the same ranks. readCheckpoint is called after the scene was set up from
+  // the same options; `continue_series` says that the run goes on in the folder of the
+  // checkpoint, so the output time series (XDMF indices) continue the saved ones, else they
+  // start anew.
+  virtual PetscErrorCode writeCheckpoint(CheckpointWriter &file) = 0;
+  virtual PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) = 0;
+  // Whether a checkpoint of the current state restarts bit-for-bit (a solver may hold state
+  // that a restart cannot rebuild exactly at every step: the run loop then waits a step).
+  virtual bool checkpointReady() const { return true; }
+  // A few words for the progress line (e.g. "2400 particles"); cheap and local, no MPI.
+  virtual std::string progressNote() const { return ""; }
   // End of run: final outputs (probes) and the scene's part of summary.json.
   virtual PetscErrorCode finish(JsonObject *summary) = 0;
 };
 
 // Refuses a fixed -dt above the stability limit of the initial state, before any output.
+// (Not called on a restart: the state is the checkpoint's, and the loop checks every step.)
 PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, Simulation &simulation);
 
+// Runs the scene to -end_time; with settings.restart, from the checkpoint (read into the
+// scene here), continuing monitor.csv and the outputs when the run stays in its folder.
 PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation,
                        JsonObject *summary);
 

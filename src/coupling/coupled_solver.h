@@ -110,8 +110,14 @@ public:
   bool hasMass() const { return mass_; }
   double depth() const { return depth_; } // m, 2D (0 in 3D)
   PetscInt demSteps() const { return dem_steps_; } // DEM steps taken so far
+  // Checkpoint/restart (core/checkpoint.h): the gas, the particles and what the next step
+  // reads of the last one (group /coupling). readCheckpoint follows a setUp with the same options.
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file);
+  PetscErrorCode readCheckpoint(CheckpointReader &file);
+  bool checkpointReady() const { return fluid_.checkpointReady(); }
   fluid::FluidSolver &fluid() { return fluid_; }
   dem::DemSolver &dem() { return dem_; }
+  const dem::DemSolver &dem() const { return dem_; }
 
 private:
   PetscErrorCode checkDomains(OptionRegistry &options);

@@ -7,6 +7,7 @@ add_library(tsunagi_dem
   halo.cpp
   neighbor_list.cpp
   sources.cpp
+  dem_checkpoint.cpp
   dem_solver.cpp)
 target_include_directories(tsunagi_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tsunagi_dem PUBLIC tsunagi_core)

@@ -677,20 +677,33 @@ void DemSolver::wrapPeriodic(PetscReal *position, PetscInt n) const {
 
 PetscErrorCode DemSolver::rebuild() {
   PetscFunctionBeginUser;
+  PetscCall(storeHistories()); // the slots carry it through migration and the re-sort
+  PetscCall(migrateAndSort());
+  PetscCall(buildLists());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::migrateAndSort() {
+  PetscFunctionBeginUser;
   // Periodic positions are wrapped only here: between builds a ghost is its owner shifted
   // by a fixed vector, which a wrap would break.
   wrapPeriodic(set_.position.data(), set_.local);
   PetscInt before, after;
   PetscCall(store_.globalCount(&before));
-  PetscCall(storeHistories()); // the slots carry it through migration and the re-sort
   set_.resizeGhosts(0);
   PetscCall(store_.writeFrom(set_));
   PetscCall(store_.migrate(*decomposition_));
   PetscCall(store_.globalCount(&after));
   PetscCheck(after == before, comm_, PETSC_ERR_PLIB, "Particle migration lost particles: %d before, %d after",
              (int)before, (int)after);
+  particle_count_ = after;
   PetscCall(store_.readInto(&set_));
   sortByCell();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::buildLists() {
+  PetscFunctionBeginUser;
   PetscCall(halo_.build(comm_, *decomposition_, box_.periodic, ghost_width_, &set_));
 
   // The list covers the block and its ghosts; no periodic axes (images are ghosts).

@@ -17,6 +17,7 @@
 // the neighbour list is rebuilt (after some particle has moved half the skin).
 // Walls: the non-periodic faces of the box, planes (-dem_wall_planes) and solid boxes
 // (-dem_wall_boxes), with the contact laws of particle pairs (walls.h).
+#include "core/checkpoint.h"
 #include "core/options.h"
 #include "core/output.h"
 #include "dem/contact/conduction.h"
@@ -121,6 +122,15 @@ public:
   // Writes <dir>/particles_<index>.h5 and updates <dir>/particles.xmf.
   PetscErrorCode writeParticles(const std::string &dir, PetscInt index, double time);
   const ParticleSet &particles() const { return set_; }
+  // Particles in the box at the last list build (cached: no MPI).
+  PetscInt particleCount() const { return particle_count_; }
+  // Checkpoint/restart (core/checkpoint.h), group /dem: every particle with its contact
+  // history and the positions of the last list build, in each rank's order, so that the
+  // same ranks rebuild the same lists and continue bit-for-bit (another rank count
+  // redistributes the particles and rebuilds the lists from the current positions).
+  // readCheckpoint follows a setUp with the same options and replaces its particles.
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file);
+  PetscErrorCode readCheckpoint(CheckpointReader &file);
   const std::array<double, 3> &gravity() const { return gravity_; }
 
 private:
@@ -160,8 +170,14 @@ private:
   PetscErrorCode makeParticles(OptionRegistry &options, std::vector<NewParticle> *particles);
   PetscErrorCode createDecomposition(OptionRegistry &options, const DemEmbedding &embedding);
   // Wraps periodic positions, migrates, orders the owned particles by cell, rebuilds the
-  // ghosts and the neighbour list.
+  // ghosts and the neighbour list: the contact histories into the slots, migrateAndSort(),
+  // buildLists().
   PetscErrorCode rebuild();
+  // The owned particles (with their history slots) wrapped, migrated and sorted by cell.
+  PetscErrorCode migrateAndSort();
+  // Ghosts, neighbour list and wall candidates from the current positions, the candidates'
+  // history from the slots; the positions become the reference of the next build.
+  PetscErrorCode buildLists();
   // True on every rank when some particle moved more than half the skin since the build.
   PetscErrorCode rebuildNeeded(bool *needed);
   // Forces and torques at the current positions, ghost contributions returned to their
@@ -243,6 +259,7 @@ private:
   static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3;
   std::vector<double> hot_, acc_;
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
+  PetscInt particle_count_ = 0;                 // all ranks' particles at the last build
   bool forces_current_ = false;
   // Per force evaluation: contacts found, largest relative overlap.
   PetscInt contacts_ = 0;

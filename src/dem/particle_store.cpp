@@ -211,6 +211,14 @@ PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode ParticleStore::replaceLocal(const ParticleSet &set, PetscInt64 next_id) {
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, 64));
+  PetscCall(writeFrom(set));
+  next_id_ = next_id;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode ParticleStore::add(const std::vector<NewParticle> &particles,
                                   const Decomposition &decomposition) {
   MPI_Comm comm;

@@ -137,6 +137,10 @@ public:
   // equal to the local count of the swarm (particles are neither made nor lost in between).
   PetscErrorCode readInto(ParticleSet *set);
   PetscErrorCode writeFrom(const ParticleSet &set);
+  // Replaces this rank's particles by the owned ones of `set` (a restart), and sets the id
+  // the next added particle gets; nothing migrates.
+  PetscErrorCode replaceLocal(const ParticleSet &set, PetscInt64 next_id);
+  PetscInt64 nextId() const { return next_id_; }
   PetscInt historySlots() const { return history_slots_; }
   DM swarm() const { return swarm_; }
   int dim() const { return dim_; }

@@ -6,6 +6,7 @@ add_library(tsunagi_fluid
   pressure.cpp
   viscous.cpp
   fluid_solver.cpp
+  fluid_checkpoint.cpp
   fluid_output.cpp
   probe.cpp
   particle_drag.cpp

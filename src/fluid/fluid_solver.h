@@ -150,6 +150,14 @@ public:
   PetscErrorCode writeFields(const std::string &dir, PetscInt index, double time,
                              const std::vector<OutputField> &extra = {});
 
+  // Checkpoint/restart (core/checkpoint.h), group /fluid: the state and all that the next
+  // step reads of the last one (fluid_checkpoint.cpp). readCheckpoint follows a setUp with
+  // the same options; the coupling restores its drag (setParticleDrag) before it.
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) const;
+  PetscErrorCode readCheckpoint(CheckpointReader &file);
+  // Whether the state now restarts bit-for-bit (the pressure preconditioner, pressure.h).
+  bool checkpointReady() const { return pressure_.preconditionerReproducible(); }
+
   const MacGrid &grid() const { return grid_; }
   const BoundaryConditions &boundaryConditions() const { return bc_; }
   const FluidParameters &parameters() const { return params_; }
@@ -168,6 +176,8 @@ private:
   // face (half a momentum cell), else 1: the sums of the kinetic energy and the momentum.
   template <class F> PetscErrorCode forEachMomentumFace(F &&f);
   double cellVolume() const; // m³ (m² in 2D)
+  // Which optional models the gas has (heat, vapour, LES): a checkpoint must match.
+  std::vector<double> models() const;
   // Refuses a ∂ε/∂t whose integral would change the gas volume of a closed box.
   PetscErrorCode checkVoidFractionRate(double dt);
 

@@ -356,4 +356,21 @@ PetscErrorCode GasScalar::content(Vec void_fraction, double cell_volume, double 
 }
 
 
+
+PetscErrorCode GasScalar::writeCheckpoint(CheckpointWriter &file, const std::string &name) const {
+  PetscFunctionBeginUser;
+  PetscCall(file.writeVec(name, field_));
+  PetscCall(file.writeValues(name + "_totals", {boundary_in_, outlet_value_}));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode GasScalar::readCheckpoint(CheckpointReader &file, const std::string &name) {
+  std::vector<double> totals;
+  PetscFunctionBeginUser;
+  PetscCall(file.readVec(name, field_));
+  PetscCall(file.readValues(name + "_totals", &totals, 2));
+  boundary_in_ = totals[0];
+  outlet_value_ = totals[1];
+  PetscFunctionReturn(0);
+}
 } // namespace tsunagi::fluid

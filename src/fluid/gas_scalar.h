@@ -25,6 +25,7 @@
 //   walls    temperature: -fluid_bc_<side>_thermal adiabatic (default) | temperature (T =
 //            _temperature on the wall, a half-cell conductance) | flux (-fluid_bc_<side>_heat_flux,
 //            W/m² into the gas); vapour: impermeable
+#include "core/checkpoint.h"
 #include "core/options.h"
 #include "fluid/advection.h"
 #include "fluid/boundary.h"
@@ -126,6 +127,9 @@ public:
   // The flow-weighted (mixing-cup) value of the gas leaving through the outlets at the last
   // step; the initial value while nothing leaves.
   double outletValue() const { return outlet_value_; }
+  // The field and its running totals, as dataset `name` (checkpoint.h).
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file, const std::string &name) const;
+  PetscErrorCode readCheckpoint(CheckpointReader &file, const std::string &name);
   // The field, global vector of grid.cellDM(); and a ghosted copy, ghosts filled, refreshed
   // by fieldLocal() (collective).
   Vec field() const { return field_; }

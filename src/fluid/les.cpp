@@ -167,4 +167,18 @@ PetscErrorCode LargeEddyModel::update(const ArrayView velocity[3], double viscos
   PetscFunctionReturn(0);
 }
 
+
+PetscErrorCode LargeEddyModel::writeCheckpoint(CheckpointWriter &file) const {
+  PetscFunctionBeginUser;
+  PetscCall(file.writeVec("eddy_viscosity", nu_t_));
+  PetscCall(file.writeValues("eddy_viscosity_max", {max_}));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode LargeEddyModel::readCheckpoint(CheckpointReader &file) {
+  PetscFunctionBeginUser;
+  PetscCall(file.readVec("eddy_viscosity", nu_t_));
+  PetscCall(file.readValue("eddy_viscosity_max", &max_));
+  PetscFunctionReturn(0);
+}
 } // namespace tsunagi::fluid

@@ -25,6 +25,7 @@
 // at its faces from the normal stresses at the two cell centres and the shear stresses at
 // the four edges (ν_t and ε there the mean of the four cells). Explicit in time (it limits
 // the step as the explicit viscosity does, with ν + max ν_t).
+#include "core/checkpoint.h"
 #include "core/options.h"
 #include "fluid/boundary.h"
 #include "fluid/mac_grid.h"
@@ -66,6 +67,9 @@ public:
   Vec eddyViscosity() const { return nu_t_; }   // global cell vector, m²/s
   Vec eddyViscosityLocal() const { return local_; }
   double maxEddyViscosity() const { return max_; } // of the last update, all ranks
+  // ν_t of the last update and its maximum (the next step's limit is taken from it).
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) const;
+  PetscErrorCode readCheckpoint(CheckpointReader &file);
   const LesParameters &parameters() const { return params_; }
 
 private:

@@ -148,8 +148,10 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *m
   // preconditioner's set-up (BoomerAMG) then cost more than the solves (measured: 68 % of the
   // pressure time of the jet bed on 2 ranks). The operator changes little from one stage to
   // the next, so the preconditioner is rebuilt only every -fluid_pressure_pc_rebuild_every
-  // assemblies; CG still solves with the current operator to the same tolerance.
-  PetscCall(KSPSetReusePreconditioner(ksp_, assemblies_ % rebuild_every_ == 0 ? PETSC_FALSE : PETSC_TRUE));
+  // assemblies; CG still solves with the current operator to the same tolerance. The cycle
+  // counts from the first assembly after the set-up one, so that in a coupled run (two per
+  // step) it starts at a step's first stage, where a checkpoint can wait for it.
+  PetscCall(KSPSetReusePreconditioner(ksp_, rebuildsNext() ? PETSC_FALSE : PETSC_TRUE));
   ++assemblies_;
   PetscFunctionReturn(0);
 }
@@ -251,6 +253,28 @@ PetscErrorCode PressureSolver::project(double dt, double density, const ArrayVie
     PetscCall(grid.restoreView(phi_local_, &phi));
   }
   PetscCall(VecAXPBY(pressure, density, increment ? 1.0 : 0.0, phi_cell_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PressureSolver::writeCheckpoint(CheckpointWriter &file) const {
+  PetscFunctionBeginUser;
+  PetscCall(file.writeVec("pressure_increment", phi_));
+  PetscCall(file.writeValues("pressure_solver", {(double)assemblies_, (double)stats_.iterations,
+                                                 (double)stats_.total_iterations, (double)stats_.solves,
+                                                 (double)stats_.residual}));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PressureSolver::readCheckpoint(CheckpointReader &file) {
+  std::vector<double> v;
+  PetscFunctionBeginUser;
+  PetscCall(file.readVec("pressure_increment", phi_));
+  PetscCall(file.readValues("pressure_solver", &v, 5));
+  assemblies_ = (PetscInt)v[0];
+  stats_.iterations = (PetscInt)v[1];
+  stats_.total_iterations = (PetscInt)v[2];
+  stats_.solves = (PetscInt)v[3];
+  stats_.residual = v[4];
   PetscFunctionReturn(0);
 }
 

@@ -24,6 +24,7 @@
 // given the cell DMDA so that -fluid_pressure_pc_type mg builds a geometric hierarchy
 // (Galerkin coarse operators, Q0 transfer; the level count is chosen from the grid when
 // -fluid_pressure_pc_mg_levels is not given).
+#include "core/checkpoint.h"
 #include "fluid/advection.h"
 #include "fluid/boundary.h"
 #include "fluid/mac_grid.h"
@@ -61,9 +62,19 @@ public:
                          const ArrayView *mobility = nullptr);
   const PressureStats &stats() const { return stats_; }
   KSP ksp() const { return ksp_; }
+  // Whether a restart can rebuild the preconditioner now in use exactly: it is set up again
+  // at the next assemble() (so the one in use does not matter), or it is the one built from
+  // the set-up operator (one assemble so far), which a restart builds again the same way.
+  bool preconditionerReproducible() const { return rebuildsNext(); }
+  // The solver's state between solves: the last increment (the next solve's initial
+  // guess), the assembly count (the preconditioner's rebuild cycle) and the statistics.
+  PetscErrorCode writeCheckpoint(CheckpointWriter &file) const;
+  PetscErrorCode readCheckpoint(CheckpointReader &file);
 
 private:
   PetscErrorCode configureMultigrid();
+  // The next assemble() sets the preconditioner up: the set-up's, then every rebuild_every_.
+  bool rebuildsNext() const { return assemblies_ <= 1 || (assemblies_ - 1) % rebuild_every_ == 0; }
 
   const MacGrid *grid_ = nullptr;
   const BoundaryConditions *bc_ = nullptr;

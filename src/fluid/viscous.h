@@ -17,6 +17,8 @@
 
 #include <petscksp.h>
 
+#include <vector>
+
 namespace tsunagi::fluid {
 
 class ImplicitViscousSolver {
@@ -37,6 +39,12 @@ public:
   PetscErrorCode assembleOperator(int d, const ArrayView &eps);
   PetscInt lastIterations() const { return iterations_; }
   PetscInt totalIterations() const { return total_iterations_; }
+  // Its iteration counts (the operators are rebuilt from ε, the initial guess is the velocity).
+  std::vector<double> counters() const { return {(double)iterations_, (double)total_iterations_}; }
+  void restoreCounters(const std::vector<double> &c) {
+    iterations_ = (PetscInt)c.at(0);
+    total_iterations_ = (PetscInt)c.at(1);
+  }
 
 private:
   const MacGrid *grid_ = nullptr;

@@ -1,0 +1,303 @@
+#include "core/checkpoint.h"
+
+#include <petscviewerhdf5.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <dirent.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace tsunagi {
+
+namespace {
+
+constexpr const char *kFormat = "tsunagi-checkpoint";
+constexpr PetscInt kVersion = 1;
+
+// Names the vector for the viewer (the dataset takes the object's name) and gives it its
+// old name back afterwards: output code names the same vectors for ParaView.
+template <class Io> PetscErrorCode withName(Vec v, const std::string &name, Io &&io) {
+  const char *old = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectGetName((PetscObject)v, &old));
+  const std::string previous = old ? old : "";
+  PetscCall(PetscObjectSetName((PetscObject)v, name.c_str()));
+  PetscCall(io(v));
+  PetscCall(PetscObjectSetName((PetscObject)v, previous.c_str()));
+  PetscFunctionReturn(0);
+}
+
+// Flushes a file (or folder) to disk; 0 or errno.
+int syncPath(const std::string &path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return errno;
+  const int error = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return error;
+}
+
+std::string folderOf(const std::string &path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
+} // namespace
+
+CheckpointWriter::~CheckpointWriter() {
+  if (viewer_) PetscViewerDestroy(&viewer_);
+}
+
+PetscErrorCode CheckpointWriter::open(MPI_Comm comm, const std::string &path) {
+  PetscMPIInt ranks;
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  path_ = path;
+  PetscCall(PetscViewerHDF5Open(comm, (path + ".tmp").c_str(), FILE_MODE_WRITE, &viewer_));
+  PetscCallMPI(MPI_Comm_size(comm, &ranks));
+  const PetscInt ranks_written = ranks;
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "format", PETSC_STRING, kFormat));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "version", PETSC_INT, &kVersion));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "ranks", PETSC_INT, &ranks_written));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointWriter::pushGroup(const std::string &group) {
+  return PetscViewerHDF5PushGroup(viewer_, group.c_str());
+}
+PetscErrorCode CheckpointWriter::popGroup() { return PetscViewerHDF5PopGroup(viewer_); }
+
+PetscErrorCode CheckpointWriter::writeVec(const std::string &name, Vec v) {
+  return withName(v, name, [&](Vec w) { return VecView(w, viewer_); });
+}
+
+PetscErrorCode CheckpointWriter::writeValues(const std::string &name, const std::vector<double> &values) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  // The count first: the dataset is never empty (HDF5 through PETSc has no empty datasets)
+  // and the reader can check it.
+  std::vector<PetscScalar> data;
+  if (rank == 0) {
+    data.push_back((PetscScalar)values.size());
+    data.insert(data.end(), values.begin(), values.end());
+  }
+  Vec v;
+  PetscCall(VecCreateMPIWithArray(comm_, 1, (PetscInt)data.size(), PETSC_DECIDE, data.data(), &v));
+  PetscCall(writeVec(name, v));
+  PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointWriter::writeRankValues(const std::string &name, const std::vector<double> &local) {
+  PetscMPIInt ranks;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm_, &ranks));
+  double mine = (double)local.size(), total = 0;
+  std::vector<double> counts((size_t)ranks);
+  PetscCallMPI(MPI_Allgather(&mine, 1, MPI_DOUBLE, counts.data(), 1, MPI_DOUBLE, comm_));
+  for (double c : counts) total += c;
+  PetscCall(writeValues(name + "_counts", counts));
+  if (total == 0) PetscFunctionReturn(0);
+  Vec v;
+  PetscCall(VecCreateMPIWithArray(comm_, 1, (PetscInt)local.size(), PETSC_DECIDE, local.data(), &v));
+  PetscCall(writeVec(name, v));
+  PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointWriter::commit() {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerDestroy(&viewer_));
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  int error = 0;
+  if (rank == 0) {
+    const std::string temporary = path_ + ".tmp";
+    error = syncPath(temporary);
+    if (!error && std::rename(temporary.c_str(), path_.c_str()) != 0) error = errno;
+    if (!error) error = syncPath(folderOf(path_)); // the rename itself
+  }
+  PetscCallMPI(MPI_Bcast(&error, 1, MPI_INT, 0, comm_));
+  PetscCheck(!error, comm_, PETSC_ERR_FILE_WRITE, "Cannot complete the checkpoint %s (%s)", path_.c_str(),
+             std::strerror(error));
+  PetscFunctionReturn(0);
+}
+
+CheckpointReader::~CheckpointReader() {
+  if (viewer_) PetscViewerDestroy(&viewer_);
+}
+
+PetscErrorCode CheckpointReader::open(MPI_Comm comm, const std::string &path) {
+  PetscMPIInt ranks;
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  path_ = path;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  int readable = 0;
+  if (rank == 0) {
+    if (FILE *f = std::fopen(path.c_str(), "rb")) {
+      readable = 1;
+      std::fclose(f);
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&readable, 1, MPI_INT, 0, comm));
+  PetscCheck(readable, comm, PETSC_ERR_FILE_OPEN,
+             "Cannot read the checkpoint '%s' given to -restart; give a checkpoint_*.h5 file, or the output folder "
+             "that holds them",
+             path.c_str());
+  PetscCall(PetscViewerHDF5Open(comm, path.c_str(), FILE_MODE_READ, &viewer_));
+  PetscBool has_format;
+  PetscCall(PetscViewerHDF5HasAttribute(viewer_, "/", "format", &has_format));
+  char *format = nullptr;
+  if (has_format) PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "format", PETSC_STRING, nullptr, &format));
+  const bool ours = format && std::strcmp(format, kFormat) == 0;
+  PetscCall(PetscFree(format));
+  PetscCheck(ours, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a Tsunagi checkpoint (no format attribute '%s')",
+             path.c_str(), kFormat);
+  PetscInt version = 0, written = 0;
+  PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "version", PETSC_INT, nullptr, &version));
+  PetscCheck(version == kVersion, comm, PETSC_ERR_FILE_UNEXPECTED,
+             "%s is a checkpoint of format version %d; this build reads version %d", path.c_str(), (int)version,
+             (int)kVersion);
+  PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "ranks", PETSC_INT, nullptr, &written));
+  PetscCallMPI(MPI_Comm_size(comm, &ranks));
+  written_ranks_ = (PetscMPIInt)written;
+  same_ranks_ = written_ranks_ == ranks;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::pushGroup(const std::string &group) {
+  return PetscViewerHDF5PushGroup(viewer_, group.c_str());
+}
+PetscErrorCode CheckpointReader::popGroup() { return PetscViewerHDF5PopGroup(viewer_); }
+
+PetscErrorCode CheckpointReader::has(const std::string &name, bool *present) {
+  PetscBool found;
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5HasDataset(viewer_, name.c_str(), &found));
+  *present = found == PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readVec(const std::string &name, Vec v) {
+  bool present;
+  PetscFunctionBeginUser;
+  PetscCall(has(name, &present));
+  PetscCheck(present, comm_, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
+             "version); restart with the options of the run that wrote it",
+             path_.c_str(), name.c_str());
+  PetscCall(withName(v, name, [&](Vec w) { return VecLoad(w, viewer_); }));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readValues(const std::string &name, std::vector<double> *values,
+                                            PetscInt expected) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  Vec v;
+  PetscCall(VecCreate(comm_, &v));
+  PetscCall(VecSetType(v, VECMPI));
+  // Sized by the file: rank 0 takes the whole dataset.
+  bool present;
+  PetscCall(has(name, &present));
+  PetscCheck(present, comm_, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
+             "version); restart with the options of the run that wrote it",
+             path_.c_str(), name.c_str());
+  PetscCall(PetscObjectSetName((PetscObject)v, name.c_str()));
+  PetscCall(VecLoad(v, viewer_)); // PETSc's own layout first, to learn the size
+  PetscInt size;
+  PetscCall(VecGetSize(v, &size));
+  std::vector<double> all((size_t)size);
+  {
+    // Gather to every rank (small: counters and times).
+    Vec whole;
+    VecScatter to_all;
+    PetscCall(VecScatterCreateToAll(v, &to_all, &whole));
+    PetscCall(VecScatterBegin(to_all, v, whole, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(to_all, v, whole, INSERT_VALUES, SCATTER_FORWARD));
+    const PetscScalar *a;
+    PetscCall(VecGetArrayRead(whole, &a));
+    std::copy(a, a + size, all.begin());
+    PetscCall(VecRestoreArrayRead(whole, &a));
+    PetscCall(VecScatterDestroy(&to_all));
+    PetscCall(VecDestroy(&whole));
+  }
+  PetscCall(VecDestroy(&v));
+  PetscCheck(size >= 1 && all[0] == (double)(size - 1), comm_, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint %s is damaged: dataset '%s' has %d values for a stated count of %g", path_.c_str(),
+             name.c_str(), (int)size - 1, size >= 1 ? all[0] : -1.0);
+  PetscCheck(expected < 0 || expected == size - 1, comm_, PETSC_ERR_FILE_UNEXPECTED,
+             "The checkpoint %s holds %d values of '%s' where this scene has %d: it was written by a scene with other "
+             "settings; restart with the options of the run that wrote it",
+             path_.c_str(), (int)size - 1, name.c_str(), (int)expected);
+  values->assign(all.begin() + 1, all.end());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readValue(const std::string &name, double *value) {
+  std::vector<double> values;
+  PetscFunctionBeginUser;
+  PetscCall(readValues(name, &values, 1));
+  *value = values[0];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readRankValues(const std::string &name, std::vector<double> *local) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+  std::vector<double> counts;
+  PetscCall(readValues(name + "_counts", &counts, written_ranks_));
+  double total = 0;
+  for (double c : counts) total += c;
+  PetscInt mine = 0;
+  if (same_ranks_) mine = (PetscInt)counts[(size_t)rank];
+  else if (rank == 0) mine = (PetscInt)total;
+  local->assign((size_t)mine, 0.0);
+  if (total == 0) PetscFunctionReturn(0);
+  // VecLoad replaces a vector's array by its own (VecReplaceArray), so the values are copied
+  // out afterwards rather than loaded into a vector wrapping `local`.
+  Vec v;
+  PetscCall(VecCreateMPI(comm_, mine, (PetscInt)total, &v));
+  PetscCall(readVec(name, v));
+  const PetscScalar *a;
+  PetscCall(VecGetArrayRead(v, &a));
+  std::copy(a, a + mine, local->begin());
+  PetscCall(VecRestoreArrayRead(v, &a));
+  PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode findLatestCheckpoint(MPI_Comm comm, const std::string &dir, std::string *path) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  std::string best;
+  if (rank == 0) {
+    if (DIR *folder = opendir(dir.c_str())) {
+      while (const dirent *entry = readdir(folder)) {
+        const std::string name = entry->d_name;
+        // checkpoint_<step>.h5; a .tmp is one whose writing did not finish.
+        const bool match = name.rfind("checkpoint_", 0) == 0 && name.size() > 14 &&
+                           name.compare(name.size() - 3, 3, ".h5") == 0;
+        if (match && name > best) best = name; // the step has a fixed width: newest sorts last
+      }
+      closedir(folder);
+    }
+  }
+  int length = (int)best.size();
+  PetscCallMPI(MPI_Bcast(&length, 1, MPI_INT, 0, comm));
+  best.resize((size_t)length);
+  PetscCallMPI(MPI_Bcast(best.data(), length, MPI_CHAR, 0, comm));
+  *path = best.empty() ? "" : dir + "/" + best;
+  PetscFunctionReturn(0);
+}
+
+} // namespace tsunagi

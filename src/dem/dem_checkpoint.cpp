@@ -1,0 +1,169 @@
+// The particles' part of a checkpoint (core/checkpoint.h).
+//
+// Bit-for-bit continuation needs more than the particles: the force loop sums in the order
+// of the neighbour list, which was built from the positions at the last build, and the next
+// build comes when some particle has moved half the skin from there. So the checkpoint
+// keeps each rank's particles in their order with those reference positions, and a restart
+// on the same ranks rebuilds the ghosts and lists from the reference positions (the same
+// lists, the same ghost shifts), then puts the current positions back.
+#include "dem/dem_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tsunagi::dem {
+
+namespace {
+
+// History keys as reals: ids and wall keys are exact below 2^53; the free-slot mark is not
+// representable, so it is stored as -2^53 (no wall index comes near it).
+constexpr double kFreeSlotReal = -9007199254740992.0;
+double keyToReal(PetscInt64 key) { return key == kFreeSlot ? kFreeSlotReal : (double)key; }
+PetscInt64 realToKey(double key) { return key == kFreeSlotReal ? kFreeSlot : (PetscInt64)key; }
+
+template <class T> std::vector<double> asReals(const std::vector<T> &v, size_t n) {
+  return std::vector<double>(v.begin(), v.begin() + (std::ptrdiff_t)n);
+}
+
+} // namespace
+
+PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
+  PetscFunctionBeginUser;
+  // The contacts' history into the slots (what a build does first; the next build does it
+  // again, so the run goes on unchanged).
+  PetscCall(storeHistories());
+  const size_t n = (size_t)set_.local, K = (size_t)set_.history_slots, W = (size_t)set_.history_width;
+  PetscCall(file.pushGroup("/dem"));
+  PetscCall(file.writeValues("layout", {(double)dim_, (double)K, (double)W, (double)scalar_fields_.size(),
+                                        external_forcing_ ? 1.0 : 0.0, (double)decomposition_->blocks(0),
+                                        (double)decomposition_->blocks(1), (double)decomposition_->blocks(2)}));
+  PetscCall(file.writeValues("next_id", {(double)store_.nextId()}));
+  PetscCall(file.writeRankValues("position", asReals(set_.position, 3 * n)));
+  PetscCall(file.writeRankValues("reference_position", asReals(reference_positions_, 3 * n)));
+  PetscCall(file.writeRankValues("velocity", asReals(set_.velocity, 3 * n)));
+  PetscCall(file.writeRankValues("angular_velocity", asReals(set_.angular_velocity, 3 * n)));
+  PetscCall(file.writeRankValues("force", asReals(set_.force, 3 * n)));
+  PetscCall(file.writeRankValues("torque", asReals(set_.torque, 3 * n)));
+  PetscCall(file.writeRankValues("radius", asReals(set_.radius, n)));
+  PetscCall(file.writeRankValues("mass", asReals(set_.mass, n)));
+  PetscCall(file.writeRankValues("id", asReals(set_.id, n)));
+  PetscCall(file.writeRankValues("species", asReals(set_.species, n)));
+  if (external_forcing_) PetscCall(file.writeRankValues("external_force", asReals(set_.external_force, kExternalWidth * n)));
+  for (size_t f = 0; f < scalar_fields_.size(); ++f)
+    PetscCall(file.writeRankValues("scalar_" + scalar_fields_[f], asReals(set_.scalars[f], n)));
+  if (K > 0) {
+    std::vector<double> keys(K * n);
+    for (size_t q = 0; q < K * n; ++q) keys[q] = keyToReal(set_.history_key[q]);
+    PetscCall(file.writeRankValues("history_key", keys));
+    PetscCall(file.writeRankValues("history_state", asReals(set_.history_state, W * K * n)));
+  }
+  PetscCall(file.writeRankValues("rank_state", {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_,
+                                                conduction_rate_, (double)contacts_, max_overlap_}));
+  PetscCall(file.popGroup());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file) {
+  std::vector<double> layout, next_id;
+  PetscFunctionBeginUser;
+  PetscCall(file.pushGroup("/dem"));
+  PetscCall(file.readValues("layout", &layout, 8));
+  const PetscInt K = set_.history_slots, W = set_.history_width;
+  PetscCheck(layout[0] == dim_ && layout[1] == K && layout[2] == W && layout[3] == (double)scalar_fields_.size() &&
+                 layout[4] == (external_forcing_ ? 1.0 : 0.0),
+             comm_, PETSC_ERR_USER_INPUT,
+             "The checkpoint %s holds %gD particles with %g history slots of %g values, %g scalar fields and%s gas "
+             "forcing; this scene has %dD, %d slots of %d, %d fields and%s: restart with the options of the run that "
+             "wrote it (-dem_history_slots, the contact models, -heat, -mass, -fluid)",
+             file.path().c_str(), layout[0], layout[1], layout[2], layout[3], layout[4] != 0 ? "" : " no", dim_, (int)K,
+             (int)W, (int)scalar_fields_.size(), external_forcing_ ? "" : " no");
+  PetscCall(file.readValues("next_id", &next_id, 1));
+  // The same blocks on the same ranks: each rank reads its own particles back in order.
+  bool same_layout = file.sameRanks();
+  for (int a = 0; a < 3; ++a) same_layout = same_layout && layout[(size_t)(5 + a)] == decomposition_->blocks(a);
+
+  std::vector<double> position, reference, velocity, spin, force, torque, radius, mass, id, species;
+  auto read = [&](const char *name, std::vector<double> *v) { return file.readRankValues(name, v); };
+  PetscCall(read("position", &position));
+  PetscCall(read("reference_position", &reference));
+  PetscCall(read("velocity", &velocity));
+  PetscCall(read("angular_velocity", &spin));
+  PetscCall(read("force", &force));
+  PetscCall(read("torque", &torque));
+  PetscCall(read("radius", &radius));
+  PetscCall(read("mass", &mass));
+  PetscCall(read("id", &id));
+  PetscCall(read("species", &species));
+  const size_t n = radius.size();
+  ParticleSet &a = set_;
+  a.local = (PetscInt)n;
+  a.resizeGhosts(0);
+  std::copy(position.begin(), position.end(), a.position.begin());
+  std::copy(velocity.begin(), velocity.end(), a.velocity.begin());
+  std::copy(spin.begin(), spin.end(), a.angular_velocity.begin());
+  std::copy(force.begin(), force.end(), a.force.begin());
+  std::copy(torque.begin(), torque.end(), a.torque.begin());
+  std::copy(radius.begin(), radius.end(), a.radius.begin());
+  std::copy(mass.begin(), mass.end(), a.mass.begin());
+  for (size_t p = 0; p < n; ++p) {
+    a.id[p] = (PetscInt64)id[p];
+    a.species[p] = (PetscInt)species[p];
+    PetscCheck(a.species[p] >= 0 && a.species[p] < (PetscInt)materials_.size(), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "The checkpoint %s has particles of species %d; this scene has %d species", file.path().c_str(),
+               (int)a.species[p], (int)materials_.size());
+  }
+  std::vector<double> values;
+  if (external_forcing_) {
+    PetscCall(read("external_force", &values));
+    a.external_force.assign(values.begin(), values.end());
+  }
+  for (size_t f = 0; f < scalar_fields_.size(); ++f) {
+    PetscCall(file.readRankValues("scalar_" + scalar_fields_[f], &values));
+    a.scalars[f].assign(values.begin(), values.end());
+  }
+  a.history_key.assign((size_t)K * n, kFreeSlot);
+  a.history_state.assign((size_t)(W * K) * n, 0.0);
+  if (K > 0) {
+    PetscCall(read("history_key", &values));
+    for (size_t q = 0; q < values.size(); ++q) a.history_key[q] = realToKey(values[q]);
+    PetscCall(read("history_state", &values));
+    a.history_state.assign(values.begin(), values.end());
+  }
+  PetscCall(read("rank_state", &values));
+  PetscCall(file.popGroup());
+  PetscCall(store_.replaceLocal(a, (PetscInt64)next_id[0]));
+
+  if (same_layout) {
+    // The lists of the last build, then the current positions (ghosts follow their owners).
+    std::copy(reference.begin(), reference.end(), a.position.begin());
+    PetscCall(buildLists());
+    std::copy(position.begin(), position.end(), a.position.begin());
+    PetscCall(halo_.updateGhosts(&a));
+    PetscCall(store_.globalCount(&particle_count_));
+    std::copy(values.begin(), values.begin() + 3, wall_impulse_);
+    wall_heat_ = values[3];
+    conduction_rate_ = values[4];
+    contacts_ = (PetscInt)values[5];
+    max_overlap_ = values[6];
+  } else {
+    // Another decomposition: every particle to its new rank, new lists from where they are
+    // now (the run then agrees with the original to round-off, not bit for bit). This rank
+    // 0 holds every rank's sums, which diagnostics() adds up.
+    PetscCall(migrateAndSort());
+    PetscCall(buildLists());
+    for (double &w : wall_impulse_) w = 0;
+    wall_heat_ = conduction_rate_ = max_overlap_ = 0;
+    contacts_ = 0;
+    for (size_t r = 0; r + 7 <= values.size(); r += 7) { // on rank 0 only
+      for (int c = 0; c < 3; ++c) wall_impulse_[c] += values[r + (size_t)c];
+      wall_heat_ += values[r + 3];
+      conduction_rate_ = std::max(conduction_rate_, values[r + 4]);
+      contacts_ += (PetscInt)values[r + 5];
+      max_overlap_ = std::max(max_overlap_, values[r + 6]);
+    }
+  }
+  forces_current_ = true; // the forces of the checkpoint's last evaluation came with the particles
+  PetscFunctionReturn(0);
+}
+
+} // namespace tsunagi::dem
