@@ -1,5 +1,6 @@
 #include "core/run_loop.h"
 
+#include "core/log_stage.h"
 #include "core/progress.h"
 
 #include <algorithm>
@@ -164,8 +165,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   PetscLogStage output_stage, checkpoint_stage;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&wall_start));
-  PetscCall(PetscLogStageRegister("Output", &output_stage));
-  PetscCall(PetscLogStageRegister("Checkpoint", &checkpoint_stage));
+  PetscCall(logStage("Output", &output_stage));
+  PetscCall(logStage("Checkpoint", &checkpoint_stage));
   const std::string dir = settings.output_dir;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));

@@ -34,6 +34,7 @@ PetscErrorCode CoupledSolver::writeCheckpoint(CheckpointWriter &file) {
 PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file) {
   std::vector<double> state, relaxation;
   PetscFunctionBeginUser;
+  PetscCall(fluid_.readCheckpoint(file)); // first: it checks that the grid is the same
   PetscCall(file.pushGroup("/coupling"));
   PetscCall(file.readValues("state", &state, 6));
   PetscCall(file.readVec("solid_volume", solid_previous_));
@@ -42,7 +43,7 @@ PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file) {
       PetscCall(file.readVec(component("beta", d), beta_[d]));
       PetscCall(file.readVec(component("beta_velocity", d), beta_velocity_[d]));
     }
-    // Before the gas reads its state: as after the step that wrote the checkpoint.
+    // The gas's drag as after the step that wrote the checkpoint.
     PetscCall(fluid_.setParticleDrag(beta_, beta_velocity_, gas_implicit_));
   }
   PetscCall(file.readRankValues("relaxation_time", &relaxation));
@@ -57,7 +58,6 @@ PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file) {
   // what the step limit reduces to anyway.
   relaxation_time_ = INFINITY;
   for (double t : relaxation) relaxation_time_ = std::min(relaxation_time_, t);
-  PetscCall(fluid_.readCheckpoint(file));
   PetscCall(dem_.readCheckpoint(file));
   PetscFunctionReturn(0);
 }

@@ -1,5 +1,7 @@
 #include "coupling/coupled_solver.h"
 
+#include "core/log_stage.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,7 @@ PetscErrorCode CoupledSolver::checkDomains(OptionRegistry &options) {
 
 PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscFunctionBeginUser;
+  PetscCall(logStage("Coupling", &log_stage_));
   comm_ = comm;
   PetscCall(fluid_.setUp(comm, options));
   const fluid::MacGrid &grid = fluid_.grid();
@@ -583,6 +586,15 @@ PetscErrorCode CoupledSolver::exchangeMass(double dt) {
 }
 
 PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
+  PetscFunctionBeginUser;
+  // Under the Coupling stage; the gas's and the DEM's own stages take their parts.
+  PetscCall(PetscLogStagePush(log_stage_));
+  PetscCall(step(time, dt));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CoupledSolver::step(PetscReal time, PetscReal dt) {
   PetscFunctionBeginUser;
   if (last_dt_ > 0) PetscCall(updateVoidFraction()); // the first was made in setUp
   PetscCall(computeDrag());

@@ -120,6 +120,7 @@ public:
   const dem::DemSolver &dem() const { return dem_; }
 
 private:
+  PetscErrorCode step(PetscReal time, PetscReal dt); // advance() under the Coupling stage
   PetscErrorCode checkDomains(OptionRegistry &options);
   // Step 1: ε^n (and the rate from the previous ε) into the gas.
   PetscErrorCode updateVoidFraction();
@@ -189,6 +190,7 @@ private:
   double relaxation_time_ = INFINITY; // smallest m_p/β_p of the owned particles at step 2 (s)
   double last_dt_ = 0;                // the previous gas step (0: none yet)
   PetscInt bounded_ = 0, bounded_total_ = 0;
+  PetscLogStage log_stage_ = -1; // "Coupling" in -log_view
 };
 
 } // namespace tsunagi::coupling

@@ -72,10 +72,11 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file) {
   PetscCheck(layout[0] == dim_ && layout[1] == K && layout[2] == W && layout[3] == (double)scalar_fields_.size() &&
                  layout[4] == (external_forcing_ ? 1.0 : 0.0),
              comm_, PETSC_ERR_USER_INPUT,
-             "The checkpoint %s holds %gD particles with %g history slots of %g values, %g scalar fields and%s gas "
+             "The checkpoint %s holds %dD particles with %d history slots of %d values, %d scalar fields and%s gas "
              "forcing; this scene has %dD, %d slots of %d, %d fields and%s: restart with the options of the run that "
              "wrote it (-dem_history_slots, the contact models, -heat, -mass, -fluid)",
-             file.path().c_str(), layout[0], layout[1], layout[2], layout[3], layout[4] != 0 ? "" : " no", dim_, (int)K,
+             file.path().c_str(), (int)layout[0], (int)layout[1], (int)layout[2], (int)layout[3],
+             layout[4] != 0 ? "" : " no", dim_, (int)K,
              (int)W, (int)scalar_fields_.size(), external_forcing_ ? "" : " no");
   PetscCall(file.readValues("next_id", &next_id, 1));
   // The same blocks on the same ranks: each rank reads its own particles back in order.

@@ -1,6 +1,7 @@
 #include "dem/dem_solver.h"
 
 #include "core/expression.h"
+#include "core/log_stage.h"
 #include "dem/contact/time_step.h"
 #include "dem/sources.h"
 
@@ -416,6 +417,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
 PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const DemEmbedding &embedding) {
   PetscFunctionBeginUser;
   comm_ = comm;
+  PetscCall(logStage("DEM", &log_stage_));
   PetscCall(readParameters(options));
   PetscCall(readWalls(options));
   std::vector<NewParticle> particles;
@@ -1200,6 +1202,14 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
 }
 
 PetscErrorCode DemSolver::advance(PetscReal, PetscReal dt) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(log_stage_));
+  PetscCall(step(dt));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::step(PetscReal dt) {
   PetscFunctionBeginUser;
   if (hold_) { // a fixed bed: no motion, no contact history to advance; its contacts conduct
     PetscCall(conductHeat(dt));

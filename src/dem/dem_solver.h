@@ -162,6 +162,7 @@ private:
     }
   };
 
+  PetscErrorCode step(PetscReal dt); // advance() under the DEM stage
   PetscErrorCode readParameters(OptionRegistry &options);
   // -dem_heat_capacity (per species), -dem_initial_temperature and the conduction options
   // of a scene with heat.
@@ -276,6 +277,7 @@ private:
   double wall_heat_ = 0;                        // J into this rank's particles from the walls
   std::vector<double> ghosted_temperature_, heat_rate_, conductance_sum_; // owned then ghosts: K, W, W/K
   double conduction_rate_ = 0; // largest Σ H / C of this rank's particles at the last step, 1/s
+  PetscLogStage log_stage_ = -1; // "DEM" in -log_view
   std::vector<double> xdmf_times_;
   std::vector<PetscInt> xdmf_counts_;
 };

@@ -45,10 +45,10 @@ PetscErrorCode FluidSolver::readCheckpoint(CheckpointReader &file) {
   PetscCall(file.readValues("grid", &grid, 4));
   PetscCheck(grid[0] == g.dim && grid[1] == g.cells[0] && grid[2] == g.cells[1] && grid[3] == g.cells[2], comm_,
              PETSC_ERR_USER_INPUT,
-             "The checkpoint %s is of a %gD grid of %g x %g x %g cells, this scene's -fluid_grid has %d x %d x %d: "
+             "The checkpoint %s is of a %dD grid of %d x %d x %d cells, this scene's -fluid_grid has %d x %d x %d: "
              "restart with the options of the run that wrote it",
-             file.path().c_str(), grid[0], grid[1], grid[2], grid[3], (int)g.cells[0], (int)g.cells[1],
-             (int)g.cells[2]);
+             file.path().c_str(), (int)grid[0], (int)grid[1], (int)grid[2], (int)grid[3], (int)g.cells[0],
+             (int)g.cells[1], (int)g.cells[2]);
   std::vector<double> models_written;
   PetscCall(file.readValues("models", &models_written, 3));
   PetscCheck(models_written == models(), comm_, PETSC_ERR_USER_INPUT,

@@ -1,5 +1,7 @@
 #include "fluid/fluid_solver.h"
 
+#include "core/log_stage.h"
+
 #include "fluid/stencil.h"
 
 #include <algorithm>
@@ -109,16 +111,6 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
                (int)spec->cells[a]);
   PetscFunctionReturn(0);
 }
-
-namespace {
-// -log_view stages are global to the process: register each name once.
-PetscErrorCode logStage(const char *name, PetscLogStage *stage) {
-  PetscFunctionBeginUser;
-  PetscCall(PetscLogStageGetId(name, stage));
-  if (*stage < 0) PetscCall(PetscLogStageRegister(name, stage));
-  PetscFunctionReturn(0);
-}
-} // namespace
 
 PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscFunctionBeginUser;

@@ -53,14 +53,15 @@ def csv_list(values):
 _LOOKS_LIKE_OPTION = re.compile(r"^-[A-Za-z_]")
 
 
-def _prepare_run(executable, work, name, options, ranks):
+def _prepare_run(executable, work, name, options, ranks, fresh=True):
     """The fresh folder work/name (emptied: stale fields_NNNNNN.h5 files of an earlier,
-    longer run would otherwise pass for the final state of this one) and the command line,
-    also written to its command.txt."""
+    longer run would otherwise pass for the final state of this one; fresh=False keeps it,
+    for a restart that continues there) and the command line, also written to its
+    command.txt."""
     run_dir = os.path.join(work, name)
-    if os.path.isdir(run_dir):
+    if fresh and os.path.isdir(run_dir):
         shutil.rmtree(run_dir)
-    os.makedirs(run_dir)
+    os.makedirs(run_dir, exist_ok=True)
     # With `ranks`, the run goes through mpiexec (oversubscribed: CI has 2 cores).
     command = ["mpiexec", "-n", str(ranks), "--oversubscribe", executable] if ranks else [executable]
     for option, value in options:
@@ -86,11 +87,11 @@ def run_tsunagi_refused(executable, work, name, options, timeout=300):
     return result.returncode, result.stdout + result.stderr
 
 
-def run_tsunagi(executable, work, name, options, timeout=600, ranks=None):
+def run_tsunagi(executable, work, name, options, timeout=600, ranks=None, fresh=True):
     """Runs tsunagi with `options` (a list of (option, value) pairs; value None for a flag)
-    in the fresh folder work/name and returns that folder.
+    in the fresh folder work/name (fresh=False: the folder as it is) and returns that folder.
     """
-    run_dir, command = _prepare_run(executable, work, name, options, ranks)
+    run_dir, command = _prepare_run(executable, work, name, options, ranks, fresh)
 
     start = time.monotonic()
     try:

@@ -1,0 +1,203 @@
+"""Checkpoint/restart: a restarted run continues bit-for-bit, and a killed one restarts.
+
+For each scene (the Tsuji 1993 jet bed: gas, particles with friction history, implicit
+viscous term; the drying bed: heat, vapour, moisture, contact conduction, periodic axes;
+the lid-driven cavity with LES; a pure granular bed with rolling resistance) three runs:
+  straight:  N steps;
+  first:     N/2 steps with a checkpoint at N/2;
+  restarted: -restart from the first run's folder to N steps, in that folder.
+The restarted run's last field and particle outputs must equal the straight run's in every
+value, bit for bit, and its monitor.csv must be the straight run's, byte for byte (the
+first run's rows up to the checkpoint, then the restarted run's). The jet bed also on
+2 ranks, and its 2-rank checkpoint restarted on 1 rank (then the particles are summed in
+another order: agreement to a round-off tolerance, see below).
+
+Crash: the jet bed with a checkpoint every 20 steps is killed (SIGKILL) while it writes one
+(its .tmp file exists); the newest complete checkpoint must restart and reach the straight
+run's state bit-for-bit, and the unfinished .tmp must not be taken for a checkpoint.
+
+Refusals: a missing checkpoint, a folder without one, and a checkpoint of another grid.
+"""
+import glob
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+import common
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLES = os.path.join(HERE, "..", "..", "examples")
+
+
+def last_output(run_dir, kind):
+    files = glob.glob(os.path.join(run_dir, kind + "_*.h5"))
+    if not files:
+        raise common.TsunagiFailed("no %s_*.h5 in %s" % (kind, run_dir))
+    return max(files, key=lambda p: int(p.rsplit("_", 1)[1].split(".")[0]))
+
+
+def read_datasets(path):
+    with h5py.File(path, "r") as f:
+        data = {k: np.array(f[k]) for k in f.keys()}
+        data["time"] = np.array(np.ravel(f.attrs["time"]))
+    return data
+
+
+def differing_values(dir_a, dir_b, skip=()):
+    """How many values of the last fields and particles outputs differ (bit for bit), with
+    the datasets compared; a missing dataset or another shape counts as all values."""
+    count, compared = 0, 0
+    for kind in ("fields", "particles"):
+        try:
+            a = read_datasets(last_output(dir_a, kind))
+        except common.TsunagiFailed:
+            continue
+        b = read_datasets(last_output(dir_b, kind))
+        for name in sorted(set(a) | set(b)):
+            if name in skip:
+                continue
+            x, y = a.get(name), b.get(name)
+            compared += 1
+            if x is None or y is None or x.shape != y.shape:
+                count += max(getattr(x, "size", 0), getattr(y, "size", 0), 1)
+                continue
+            # Equal values (a NaN in both places counts as equal; it would fail elsewhere).
+            both_nan = np.isnan(x) & np.isnan(y) if x.dtype.kind == "f" else False
+            count += int(np.sum(~((x == y) | both_nan)))
+    return count, compared
+
+
+def same_text(path_a, path_b):
+    with open(path_a, "rb") as a, open(path_b, "rb") as b:
+        return a.read() == b.read()
+
+
+def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
+    """Straight run of `steps` against half, checkpoint, restart, half."""
+    half = steps // 2
+    straight = common.run_tsunagi(args.tsunagi, args.work, name + "_straight",
+                                  options + [("-max_steps", steps)], ranks=ranks)
+    first = common.run_tsunagi(args.tsunagi, args.work, name + "_restarted",
+                               options + [("-max_steps", half), ("-checkpoint_every_steps", half)], ranks=ranks)
+    checkpoint = os.path.join(first, "checkpoint_%09d.h5" % half)
+    if not checks.at_least(name + ": checkpoint written at step %d" % half, float(os.path.isfile(checkpoint)), 1):
+        return straight, first
+    common.run_tsunagi(args.tsunagi, args.work, name + "_restarted",
+                       options + [("-max_steps", steps), ("-restart", first)], ranks=ranks, fresh=False)
+    differ, compared = differing_values(straight, first)
+    checks.at_least(name + ": datasets compared", compared, datasets)
+    checks.less(name + ": values that differ from the straight run", differ, 1)
+    checks.at_least(name + ": monitor.csv identical", float(same_text(os.path.join(straight, "monitor.csv"),
+                                                                       os.path.join(first, "monitor.csv"))), 1)
+    return straight, first
+
+
+def by_id(path):
+    """A particle output's datasets ordered by particle id."""
+    d = read_datasets(path)
+    order = np.argsort(d["id"].ravel())
+    return {k: v[order] for k, v in d.items() if k not in ("time", "rank") and len(v) == len(order)}
+
+
+def crash_case(args, checks, options, straight):
+    """Kill the run while it writes a checkpoint, restart from the newest complete one."""
+    run_dir, command = common._prepare_run(args.tsunagi, args.work, "jet_crash",
+                                           options + [("-max_steps", 200), ("-checkpoint_every_steps", 20)], None)
+    killed_during_write = False
+    for attempt in range(3):
+        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        # Wait for the second checkpoint's .tmp (a complete one exists by then), then kill.
+        while process.poll() is None:
+            complete = glob.glob(os.path.join(run_dir, "checkpoint_*.h5"))
+            partial = glob.glob(os.path.join(run_dir, "checkpoint_*.h5.tmp"))
+            if complete and partial:
+                process.send_signal(signal.SIGKILL)
+                break
+            time.sleep(0.0002)
+        process.wait()
+        killed_during_write = process.returncode == -signal.SIGKILL and \
+            bool(glob.glob(os.path.join(run_dir, "checkpoint_*.h5.tmp")))
+        if killed_during_write:
+            break
+    checks.at_least("crash: killed while a checkpoint was being written (its .tmp left)",
+                    float(killed_during_write), 1)
+    if not killed_during_write:
+        return
+    complete = sorted(glob.glob(os.path.join(run_dir, "checkpoint_*.h5")))
+    readable = 0
+    for path in complete:
+        with h5py.File(path, "r") as f:
+            readable += int("run" in f and "dem" in f and "fluid" in f)
+    checks.at_least("crash: complete checkpoints left that h5py reads whole", readable, max(1, len(complete)))
+    common.run_tsunagi(args.tsunagi, args.work, "jet_crash", options + [("-max_steps", 200), ("-restart", run_dir)],
+                       fresh=False)
+    differ, _ = differing_values(straight, run_dir)
+    checks.less("crash: values that differ from the straight run after the restart", differ, 1)
+
+
+def refusals(args, checks, options, checkpoint_dir):
+    cases = [
+        ("missing file", [("-restart", os.path.join(args.work, "no_such_checkpoint.h5"))], "Cannot read the checkpoint"),
+        ("folder without checkpoints", [("-restart", args.work)], "holds no complete checkpoint"),
+        ("another grid", [("-fluid_grid", "16,90"), ("-restart", checkpoint_dir)], "this scene's -fluid_grid has 16 x 90"),
+    ]
+    for label, extra, expected in cases:
+        status, text = common.run_tsunagi_refused(args.tsunagi, args.work, "refused", options + extra)
+        checks.at_least("refused (%s): nonzero exit and the message" % label,
+                        float(status != 0 and expected in text), 1)
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    jet = [("-options_file", os.path.join(EXAMPLES, "tsuji1993_jet.opts")), ("-output_every", "0.005"),
+           ("-monitor_every", "0.001")]
+    straight, first = restart_case(args, checks, "jet", jet, 200)
+    restart_case(args, checks, "jet_2ranks", jet + [("-fluid_processors", "2,1")], 200, ranks=2)
+
+    # The 2-rank checkpoint on 1 rank: the same particles and contacts, forces summed in
+    # another order, so the states drift apart from round-off (1e-16) at the rate of the
+    # bed's chaos; over 100 steps (10 ms) measured ~1e-9 relative in the gas and ~1e-8 in
+    # the particle velocities; 1e-6 of each field's largest magnitude is allowed (a
+    # restart that lost state, e.g. the contact history or the drag, is off by 1e-3 and more).
+    two = os.path.join(args.work, "jet_2ranks_straight")
+    other = common.run_tsunagi(args.tsunagi, args.work, "jet_2to1",
+                               jet + [("-max_steps", 200),
+                                      ("-restart", os.path.join(args.work, "jet_2ranks_restarted",
+                                                                "checkpoint_%09d.h5" % 100))])
+    a, b = read_datasets(last_output(two, "fields")), read_datasets(last_output(other, "fields"))
+    worst = max(np.max(np.abs(a[k] - b[k])) / max(np.max(np.abs(a[k])), 1e-300)
+                for k in ("velocity", "pressure", "void_fraction"))
+    checks.less("2-rank checkpoint on 1 rank: largest gas difference / field magnitude", worst, 1e-6)
+    pa, pb = by_id(last_output(two, "particles")), by_id(last_output(other, "particles"))
+    worst = max(np.max(np.abs(pa[k] - pb[k])) / max(np.max(np.abs(pa[k])), 1e-300)
+                for k in ("position", "velocity"))
+    checks.less("2-rank checkpoint on 1 rank: largest particle difference / magnitude", worst, 1e-6)
+
+    crash_case(args, checks, jet, straight)
+
+    drying = [("-options_file", os.path.join(EXAMPLES, "drying_bed.opts")), ("-output_every", "0.002"),
+              ("-monitor_every", "0.0005")]
+    restart_case(args, checks, "drying", drying, 60)
+    cavity = [("-options_file", os.path.join(EXAMPLES, "cavity.opts")), ("-les", None), ("-output_every", "0.5")]
+    restart_case(args, checks, "cavity_les", cavity, 60, datasets=5)  # velocity, pressure, eps, nu_t, time
+    granular = [("-particles", None), ("-dem_source", "random"), ("-dem_solid_fraction", "0.3"),
+                ("-dem_domain", "0,0,0,0.02,0.04,0.02"), ("-dem_periodic", "x,z"),
+                ("-dem_size_parameters", "0.002"), ("-dem_density", "2500"), ("-dem_young", "5e6"),
+                ("-dem_poisson", "0.45"), ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"),
+                ("-dem_contact_rolling", "epsd"), ("-dem_rolling_friction", "0.1"), ("-dem_seed", "3"),
+                ("-end_time", "1"), ("-output_every", "0.01")]
+    restart_case(args, checks, "granular", granular, 400)
+
+    refusals(args, checks, jet, first)
+    return checks.finish("Checkpoint/restart", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
