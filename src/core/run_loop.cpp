@@ -200,6 +200,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     std::vector<double> values;
     PetscCall(file.pushGroup("/run"));
     PetscCall(file.readValues("loop", &values, LoopState::kValues));
+    double exact;
+    PetscCall(file.readValue("exact", &exact));
     PetscCall(file.popGroup());
     const LoopState saved = s;
     s.setValues(values);
@@ -219,9 +221,12 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
                                    : 0;
     if (!continue_series) s.output_index = saved.output_index;
     else checkpoints.push_back(restart_path);
-    PetscCall(PetscPrintf(comm, "Restarting from %s at step %d, t = %s s%s\n", restart_path.c_str(), (int)s.step,
+    PetscCall(PetscPrintf(comm, "Restarting from %s at step %d, t = %s s%s%s\n", restart_path.c_str(), (int)s.step,
                           formatReal(s.time).c_str(),
-                          continue_series ? " (continuing its outputs)" : " (new output series in -output_dir)"));
+                          continue_series ? " (continuing its outputs)" : " (new output series in -output_dir)",
+                          exact != 0 ? ""
+                                     : "; written at the end of a run between two pressure-preconditioner rebuilds, "
+                                       "it continues to the solver tolerance, not bit-for-bit"));
   }
   s.output_every = output_every;
   s.monitor_every = settings.monitor_every;
@@ -249,7 +254,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(output());
   }
   const bool monitors_between = settings.monitor_every > 0;
-  PetscInt checkpoints_written = 0;
+  PetscInt checkpoints_written = 0, last_checkpoint_step = s.step;
   auto checkpoint = [&]() {
     PetscFunctionBeginUser;
     PetscCall(PetscLogStagePush(checkpoint_stage));
@@ -261,10 +266,12 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     s.monitor_rows = monitor.rows();
     PetscCall(file.pushGroup("/run"));
     PetscCall(file.writeValues("loop", s.values()));
+    PetscCall(file.writeValues("exact", {simulation.checkpointReady() ? 1.0 : 0.0}));
     PetscCall(file.popGroup());
     PetscCall(simulation.writeCheckpoint(file));
     PetscCall(file.commit());
     ++checkpoints_written;
+    last_checkpoint_step = s.step;
     checkpoints.push_back(path);
     while ((PetscInt)checkpoints.size() > settings.checkpoints_kept) {
       if (rank == 0) std::remove(checkpoints.front().c_str());
@@ -328,6 +335,10 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     // Stopped by -max_steps between two output times: the final state is output too.
     PetscCall(output());
   }
+  // With checkpoints on, the end state too, so that the run can be continued to a later
+  // -end_time. If the scene is not at a step it restarts from exactly, the restart says so.
+  if ((settings.checkpoint_every > 0 || settings.checkpoint_every_steps > 0) && last_checkpoint_step != s.step)
+    PetscCall(checkpoint());
   progress.finish(s.step, s.time);
   PetscCall(monitor.close());
 
