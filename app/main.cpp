@@ -260,11 +260,12 @@ public:
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
+    PetscLogDouble t0, t1;
     PetscFunctionBeginUser;
-    std::vector<fluid::FluidSolver::OutputField> solid;
-    PetscCall(solver_.outputFields(&solid));
-    PetscCall(solver_.fluid().writeFields(dir_, index, time, solid));
-    PetscCall(solver_.dem().writeParticles(dir_, index, time));
+    PetscCall(PetscTime(&t0));
+    PetscCall(solver_.writeOutput(dir_, index, time));
+    PetscCall(PetscTime(&t1));
+    output_time_ += t1 - t0;
     PetscFunctionReturn(0);
   }
   PetscErrorCode finish(JsonObject *summary) override {
@@ -277,7 +278,8 @@ public:
     coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", solver_.demSteps())
         .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)solver_.demSteps() / (double)clock_.steps : 0.0)
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
-        .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height);
+        .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
+        .set("output_wall_time_s", output_time_);
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
   }
@@ -286,6 +288,7 @@ private:
   coupling::CoupledSolver solver_;
   std::string dir_;
   StepClock clock_;
+  double output_time_ = 0; // s, in writeFields
 };
 
 PetscErrorCode run() {

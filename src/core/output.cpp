@@ -2,11 +2,15 @@
 
 #include "core/options.h"
 
+#include <petscvec.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <sys/stat.h>
+#include <type_traits>
 
 namespace tsunagi {
 
@@ -149,52 +153,191 @@ PetscErrorCode writeTextFile(MPI_Comm comm, const std::string &path, const std::
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode XdmfTimeSeries::addStep(MPI_Comm comm, const std::string &index_path, double time,
-                                       const std::string &hdf5_file_name) {
-  PetscFunctionBeginUser;
-  steps_.emplace_back(time, hdf5_file_name);
-  const bool is3d = grid_.dim == 3;
-  const int nx = grid_.cells[0], ny = grid_.cells[1], nz = grid_.cells[2];
-  std::ostringstream cell_dims, node_dims, origin, spacing;
-  if (is3d) {
-    cell_dims << nz << " " << ny << " " << nx;
-    node_dims << nz + 1 << " " << ny + 1 << " " << nx + 1;
-    origin << formatReal(grid_.origin[2]) << " " << formatReal(grid_.origin[1]) << " "
-           << formatReal(grid_.origin[0]);
-    spacing << formatReal(grid_.spacing[2]) << " " << formatReal(grid_.spacing[1]) << " "
-            << formatReal(grid_.spacing[0]);
-  } else {
-    cell_dims << ny << " " << nx;
-    node_dims << ny + 1 << " " << nx + 1;
-    origin << formatReal(grid_.origin[1]) << " " << formatReal(grid_.origin[0]);
-    spacing << formatReal(grid_.spacing[1]) << " " << formatReal(grid_.spacing[0]);
+namespace {
+// "a b c" of the x, y(, z) values, reversed: XDMF lists the slowest axis first.
+template <class T> std::string reversed(const T *values, int dim) {
+  std::ostringstream out;
+  for (int a = dim - 1; a >= 0; --a) {
+    if constexpr (std::is_floating_point_v<T>) out << formatReal(values[a]);
+    else out << values[a];
+    out << (a ? " " : "");
   }
+  return out.str();
+}
+
+void writeAttribute(std::ostringstream &x, const std::string &pad, const XdmfAttribute &a, const char *center,
+                    const std::string &dims, const std::string &file) {
+  x << pad << "<Attribute Name=\"" << a.name << "\" AttributeType=\"" << (a.components == 1 ? "Scalar" : "Vector")
+    << "\" Center=\"" << center << "\">\n"
+    << pad << " <DataItem Dimensions=\"" << dims;
+  if (a.components > 1) x << " " << a.components;
+  x << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":" << a.dataset << "</DataItem>\n"
+    << pad << "</Attribute>\n";
+}
+
+// The gas grid of one output; `time` false inside a spatial collection (which has it).
+void writeGasGrid(std::ostringstream &x, const std::string &pad, const XdmfGrid &g, const OutputEntry &e,
+                  bool time) {
+  const bool is3d = g.dim == 3;
+  int nodes[3];
+  for (int a = 0; a < 3; ++a) nodes[a] = g.cells[a] + 1;
+  x << pad << "<Grid Name=\"gas\" GridType=\"Uniform\">\n";
+  if (time) x << pad << " <Time Value=\"" << formatReal(e.time) << "\"/>\n";
+  x << pad << " <Topology TopologyType=\"" << (is3d ? "3DCoRectMesh" : "2DCoRectMesh") << "\" Dimensions=\""
+    << reversed(nodes, g.dim) << "\"/>\n"
+    << pad << " <Geometry GeometryType=\"" << (is3d ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") << "\">\n"
+    << pad << "  <DataItem Dimensions=\"" << g.dim << "\" NumberType=\"Float\" Format=\"XML\">"
+    << reversed(g.origin, g.dim) << "</DataItem>\n"
+    << pad << "  <DataItem Dimensions=\"" << g.dim << "\" NumberType=\"Float\" Format=\"XML\">"
+    << reversed(g.spacing, g.dim) << "</DataItem>\n"
+    << pad << " </Geometry>\n";
+  const std::string cells = reversed(g.cells, g.dim);
+  for (const XdmfAttribute &a : g.attributes) writeAttribute(x, pad + " ", a, "Cell", cells, e.fields_file);
+  x << pad << "</Grid>\n";
+}
+
+void writeParticleGrid(std::ostringstream &x, const std::string &pad, const XdmfParticles &p,
+                       const OutputEntry &e, bool time) {
+  const std::string count = std::to_string(e.particles);
+  x << pad << "<Grid Name=\"particles\" GridType=\"Uniform\">\n";
+  if (time) x << pad << " <Time Value=\"" << formatReal(e.time) << "\"/>\n";
+  x << pad << " <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count << "\"/>\n"
+    << pad << " <Geometry GeometryType=\"XYZ\">\n"
+    << pad << "  <DataItem Dimensions=\"" << count << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+    << e.particles_file << ":" << p.position << "</DataItem>\n"
+    << pad << " </Geometry>\n";
+  for (const XdmfAttribute &a : p.attributes) writeAttribute(x, pad + " ", a, "Node", count, e.particles_file);
+  x << pad << "</Grid>\n";
+}
+} // namespace
+
+PetscErrorCode writeXdmfIndex(MPI_Comm comm, const std::string &path, const std::vector<OutputEntry> &entries,
+                              const XdmfGrid *grid, const XdmfParticles *particles) {
+  PetscFunctionBeginUser;
+  PetscCheck(grid || particles, comm, PETSC_ERR_PLIB, "writeXdmfIndex: %s shows neither gas nor particles",
+             path.c_str());
+  const char *name = grid && particles ? "case" : grid ? "fluid" : "particles";
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n"
-    << " <Domain>\n  <Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto &step : steps_) {
-    x << "   <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << formatReal(step.first) << "\"/>\n"
-      << "    <Topology TopologyType=\"" << (is3d ? "3DCoRectMesh" : "2DCoRectMesh")
-      << "\" Dimensions=\"" << node_dims.str() << "\"/>\n"
-      << "    <Geometry GeometryType=\"" << (is3d ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") << "\">\n"
-      << "     <DataItem Dimensions=\"" << grid_.dim << "\" NumberType=\"Float\" Format=\"XML\">"
-      << origin.str() << "</DataItem>\n"
-      << "     <DataItem Dimensions=\"" << grid_.dim << "\" NumberType=\"Float\" Format=\"XML\">"
-      << spacing.str() << "</DataItem>\n"
-      << "    </Geometry>\n";
-    for (const XdmfAttribute &a : attributes_) {
-      x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\""
-        << (a.components == 1 ? "Scalar" : "Vector") << "\" Center=\"Cell\">\n"
-        << "     <DataItem Dimensions=\"" << cell_dims.str();
-      if (a.components > 1) x << " " << a.components;
-      x << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << step.second << ":"
-        << a.dataset << "</DataItem>\n    </Attribute>\n";
+    << " <Domain>\n  <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  const std::string pad = "   ";
+  for (const OutputEntry &e : entries) {
+    if (grid && particles) {
+      x << pad << "<Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+        << pad << " <Time Value=\"" << formatReal(e.time) << "\"/>\n";
+      writeGasGrid(x, pad + " ", *grid, e, false);
+      writeParticleGrid(x, pad + " ", *particles, e, false);
+      x << pad << "</Grid>\n";
+    } else if (grid) {
+      writeGasGrid(x, pad, *grid, e, true);
+    } else {
+      writeParticleGrid(x, pad, *particles, e, true);
     }
-    x << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  PetscCall(writeTextFile(comm, index_path, x.str()));
+  PetscCall(writeTextFile(comm, path, x.str()));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode mergeOutputSeries(MPI_Comm comm, const OutputSeries &fields, const OutputSeries &particles,
+                                 std::vector<OutputEntry> *merged) {
+  PetscFunctionBeginUser;
+  const std::vector<OutputEntry> &f = fields.entries(), &p = particles.entries();
+  PetscCheck(f.size() == p.size(), comm, PETSC_ERR_PLIB,
+             "The gas has %zu outputs and the particles %zu: both must be written at every output time", f.size(),
+             p.size());
+  merged->clear();
+  for (size_t i = 0; i < f.size(); ++i) {
+    PetscCheck(f[i].time == p[i].time, comm, PETSC_ERR_PLIB,
+               "Output %zu: the gas fields are at t = %.17g s, the particles at t = %.17g s", i, f[i].time,
+               p[i].time);
+    OutputEntry e = f[i];
+    e.particles_file = p[i].particles_file;
+    e.particles = p[i].particles;
+    merged->push_back(e);
+  }
+  PetscFunctionReturn(0);
+}
+
+KeyOrder::~KeyOrder() { PetscSFDestroy(&sf_); }
+
+PetscErrorCode KeyOrder::build(MPI_Comm comm, const std::vector<PetscInt64> &keys, const char *what) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscSFDestroy(&sf_));
+  comm_ = comm;
+  // The count and the range of the keys first: a key outside 0..N-1 would otherwise stop
+  // PetscSFSetGraphLayout with a message that does not say what was wrong.
+  PetscInt64 count = (PetscInt64)keys.size(), low = INT64_MAX, high = INT64_MIN;
+  for (PetscInt64 k : keys) {
+    low = std::min(low, k);
+    high = std::max(high, k);
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &count, 1, MPIU_INT64, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPIU_INT64, MPI_MIN, comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &high, 1, MPIU_INT64, MPI_MAX, comm));
+  PetscCheck(count <= PETSC_MAX_INT, comm, PETSC_ERR_SUP,
+             "%" PetscInt64_FMT " %s are more than this PETSc's PetscInt counts (%d): use a PETSc built with "
+             "64-bit indices",
+             count, what, (int)PETSC_MAX_INT);
+  PetscCheck(count == 0 || (low == 0 && high == count - 1), comm, PETSC_ERR_SUP,
+             "The output writes items in the order of their %s, which must be 0..N-1 for N = %" PetscInt64_FMT
+             " items; they run from %" PetscInt64_FMT " to %" PetscInt64_FMT
+             ". Writing in the order of sparse %s is not supported yet",
+             what, count, low, high, what);
+  global_ = (PetscInt)count;
+  PetscLayout layout;
+  PetscInt block_start;
+  PetscCall(PetscLayoutCreate(comm, &layout));
+  PetscCall(PetscLayoutSetSize(layout, global_));
+  PetscCall(PetscLayoutSetBlockSize(layout, 1));
+  PetscCall(PetscLayoutSetUp(layout));
+  PetscCall(PetscLayoutGetLocalSize(layout, &ordered_));
+  PetscCall(PetscLayoutGetRange(layout, &block_start, nullptr));
+  const std::vector<PetscInt> remote(keys.begin(), keys.end());
+  PetscCall(PetscSFCreate(comm, &sf_));
+  PetscCall(PetscSFSetGraphLayout(sf_, layout, (PetscInt)remote.size(), nullptr, PETSC_COPY_VALUES, remote.data()));
+  PetscCall(PetscLayoutDestroy(&layout));
+  PetscCall(PetscSFSetUp(sf_));
+  // N keys in 0..N-1 are each used once unless one repeats (and another is then missing).
+  const PetscInt *degree;
+  PetscCall(PetscSFComputeDegreeBegin(sf_, &degree));
+  PetscCall(PetscSFComputeDegreeEnd(sf_, &degree));
+  PetscInt missing = PETSC_MAX_INT;
+  for (PetscInt r = 0; r < ordered_ && missing == PETSC_MAX_INT; ++r)
+    if (degree[r] != 1) missing = block_start + r;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPIU_INT, MPI_MIN, comm));
+  PetscCheck(missing == PETSC_MAX_INT, comm, PETSC_ERR_SUP,
+             "The output writes items in the order of their %s, which must be 0..N-1, each once, for N = %" PetscInt_FMT
+             " items; %" PetscInt_FMT " is missing (some other one repeats)",
+             what, global_, missing);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode KeyOrder::apply(PetscInt width, const PetscReal *values, std::vector<PetscReal> *ordered) const {
+  PetscFunctionBeginUser;
+  PetscCheck(sf_, PETSC_COMM_SELF, PETSC_ERR_ORDER, "KeyOrder::apply before build");
+  ordered->assign((size_t)(width * ordered_), 0.0);
+  MPI_Datatype unit = MPIU_REAL;
+  if (width > 1) {
+    PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)width, MPIU_REAL, &unit));
+    PetscCallMPI(MPI_Type_commit(&unit));
+  }
+  // Each root has exactly one leaf (build()), so MPI_REPLACE moves every item once.
+  PetscCall(PetscSFReduceBegin(sf_, unit, values, ordered->data(), MPI_REPLACE));
+  PetscCall(PetscSFReduceEnd(sf_, unit, values, ordered->data(), MPI_REPLACE));
+  if (width > 1) PetscCallMPI(MPI_Type_free(&unit)); // the SF keeps its own copy
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode KeyOrder::write(PetscViewer viewer, const char *name, PetscInt width, const PetscReal *values) const {
+  PetscFunctionBeginUser;
+  std::vector<PetscReal> ordered;
+  PetscCall(apply(width, values, &ordered));
+  Vec v;
+  PetscCall(VecCreateMPIWithArray(comm_, width, width * ordered_, width * global_, ordered.data(), &v));
+  PetscCall(PetscObjectSetName((PetscObject)v, name));
+  PetscCall(VecView(v, viewer));
+  PetscCall(VecDestroy(&v));
   PetscFunctionReturn(0);
 }
 

@@ -1,8 +1,12 @@
 #pragma once
-// Small writers for the output folder: CSV tables, a JSON summary, the XDMF index that lets
-// ParaView open a series of HDF5 files as one time series. Rank 0 writes text files.
+// Small writers for the output folder: CSV tables, a JSON summary, the XDMF indices that let
+// ParaView open a series of HDF5 files as one time series, and the key order that makes a
+// particle file independent of the rank count. Rank 0 writes text files.
+#include <petscsf.h>
 #include <petscsys.h>
+#include <petscviewer.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -48,32 +52,89 @@ private:
 
 PetscErrorCode writeTextFile(MPI_Comm comm, const std::string &path, const std::string &text);
 
-// Describes a uniform (co-rectilinear) grid of cells and the datasets stored per output time.
-struct XdmfGrid {
-  int dim = 3;
-  int cells[3] = {1, 1, 1};  // x, y, z
-  double origin[3] = {0, 0, 0};
-  double spacing[3] = {1, 1, 1};
-};
 struct XdmfAttribute {
   std::string name;     // shown in ParaView
   std::string dataset;  // path inside the HDF5 file, e.g. "/pressure"
   int components = 1;   // 1 = scalar, 3 = vector
 };
+// The gas of an index: a uniform (co-rectilinear) grid of cells and the cell datasets of
+// each of its files, (nz,) ny, nx[, components] in natural ordering.
+struct XdmfGrid {
+  int dim = 3;
+  int cells[3] = {1, 1, 1};  // x, y, z
+  double origin[3] = {0, 0, 0};
+  double spacing[3] = {1, 1, 1};
+  std::vector<XdmfAttribute> attributes;
+};
+// The particles of an index: a Polyvertex grid of points at `position` (count x 3, also in
+// 2D) with the per-particle datasets, count[ x components], of each of its files.
+struct XdmfParticles {
+  std::string position = "/position";
+  std::vector<XdmfAttribute> attributes;
+};
 
-// Keeps the list of output times and rewrites <dir>/<name>.xmf after each one, so the index
-// is valid whenever the run stops.
-class XdmfTimeSeries {
+// One output time of a series and the files written for it (names relative to the index,
+// i.e. in the output folder); a file name is empty where the series has no such part.
+struct OutputEntry {
+  double time = 0;
+  std::string fields_file;    // the gas fields (XdmfGrid)
+  std::string particles_file; // the particles (XdmfParticles)
+  PetscInt particles = 0;     // points in particles_file
+};
+
+// The state of an output series: every output time so far, with its files and particle
+// count. It is all an XDMF index is rewritten from (the grid and particle descriptions are
+// fixed by the set-up), so a checkpoint saves entries() and a restart hands them back with
+// restore() before the next output: the index that output rewrites then still lists every
+// time before the checkpoint. Plain data, no MPI: every rank holds the same list.
+class OutputSeries {
 public:
-  XdmfTimeSeries(const XdmfGrid &grid, std::vector<XdmfAttribute> attributes)
-      : grid_(grid), attributes_(std::move(attributes)) {}
-  PetscErrorCode addStep(MPI_Comm comm, const std::string &index_path, double time,
-                         const std::string &hdf5_file_name);
+  const std::vector<OutputEntry> &entries() const { return entries_; }
+  void restore(std::vector<OutputEntry> entries) { entries_ = std::move(entries); }
+  void add(OutputEntry entry) { entries_.push_back(std::move(entry)); }
 
 private:
-  XdmfGrid grid_;
-  std::vector<XdmfAttribute> attributes_;
-  std::vector<std::pair<double, std::string>> steps_;
+  std::vector<OutputEntry> entries_;
+};
+
+// The one XDMF writer: rewrites the index at `path` (rank 0, atomically) as a temporal
+// collection with one grid per entry: the gas (`grid` given: the entry's fields_file), the
+// particles (`particles` given: its particles_file), or, with both, a spatial collection of
+// the two, so that ParaView opening this one file shows gas and particles at every time.
+// Rewritten after every output, the index is valid whenever the run stops.
+PetscErrorCode writeXdmfIndex(MPI_Comm comm, const std::string &path, const std::vector<OutputEntry> &entries,
+                              const XdmfGrid *grid, const XdmfParticles *particles);
+
+// The series of two writers of the same output times (the gas's and the particles') as one:
+// entry i with the files of both. Fails, naming the times, when they do not pair up.
+PetscErrorCode mergeOutputSeries(MPI_Comm comm, const OutputSeries &fields, const OutputSeries &particles,
+                                 std::vector<OutputEntry> *merged);
+
+// Items spread over the ranks in any way (particles), put in the order of a global key, so
+// that a collective write gives the same file on any number of ranks: rank r gets block r of
+// the key order (PETSC_DECIDE sizes). The keys must be 0..N-1, each once, N the global item
+// count; build() checks that and fails with a clear message otherwise (it does not sort
+// arbitrary keys).
+class KeyOrder {
+public:
+  KeyOrder() = default;
+  KeyOrder(const KeyOrder &) = delete;
+  KeyOrder &operator=(const KeyOrder &) = delete;
+  ~KeyOrder();
+  // keys: one per item of this rank; `what` names them in an error ("particle ids").
+  PetscErrorCode build(MPI_Comm comm, const std::vector<PetscInt64> &keys, const char *what);
+  PetscInt globalCount() const { return global_; }
+  PetscInt orderedCount() const { return ordered_; } // items of this rank's block
+  // `width` reals per item in this rank's order -> width reals per item of its block.
+  PetscErrorCode apply(PetscInt width, const PetscReal *values, std::vector<PetscReal> *ordered) const;
+  // apply(), then the block as the dataset /name (global x width; x 1 is written as a
+  // vector) of a collective HDF5 viewer.
+  PetscErrorCode write(PetscViewer viewer, const char *name, PetscInt width, const PetscReal *values) const;
+
+private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  PetscSF sf_ = nullptr; // leaves: this rank's items; roots: its block of the key order
+  PetscInt global_ = 0, ordered_ = 0;
 };
 
 } // namespace tsunagi

@@ -628,6 +628,18 @@ PetscErrorCode CoupledSolver::outputFields(std::vector<fluid::FluidSolver::Outpu
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode CoupledSolver::writeOutput(const std::string &dir, PetscInt index, double time) {
+  PetscFunctionBeginUser;
+  std::vector<fluid::FluidSolver::OutputField> solid;
+  PetscCall(outputFields(&solid));
+  PetscCall(fluid_.writeFields(dir, index, time, solid));
+  PetscCall(dem_.writeParticles(dir, index, time));
+  std::vector<OutputEntry> both;
+  PetscCall(mergeOutputSeries(comm_, fluid_.outputSeries(), dem_.outputSeries(), &both));
+  PetscCall(writeXdmfIndex(comm_, dir + "/case.xmf", both, &fluid_.outputLayout(), &dem_.outputLayout()));
+  PetscFunctionReturn(0);
+}
+
 double CoupledSolver::planePressure(const fluid::ArrayView &p, double z) const {
   // Linear between the two cell layers around z, extrapolated from the two end layers within
   // half a cell of the box's faces (so that z on an inlet face gives its pressure), averaged

@@ -974,6 +974,8 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       acc[kAcc * i + kAccF + c] -= f * normal[c];
       acc[kAcc * j + kAccF + c] += f * normal[c];
     }
+    acc[kAcc * i + kAccContacts] += 1.0;
+    acc[kAcc * j + kAccContacts] += 1.0;
     if (friction) {
       // The particle with the smaller id keeps the history; it is always owned (rebuild()
       // keeps an owned-ghost pair only on that particle's rank).
@@ -1014,6 +1016,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     pair.mass = a.mass[p];
     const double f = law.force(pair, overlap, approach);
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f * n[c];
+    acc_[kAcc * p + kAccContacts] += 1.0;
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
@@ -1080,12 +1083,16 @@ PetscErrorCode DemSolver::computeForces(double dt) {
     wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
     wallForces(law, boxes_, box_candidates_, &box_history_, dt);
   });
+  // Gravity before the ghosts' share is added: the owner's force is then summed in the
+  // order it always was, (m g + own contacts) + each ghost's.
+  for (PetscInt p = 0; p < a.local; ++p)
+    for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += a.mass[p] * gravity_[c];
+  PetscCall(halo_.returnGhostRecords(a, (PetscInt)kAcc, acc_.data()));
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
-      a.force[3 * p + c] = ((PetscInt)p < a.local ? a.mass[p] * gravity_[c] : 0.0) + acc_[kAcc * p + kAccF + c];
+      a.force[3 * p + c] = acc_[kAcc * p + kAccF + c];
       a.torque[3 * p + c] = acc_[kAcc * p + kAccT + c];
     }
-  PetscCall(halo_.returnForces(&a));
   if (dim_ == 2)
     for (PetscInt p = 0; p < a.local; ++p) {
       a.force[3 * p + 2] = 0.0;
@@ -1265,86 +1272,76 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
 
 PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index, double time) {
   PetscFunctionBeginUser;
+  if (!forces_current_) { // the contact counts are those of the last force evaluation
+    PetscCall(computeForces(0.0));
+    forces_current_ = true;
+  }
   const PetscInt n = set_.local;
-  char name[64];
-  std::snprintf(name, sizeof name, "particles_%06d.h5", (int)index);
-  PetscViewer viewer;
-  PetscCall(PetscViewerHDF5Open(comm_, (dir + "/" + name).c_str(), FILE_MODE_WRITE, &viewer));
+  const size_t un = (size_t)n;
+  PetscCheck(acc_.size() >= kAcc * un, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "writeParticles: the contact counts of the last force evaluation are missing");
   // Positions wrapped into the periodic box (between list builds they may lie up to half
   // the skin outside it).
   std::vector<PetscReal> position(set_.position.begin(), set_.position.begin() + 3 * n);
   wrapPeriodic(position.data(), n);
-  std::vector<PetscReal> id(set_.id.begin(), set_.id.begin() + n);
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-  std::vector<PetscReal> owner((size_t)n, (PetscReal)rank); // to see the decomposition in ParaView
-  std::vector<PetscReal> species(set_.species.begin(), set_.species.begin() + n);
+  std::vector<PetscReal> id(un), owner(un, (PetscReal)rank), species(un), contacts(un);
+  for (size_t p = 0; p < un; ++p) {
+    id[p] = (PetscReal)set_.id[p]; // exact below 2^53
+    species[p] = (PetscReal)set_.species[p];
+    contacts[p] = acc_[kAcc * p + kAccContacts];
+  }
   // An embedding scene's force on each particle (the gas's drag, pressure and buoyancy):
   // F + β (u - v) with the particle's current v (particle_store.h).
-  // The same on every rank (the datasets are collective), also on a rank without particles.
-  const bool external = external_forcing_;
-  std::vector<PetscReal> external_force(external ? 3 * (size_t)n : 0);
-  for (PetscInt p = 0; p < (external ? n : 0); ++p) {
-    const PetscReal *e = &set_.external_force[kExternalWidth * (size_t)p];
+  std::vector<PetscReal> external_force(external_forcing_ ? 3 * un : 0);
+  for (size_t p = 0; p < (external_forcing_ ? un : 0); ++p) {
+    const PetscReal *e = &set_.external_force[kExternalWidth * p];
     for (int c = 0; c < 3; ++c)
-      external_force[3 * (size_t)p + c] =
-          e[kExternalF + c] + e[kExternalBeta] * (e[kExternalU + c] - set_.velocity[3 * (size_t)p + c]);
+      external_force[3 * p + c] = e[kExternalF + c] + e[kExternalBeta] * (e[kExternalU + c] - set_.velocity[3 * p + c]);
   }
-  // Plain MPI vectors wrapping the fields: datasets (N, 3) and (N), in rank order.
+  // Every dataset on every rank, also on one without particles (the writes are collective);
+  // (N, 3) and (N) in the order of the ids.
   struct Dataset {
     const char *name;
-    PetscInt bs;
+    PetscInt width;
     const PetscReal *data;
-  } datasets[] = {{"position", 3, position.data()}, {"velocity", 3, set_.velocity.data()},
-                  {"angular_velocity", 3, set_.angular_velocity.data()}, {"radius", 1, set_.radius.data()},
-                  {"id", 1, id.data()}, {"rank", 1, owner.data()},
-                  {"species", 1, species.data()}};
-  std::vector<Dataset> all(std::begin(datasets), std::end(datasets));
-  if (external) all.push_back({"fluid_force", 3, external_force.data()});
+  };
+  std::vector<Dataset> datasets = {
+      {"velocity", 3, set_.velocity.data()},
+      {"angular_velocity", 3, set_.angular_velocity.data()},
+      {"radius", 1, set_.radius.data()},
+      {"mass", 1, set_.mass.data()},
+      {"id", 1, id.data()},
+      {"species", 1, species.data()},
+      // Contacts in force with particles and walls at the last force evaluation.
+      {"contacts", 1, contacts.data()},
+      // The owning rank, to see the decomposition (the one dataset that depends on it).
+      {"rank", 1, owner.data()}};
+  if (external_forcing_) datasets.push_back({"fluid_force", 3, external_force.data()});
   for (size_t f = 0; f < scalar_fields_.size(); ++f)
-    all.push_back({scalar_fields_[f].c_str(), 1, set_.scalars[f].data()});
-  for (const Dataset &d : all) {
-    Vec v;
-    PetscCall(VecCreateMPIWithArray(comm_, d.bs, d.bs * n, PETSC_DECIDE, d.data, &v));
-    PetscCall(PetscObjectSetName((PetscObject)v, d.name));
-    PetscCall(VecView(v, viewer));
-    PetscCall(VecDestroy(&v));
-  }
+    datasets.push_back({scalar_fields_[f].c_str(), 1, set_.scalars[f].data()});
+  output_layout_.attributes.clear();
+  for (const Dataset &d : datasets)
+    output_layout_.attributes.push_back({d.name, std::string("/") + d.name, (int)d.width});
+
+  KeyOrder order;
+  PetscCall(order.build(comm_, std::vector<PetscInt64>(set_.id.begin(), set_.id.begin() + n), "particle ids"));
+  char name[64];
+  std::snprintf(name, sizeof name, "particles_%06d.h5", (int)index);
+  PetscViewer viewer;
+  PetscCall(PetscViewerHDF5Open(comm_, (dir + "/" + name).c_str(), FILE_MODE_WRITE, &viewer));
+  PetscCall(order.write(viewer, "position", 3, position.data()));
+  for (const Dataset &d : datasets) PetscCall(order.write(viewer, d.name, d.width, d.data));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_REAL, &time));
   PetscCall(PetscViewerDestroy(&viewer));
-  PetscInt count = 0;
-  PetscCall(store_.globalCount(&count));
 
-  xdmf_times_.push_back(time);
-  xdmf_counts_.push_back(count);
-  std::ostringstream x;
-  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n"
-    << " <Domain>\n  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (size_t s = 0; s < xdmf_times_.size(); ++s) {
-    char file[64];
-    std::snprintf(file, sizeof file, "particles_%06d.h5", (int)s);
-    const PetscInt count_s = xdmf_counts_[s];
-    x << "   <Grid Name=\"particles\" GridType=\"Uniform\">\n    <Time Value=\"" << formatReal(xdmf_times_[s])
-      << "\"/>\n    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count_s << "\"/>\n"
-      << "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"" << count_s
-      << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/position</DataItem>\n"
-      << "    </Geometry>\n";
-    std::vector<const char *> vectors = {"velocity", "angular_velocity"};
-    if (external) vectors.push_back("fluid_force");
-    for (const char *f : vectors)
-      x << "    <Attribute Name=\"" << f << "\" AttributeType=\"Vector\" Center=\"Node\">\n     <DataItem Dimensions=\""
-        << count_s << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << f
-        << "</DataItem>\n    </Attribute>\n";
-    std::vector<const char *> scalars = {"radius", "id", "rank", "species"};
-    for (const std::string &f : scalar_fields_) scalars.push_back(f.c_str());
-    for (const char *f : scalars)
-      x << "    <Attribute Name=\"" << f << "\" AttributeType=\"Scalar\" Center=\"Node\">\n     <DataItem Dimensions=\""
-        << count_s << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << f
-        << "</DataItem>\n    </Attribute>\n";
-    x << "   </Grid>\n";
-  }
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  PetscCall(writeTextFile(comm_, dir + "/particles.xmf", x.str()));
+  OutputEntry entry;
+  entry.time = time;
+  entry.particles_file = name;
+  entry.particles = order.globalCount();
+  output_series_.add(entry);
+  PetscCall(writeXdmfIndex(comm_, dir + "/particles.xmf", output_series_.entries(), nullptr, &output_layout_));
   PetscFunctionReturn(0);
 }
 

@@ -118,8 +118,14 @@ public:
   PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
   PetscErrorCode advance(PetscReal time, PetscReal dt);
   PetscErrorCode diagnostics(DemDiagnostics *d);
-  // Writes <dir>/particles_<index>.h5 and updates <dir>/particles.xmf.
+  // Writes <dir>/particles_<index>.h5 (collectively, in the order of the particle ids, so
+  // the file does not depend on the rank count) and updates <dir>/particles.xmf.
   PetscErrorCode writeParticles(const std::string &dir, PetscInt index, double time);
+  // The particle outputs so far (a checkpoint saves and restores it: output.h), and what
+  // each file holds (set by the first writeParticles).
+  OutputSeries &outputSeries() { return output_series_; }
+  const OutputSeries &outputSeries() const { return output_series_; }
+  const XdmfParticles &outputLayout() const { return output_layout_; }
   const ParticleSet &particles() const { return set_; }
   const std::array<double, 3> &gravity() const { return gravity_; }
 
@@ -240,7 +246,10 @@ private:
   // particle, and what they add to it: copied in and out once per force evaluation.
   static constexpr size_t kHot = 16, kHotX = 0, kHotV = 3, kHotW = 6, kHotR = 9, kHotM = 10, kHotId = 11,
                           kHotSpecies = 12;
-  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3;
+  // acc_ also counts each particle's contacts in force (kAccContacts: both partners of a
+  // pair, and walls), returned from ghosts to owners with the forces; after computeForces()
+  // the owned records hold the totals (the coordination number in the output).
+  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccContacts = 6;
   std::vector<double> hot_, acc_;
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
   bool forces_current_ = false;
@@ -259,8 +268,8 @@ private:
   double wall_heat_ = 0;                        // J into this rank's particles from the walls
   std::vector<double> ghosted_temperature_, heat_rate_, conductance_sum_; // owned then ghosts: K, W, W/K
   double conduction_rate_ = 0; // largest Σ H / C of this rank's particles at the last step, 1/s
-  std::vector<double> xdmf_times_;
-  std::vector<PetscInt> xdmf_counts_;
+  OutputSeries output_series_;
+  XdmfParticles output_layout_;
 };
 
 } // namespace tsunagi::dem

@@ -144,6 +144,7 @@ bool chooseBlocks(const BlockLayoutRequest &request, std::array<int, 3> *blocks,
 GhostExchange::~GhostExchange() {
   PetscSFDestroy(&sf_);
   if (triple_ != MPI_DATATYPE_NULL) MPI_Type_free(&triple_);
+  if (record_ != MPI_DATATYPE_NULL) MPI_Type_free(&record_);
 }
 
 PetscErrorCode GhostExchange::build(MPI_Comm comm, const Decomposition &decomposition,
@@ -305,14 +306,17 @@ PetscErrorCode GhostExchange::returnGhostValues(const ParticleSet &set, PetscRea
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode GhostExchange::returnForces(ParticleSet *set) {
+PetscErrorCode GhostExchange::returnGhostRecords(const ParticleSet &set, PetscInt width, PetscReal *records) {
   PetscFunctionBeginUser;
-  const size_t owned = 3 * (size_t)set->local;
-  std::vector<PetscReal> *fields[] = {&set->force, &set->torque};
-  for (std::vector<PetscReal> *f : fields)
-    PetscCall(PetscSFReduceBegin(sf_, triple_, f->data() + owned, f->data(), MPI_SUM));
-  for (std::vector<PetscReal> *f : fields)
-    PetscCall(PetscSFReduceEnd(sf_, triple_, f->data() + owned, f->data(), MPI_SUM));
+  if (width != record_width_) { // one width a run in practice: made once
+    if (record_ != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&record_));
+    PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)width, MPIU_REAL, &record_));
+    PetscCallMPI(MPI_Type_commit(&record_));
+    record_width_ = width;
+  }
+  PetscReal *ghosts = records + (size_t)width * (size_t)set.local;
+  PetscCall(PetscSFReduceBegin(sf_, record_, ghosts, records, MPI_SUM));
+  PetscCall(PetscSFReduceEnd(sf_, record_, ghosts, records, MPI_SUM));
   PetscFunctionReturn(0);
 }
 

@@ -15,9 +15,9 @@
 //
 // The exchange is a PetscSF built at each neighbour-list build: roots are the owned
 // particles, leaves the ghosts. updateGhosts() broadcasts x, v, ω from owners to ghosts
-// (adding the periodic shift); returnForces() sums the forces and torques that the force
-// loop put on ghosts back into their owners (PetscSFReduce with MPI_SUM), so that each
-// contact is computed once, on one rank, and acts on both particles.
+// (adding the periodic shift); returnGhostRecords() sums what the force loop put on ghosts
+// (forces, torques, contact counts) back into their owners (PetscSFReduce with MPI_SUM), so
+// that each contact is computed once, on one rank, and acts on both particles.
 #include "dem/particle_store.h"
 
 #include <petscsf.h>
@@ -59,8 +59,10 @@ public:
                        double width, ParticleSet *set);
   // Position (+ periodic shift), velocity and angular velocity of every ghost from its owner.
   PetscErrorCode updateGhosts(ParticleSet *set);
-  // Adds each ghost's force and torque to its owner's (ghost entries are left as they are).
-  PetscErrorCode returnForces(ParticleSet *set);
+  // For `width` reals per particle laid out like the set (owned, then ghosts): each ghost's
+  // record added to its owner's (ghost entries are left as they are). One message per
+  // neighbour for the whole record (the force loop's accumulators: force, torque, contacts).
+  PetscErrorCode returnGhostRecords(const ParticleSet &set, PetscInt width, PetscReal *records);
   // For one real per particle in an array laid out like the set (owned, then ghosts): the
   // owners' values to their ghosts, and the ghosts' values added to their owners'.
   PetscErrorCode updateGhostValues(const ParticleSet &set, PetscReal *values);
@@ -69,6 +71,8 @@ public:
 private:
   PetscSF sf_ = nullptr;
   MPI_Datatype triple_ = MPI_DATATYPE_NULL; // 3 reals: one vector per particle
+  MPI_Datatype record_ = MPI_DATATYPE_NULL; // record_width_ reals (returnGhostRecords)
+  PetscInt record_width_ = 0;
   std::vector<PetscReal> shift_;           // 3 per ghost, m
 };
 

@@ -18,23 +18,20 @@ PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, 
   const int dim = grid_.dim();
   std::string names;
   for (const OutputField &f : extra) names += f.name + ",";
-  PetscCheck(!xdmf_ || names == extra_output_names_, comm_, PETSC_ERR_PLIB,
-             "writeFields: the extra fields changed between outputs (%s, then %s)", extra_output_names_.c_str(),
-             names.c_str());
+  // Asked of this run's outputs, not of the series (which a restart may have restored).
+  PetscCheck(!extra_output_names_ || names == *extra_output_names_, comm_, PETSC_ERR_PLIB,
+             "writeFields: the extra fields changed between outputs (%s, then %s)",
+             extra_output_names_ ? extra_output_names_->c_str() : "", names.c_str());
   extra_output_names_ = names;
-  if (!xdmf_) {
-    XdmfGrid g;
-    g.dim = dim;
-    for (int a = 0; a < dim; ++a) {
-      g.cells[a] = (int)grid_.spec().cells[a];
-      g.origin[a] = grid_.spec().origin[a];
-      g.spacing[a] = grid_.spacing(a);
-    }
-    std::vector<XdmfAttribute> attributes{
-        {"velocity", "/velocity", 3}, {"pressure", "/pressure", 1}, {"void_fraction", "/void_fraction", 1}};
-    for (const OutputField &f : extra) attributes.push_back({f.name, "/" + f.name, f.components});
-    xdmf_ = std::make_unique<XdmfTimeSeries>(g, attributes);
+  output_layout_.dim = dim;
+  for (int a = 0; a < dim; ++a) {
+    output_layout_.cells[a] = (int)grid_.spec().cells[a];
+    output_layout_.origin[a] = grid_.spec().origin[a];
+    output_layout_.spacing[a] = grid_.spacing(a);
   }
+  output_layout_.attributes = {
+      {"velocity", "/velocity", 3}, {"pressure", "/pressure", 1}, {"void_fraction", "/void_fraction", 1}};
+  for (const OutputField &f : extra) output_layout_.attributes.push_back({f.name, "/" + f.name, f.components});
   PetscCall(updateVelocityGhosts(velocity_, time_));
   // Velocity at cell centres: the mean of the two faces of each component.
   {
@@ -78,7 +75,11 @@ PetscErrorCode FluidSolver::writeFields(const std::string &dir, PetscInt index, 
   }
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_REAL, &time));
   PetscCall(PetscViewerDestroy(&viewer));
-  PetscCall(xdmf_->addStep(comm_, dir + "/fields.xmf", time, name));
+  OutputEntry entry;
+  entry.time = time;
+  entry.fields_file = name;
+  output_series_.add(entry);
+  PetscCall(writeXdmfIndex(comm_, dir + "/fields.xmf", output_series_.entries(), &output_layout_, nullptr));
   PetscFunctionReturn(0);
 }
 

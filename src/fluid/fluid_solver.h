@@ -34,6 +34,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -149,6 +150,11 @@ public:
   // updates <dir>/fields.xmf. `extra` must name the same fields at every call.
   PetscErrorCode writeFields(const std::string &dir, PetscInt index, double time,
                              const std::vector<OutputField> &extra = {});
+  // The field outputs so far (a checkpoint saves and restores it: output.h), and what each
+  // file holds (set by the first writeFields).
+  OutputSeries &outputSeries() { return output_series_; }
+  const OutputSeries &outputSeries() const { return output_series_; }
+  const XdmfGrid &outputLayout() const { return output_layout_; }
 
   const MacGrid &grid() const { return grid_; }
   const BoundaryConditions &boundaryConditions() const { return bc_; }
@@ -206,8 +212,9 @@ private:
   // holds a drag mobility that no longer applies.
   bool pressure_stale_ = false, pressure_has_mobility_ = false;
   Vec cell_velocity_ = nullptr;                     // output: velocity at cell centres
-  std::unique_ptr<XdmfTimeSeries> xdmf_;
-  std::string extra_output_names_; // the extra output fields of the first call
+  OutputSeries output_series_;
+  XdmfGrid output_layout_;
+  std::optional<std::string> extra_output_names_; // the extra output fields of the first call
 
   double time_ = 0; // time of the state in velocity_
   FluidTimings timings_;
