@@ -77,3 +77,11 @@ tsunagi_regression(coupled_stability coupled_stability.py 600)
 tsunagi_regression(coupled_jet_bed coupled_jet_bed.py 900)
 set_tests_properties(coupled_jet_bed PROPERTIES PROCESSORS 2)
 tsunagi_regression(coupled_fluidization coupled_fluidization.py 900 --curve-only)
+# The output: every XDMF DataItem names an HDF5 dataset of its shape, case.xmf shows gas and
+# particles at each time; 2-rank output equals 1-rank output; ParaView opens case.xmf (skipped
+# without pvpython: exit status 77).
+tsunagi_regression(xdmf_check xdmf_check.py 300)
+tsunagi_regression(output_mpi output_mpi.py 300)
+set_tests_properties(output_mpi PROPERTIES PROCESSORS 2)
+tsunagi_regression(paraview_render paraview_render.py 300)
+set_tests_properties(paraview_render PROPERTIES SKIP_RETURN_CODE 77)

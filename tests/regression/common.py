@@ -151,6 +151,107 @@ def load_last_fields(run_dir, expected_time=None):
     return fields
 
 
+def xdmf_times(path):
+    """The output times of an XDMF index and, for each, the uniform grids shown then, as
+    (time, [Grid elements]): a temporal collection's children are uniform grids or spatial
+    collections of them (case.xmf), their Time given by the child or by its collection."""
+    import xml.etree.ElementTree as ET
+    temporal = ET.parse(path).find("Domain/Grid")
+    if temporal is None or temporal.get("CollectionType") != "Temporal":
+        raise TsunagiFailed("%s: the domain's grid is not a temporal collection" % path)
+    steps = []
+    for child in temporal.findall("Grid"):
+        time_element = child.find("Time")
+        if time_element is None:
+            raise TsunagiFailed("%s: a grid of the temporal collection has no Time" % path)
+        if child.get("GridType") == "Collection":
+            grids = child.findall("Grid")
+        else:
+            grids = [child]
+        steps.append((float(time_element.get("Value")), grids))
+    return steps
+
+
+def xdmf_problems(run_dir, index):
+    """What is wrong with the XDMF index run_dir/index, as a list of messages (empty: all
+    right): every HDF DataItem names an existing dataset of exactly its Dimensions, with
+    finite values, in a file whose `time` attribute is the grid's time; every XML DataItem
+    holds as many values as its Dimensions say; attributes agree with the topology (cell
+    data on a co-rectilinear mesh: the node counts - 1; point data on a Polyvertex grid:
+    NumberOfElements rows; vectors 3 components)."""
+    path = os.path.join(run_dir, index)
+    problems = []
+    for t, grids in xdmf_times(path):
+        for grid in grids:
+            where = "%s t=%g %s" % (index, t, grid.get("Name"))
+            topology = grid.find("Topology")
+            kind = topology.get("TopologyType") if topology is not None else None
+            if kind in ("2DCoRectMesh", "3DCoRectMesh"):
+                nodes = tuple(int(v) for v in topology.get("Dimensions").split())
+                points = tuple(n - 1 for n in nodes)  # cell data
+                if len(nodes) != int(kind[0]):
+                    problems.append("%s: %s with Dimensions %s" % (where, kind, nodes))
+            elif kind == "Polyvertex":
+                points = (int(topology.get("NumberOfElements")),)
+            else:
+                problems.append("%s: topology %s is not one tsunagi writes" % (where, kind))
+                continue
+            expected = {}  # DataItem -> the shape its place in the grid asks for
+            geometry = grid.find("Geometry")
+            if kind == "Polyvertex":
+                items = geometry.findall("DataItem")
+                if geometry.get("GeometryType") != "XYZ" or len(items) != 1:
+                    problems.append("%s: Polyvertex geometry is not one XYZ DataItem" % where)
+                for item in items:
+                    expected[item] = points + (3,)
+            else:
+                items = geometry.findall("DataItem")
+                if len(items) != 2:
+                    problems.append("%s: ORIGIN/spacing geometry has %d DataItems" % (where, len(items)))
+                for item in items:
+                    expected[item] = (len(nodes),)
+            for attribute in grid.findall("Attribute"):
+                center = "Cell" if kind != "Polyvertex" else "Node"
+                if attribute.get("Center") != center:
+                    problems.append("%s: %s is centred at %s, not %s" % (where, attribute.get("Name"),
+                                                                       attribute.get("Center"), center))
+                vector = attribute.get("AttributeType") == "Vector"
+                for item in attribute.findall("DataItem"):
+                    expected[item] = points + ((3,) if vector else ())
+            for item, shape in expected.items():
+                stated = tuple(int(v) for v in item.get("Dimensions").split())
+                if stated != shape:
+                    problems.append("%s: DataItem %s states %s, the topology asks for %s"
+                                    % (where, item.text.strip(), stated, shape))
+                if item.get("Format") == "XML":
+                    values = item.text.split()
+                    if len(values) != int(np.prod(stated)):
+                        problems.append("%s: XML DataItem with %d values for Dimensions %s"
+                                        % (where, len(values), stated))
+                    continue
+                if item.get("Format") != "HDF":
+                    problems.append("%s: DataItem format %s" % (where, item.get("Format")))
+                    continue
+                file_name, dataset = item.text.strip().split(":")
+                file_path = os.path.join(run_dir, file_name)
+                if not os.path.isfile(file_path):
+                    problems.append("%s: missing file %s" % (where, file_name))
+                    continue
+                with h5py.File(file_path, "r") as f:
+                    if dataset not in f:
+                        problems.append("%s: %s has no %s" % (where, file_name, dataset))
+                        continue
+                    if f[dataset].shape != stated:
+                        problems.append("%s: %s:%s has shape %s, the index says %s"
+                                        % (where, file_name, dataset, f[dataset].shape, stated))
+                    elif not np.all(np.isfinite(f[dataset][...])):
+                        problems.append("%s: %s:%s has non-finite values" % (where, file_name, dataset))
+                    file_time = float(np.ravel(f.attrs["time"])[0])
+                    if abs(file_time - t) > 1e-12 * max(1.0, abs(t)):
+                        problems.append("%s: %s holds t = %.17g" % (where, file_name, file_time))
+    return problems
+
+
 def read_csv(path):
     """A CSV file with a header row as {column: numpy array}."""
     with open(path, newline="") as f:

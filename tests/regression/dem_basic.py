@@ -43,21 +43,6 @@ def last_particles(run_dir):
         return {k: np.array(f[k])[order] for k in ("position", "velocity", "radius", "id")}
 
 
-def xdmf_problems(run_dir):
-    """Every HDF5 dataset particles.xmf names exists with the stated shape."""
-    import xml.etree.ElementTree as ET
-    import h5py
-    problems = 0
-    for item in ET.parse(os.path.join(run_dir, "particles.xmf")).iter("DataItem"):
-        file_name, dataset = item.text.strip().split(":")
-        shape = tuple(int(v) for v in item.get("Dimensions").split())
-        with h5py.File(os.path.join(run_dir, file_name), "r") as f:
-            if dataset not in f or f[dataset].shape != shape:
-                print("  particles.xmf: %s:%s expected shape %s" % (file_name, dataset, shape))
-                problems += 1
-    return problems
-
-
 def main():
     args = common.parse_arguments(__doc__.splitlines()[0])
     started = time.monotonic()
@@ -147,7 +132,10 @@ def main():
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,0.2,0.2,0.2"), ("-end_time", "0.1")] + GLASS)
     y = last_particles(run)["position"][0][1]
-    checks.less("particles.xmf: datasets missing or misshapen", xdmf_problems(run), 0.5)
+    problems = common.xdmf_problems(run, "particles.xmf")
+    for p in problems:
+        print("  " + p)
+    checks.less("particles.xmf: datasets missing or misshapen", len(problems), 0.5)
     checks.less("free fall: |y - (y0 - g t^2/2)| (m)", abs(y - (0.15 - 0.5 * 9.81 * 0.01)), 1e-9)
     mu, e, vn, vt, radius = 0.3, 0.9, 1.0, 5.0, 0.005
     path = os.path.join(args.work, "oblique.csv")

@@ -11,45 +11,20 @@
 import os
 import subprocess
 import time
-import xml.etree.ElementTree as ET
 
-import h5py
 import numpy as np
 
 import common
 
 
 def check_xdmf(run_dir, cells, checks, label):
-    tree = ET.parse(os.path.join(run_dir, "fields.xmf"))
-    steps = tree.findall(".//Grid[@GridType='Uniform']")
-    problems = []
+    problems = common.xdmf_problems(run_dir, "fields.xmf")
     times = []
-    for step in steps:
-        t = float(step.find("Time").get("Value"))
+    for t, grids in common.xdmf_times(os.path.join(run_dir, "fields.xmf")):
         times.append(t)
-        topology = [int(v) for v in step.find("Topology").get("Dimensions").split()]
+        topology = [int(v) for v in grids[0].find("Topology").get("Dimensions").split()]
         if topology != [c + 1 for c in reversed(cells)]:
             problems.append("topology %s for cells %s" % (topology, cells))
-        for item in step.iter("DataItem"):
-            if item.get("Format") != "HDF":
-                continue
-            file_name, dataset = item.text.strip().split(":")
-            shape = tuple(int(v) for v in item.get("Dimensions").split())
-            path = os.path.join(run_dir, file_name)
-            if not os.path.isfile(path):
-                problems.append("missing file %s" % file_name)
-                continue
-            with h5py.File(path, "r") as f:
-                if dataset not in f:
-                    problems.append("%s has no %s" % (file_name, dataset))
-                elif f[dataset].shape != shape:
-                    problems.append("%s:%s has shape %s, index says %s"
-                                    % (file_name, dataset, f[dataset].shape, shape))
-                elif not np.all(np.isfinite(f[dataset][...])):
-                    problems.append("%s:%s has non-finite values" % (file_name, dataset))
-                file_time = float(np.ravel(f.attrs["time"])[0])
-                if abs(file_time - t) > 1e-12 * max(1.0, abs(t)):
-                    problems.append("%s time %g, index says %g" % (file_name, file_time, t))
     for p in problems:
         print("  %s: %s" % (label, p))
     checks.less("%s: XDMF/HDF5 mismatches" % label, len(problems), 0.5)
