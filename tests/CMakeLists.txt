@@ -12,7 +12,8 @@ add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
 
 add_executable(mpi_tests unit/main.cpp mpi/test_projection.cpp mpi/test_particle_store.cpp
-                         mpi/test_solid_projection.cpp mpi/test_dem_embedding.cpp mpi/test_les.cpp)
+                         mpi/test_solid_projection.cpp mpi/test_dem_embedding.cpp mpi/test_les.cpp
+                         mpi/test_key_order.cpp)
 target_link_libraries(mpi_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 foreach(n 1 2 3)
   add_test(NAME mpi_np${n}
