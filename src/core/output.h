@@ -86,7 +86,9 @@ struct OutputEntry {
 // count. It is all an XDMF index is rewritten from (the grid and particle descriptions are
 // fixed by the set-up), so a checkpoint saves entries() and a restart hands them back with
 // restore() before the next output: the index that output rewrites then still lists every
-// time before the checkpoint. Plain data, no MPI: every rank holds the same list.
+// time before the checkpoint. Plain data, no MPI: every rank holds the same list. Each
+// solver keeps one (FluidSolver::outputSeries(), DemSolver::outputSeries()); a coupled run's
+// case.xmf is made from those two at each output, so it has no series of its own.
 class OutputSeries {
 public:
   const std::vector<OutputEntry> &entries() const { return entries_; }
@@ -127,8 +129,8 @@ public:
   PetscInt orderedCount() const { return ordered_; } // items of this rank's block
   // `width` reals per item in this rank's order -> width reals per item of its block.
   PetscErrorCode apply(PetscInt width, const PetscReal *values, std::vector<PetscReal> *ordered) const;
-  // apply(), then the block as the dataset /name (global x width; x 1 is written as a
-  // vector) of a collective HDF5 viewer.
+  // apply(), then the block as the dataset /name of a collective HDF5 viewer: N x width,
+  // or N for width 1.
   PetscErrorCode write(PetscViewer viewer, const char *name, PetscInt width, const PetscReal *values) const;
 
 private:
