@@ -89,7 +89,9 @@ public:
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return fluid_.writeCheckpoint(file); }
-  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return fluid_.readCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
+    return fluid_.readCheckpoint(file, continue_series);
+  }
   bool checkpointReady() const override { return fluid_.checkpointReady(); }
   PetscErrorCode finish(JsonObject *summary) override {
     PetscFunctionBeginUser;
@@ -177,7 +179,9 @@ public:
     return dem_.writeParticles(dir_, index, time);
   }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return dem_.writeCheckpoint(file); }
-  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return dem_.readCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
+    return dem_.readCheckpoint(file, continue_series);
+  }
   std::string progressNote() const override { return std::to_string(dem_.particleCount()) + " particles"; }
   PetscErrorCode finish(JsonObject *summary) override {
     dem::DemDiagnostics d;
@@ -266,15 +270,18 @@ public:
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
+    PetscLogDouble t0, t1;
     PetscFunctionBeginUser;
-    std::vector<fluid::FluidSolver::OutputField> solid;
-    PetscCall(solver_.outputFields(&solid));
-    PetscCall(solver_.fluid().writeFields(dir_, index, time, solid));
-    PetscCall(solver_.dem().writeParticles(dir_, index, time));
+    PetscCall(PetscTime(&t0));
+    PetscCall(solver_.writeOutput(dir_, index, time));
+    PetscCall(PetscTime(&t1));
+    output_time_ += t1 - t0;
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return solver_.writeCheckpoint(file); }
-  PetscErrorCode readCheckpoint(CheckpointReader &file, bool) override { return solver_.readCheckpoint(file); }
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
+    return solver_.readCheckpoint(file, continue_series);
+  }
   bool checkpointReady() const override { return solver_.checkpointReady(); }
   std::string progressNote() const override {
     return std::to_string(solver_.dem().particleCount()) + " particles";
@@ -289,7 +296,8 @@ public:
     coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", solver_.demSteps())
         .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)solver_.demSteps() / (double)clock_.steps : 0.0)
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
-        .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height);
+        .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
+        .set("output_wall_time_s", output_time_);
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
   }
@@ -298,6 +306,7 @@ private:
   coupling::CoupledSolver solver_;
   std::string dir_;
   StepClock clock_;
+  double output_time_ = 0; // s, in writeFields
 };
 
 PetscErrorCode run() {

@@ -12,7 +12,8 @@ add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
 
 add_executable(mpi_tests unit/main.cpp mpi/test_projection.cpp mpi/test_particle_store.cpp
-                         mpi/test_solid_projection.cpp mpi/test_dem_embedding.cpp mpi/test_les.cpp)
+                         mpi/test_solid_projection.cpp mpi/test_dem_embedding.cpp mpi/test_les.cpp
+                         mpi/test_key_order.cpp)
 target_link_libraries(mpi_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 foreach(n 1 2 3)
   add_test(NAME mpi_np${n}
@@ -79,3 +80,11 @@ set_tests_properties(coupled_jet_bed PROPERTIES PROCESSORS 2)
 tsunagi_regression(coupled_fluidization coupled_fluidization.py 900 --curve-only)
 tsunagi_regression(restart restart.py 600)
 set_tests_properties(restart PROPERTIES PROCESSORS 2)
+# The output: every XDMF DataItem names an HDF5 dataset of its shape, case.xmf shows gas and
+# particles at each time; 2-rank output equals 1-rank output; ParaView opens case.xmf (skipped
+# without pvpython: exit status 77).
+tsunagi_regression(xdmf_check xdmf_check.py 300)
+tsunagi_regression(output_mpi output_mpi.py 300)
+set_tests_properties(output_mpi PROPERTIES PROCESSORS 2)
+tsunagi_regression(paraview_render paraview_render.py 300)
+set_tests_properties(paraview_render PROPERTIES SKIP_RETURN_CODE 77)

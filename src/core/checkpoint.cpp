@@ -108,6 +108,16 @@ PetscErrorCode CheckpointWriter::writeRankValues(const std::string &name, const 
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode CheckpointWriter::writeSeries(const std::string &name, const OutputSeries &series) {
+  std::vector<double> values;
+  PetscFunctionBeginUser;
+  for (const OutputEntry &e : series.entries())
+    values.insert(values.end(), {e.time, (double)outputFileIndex("fields", e.fields_file),
+                                 (double)outputFileIndex("particles", e.particles_file), (double)e.particles});
+  PetscCall(writeValues(name, values));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode CheckpointWriter::commit() {
   PetscMPIInt rank;
   PetscFunctionBeginUser;
@@ -272,6 +282,24 @@ PetscErrorCode CheckpointReader::readRankValues(const std::string &name, std::ve
   std::copy(a, a + mine, local->begin());
   PetscCall(VecRestoreArrayRead(v, &a));
   PetscCall(VecDestroy(&v));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readSeries(const std::string &name, OutputSeries *series) {
+  std::vector<double> values;
+  PetscFunctionBeginUser;
+  PetscCall(readValues(name, &values));
+  PetscCheck(values.size() % 4 == 0, comm_, PETSC_ERR_FILE_UNEXPECTED, "The checkpoint %s is damaged: '%s' has %d values",
+             path_.c_str(), name.c_str(), (int)values.size());
+  std::vector<OutputEntry> entries(values.size() / 4);
+  for (size_t e = 0; e < entries.size(); ++e) {
+    const double *v = &values[4 * e];
+    entries[e].time = v[0];
+    if (v[1] >= 0) entries[e].fields_file = outputFileName("fields", (PetscInt)v[1]);
+    if (v[2] >= 0) entries[e].particles_file = outputFileName("particles", (PetscInt)v[2]);
+    entries[e].particles = (PetscInt)v[3];
+  }
+  series->restore(std::move(entries));
   PetscFunctionReturn(0);
 }
 

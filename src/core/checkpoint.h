@@ -12,6 +12,8 @@
 // A checkpoint is written to <path>.tmp, closed, flushed to disk (fsync) and only then
 // renamed to <path>: a file with the final name is always complete, and a run killed while
 // writing leaves the previous checkpoints as they were.
+#include "core/output.h"
+
 #include <petscvec.h>
 #include <petscviewer.h>
 
@@ -33,6 +35,9 @@ public:
   PetscErrorCode writeVec(const std::string &name, Vec v);
   PetscErrorCode writeValues(const std::string &name, const std::vector<double> &values);
   PetscErrorCode writeRankValues(const std::string &name, const std::vector<double> &local);
+  // An output series (output.h): per entry its time, the numbers of its files, its
+  // particle count.
+  PetscErrorCode writeSeries(const std::string &name, const OutputSeries &series);
   // Closes the file, flushes it to disk and gives it its final name (collective).
   PetscErrorCode commit();
 
@@ -60,6 +65,7 @@ public:
   PetscErrorCode readValue(const std::string &name, double *value);
   // This rank's values if sameRanks(), else every rank's values on rank 0 (none elsewhere).
   PetscErrorCode readRankValues(const std::string &name, std::vector<double> *local);
+  PetscErrorCode readSeries(const std::string &name, OutputSeries *series);
   PetscMPIInt writtenRanks() const { return written_ranks_; }
   bool sameRanks() const { return same_ranks_; }
   const std::string &path() const { return path_; }

@@ -31,10 +31,10 @@ PetscErrorCode CoupledSolver::writeCheckpoint(CheckpointWriter &file) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file) {
+PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file, bool continue_series) {
   std::vector<double> state, relaxation;
   PetscFunctionBeginUser;
-  PetscCall(fluid_.readCheckpoint(file)); // first: it checks that the grid is the same
+  PetscCall(fluid_.readCheckpoint(file, continue_series)); // first: it checks that the grid is the same
   PetscCall(file.pushGroup("/coupling"));
   PetscCall(file.readValues("state", &state, 6));
   PetscCall(file.readVec("solid_volume", solid_previous_));
@@ -58,7 +58,7 @@ PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file) {
   // what the step limit reduces to anyway.
   relaxation_time_ = INFINITY;
   for (double t : relaxation) relaxation_time_ = std::min(relaxation_time_, t);
-  PetscCall(dem_.readCheckpoint(file));
+  PetscCall(dem_.readCheckpoint(file, continue_series));
   PetscFunctionReturn(0);
 }
 

@@ -59,11 +59,12 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
   }
   PetscCall(file.writeRankValues("rank_state", {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_,
                                                 conduction_rate_, (double)contacts_, max_overlap_}));
+  PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(file.popGroup());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file) {
+PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_series) {
   std::vector<double> layout, next_id;
   PetscFunctionBeginUser;
   PetscCall(file.pushGroup("/dem"));
@@ -130,6 +131,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file) {
     PetscCall(read("history_state", &values));
     a.history_state.assign(values.begin(), values.end());
   }
+  if (continue_series) PetscCall(file.readSeries("output_series", &output_series_));
   PetscCall(read("rank_state", &values));
   PetscCall(file.popGroup());
   PetscCall(store_.replaceLocal(a, (PetscInt64)next_id[0]));

@@ -33,11 +33,12 @@ PetscErrorCode FluidSolver::writeCheckpoint(CheckpointWriter &file) const {
   if (temperature_) PetscCall(temperature_->writeCheckpoint(file, "temperature"));
   if (vapour_) PetscCall(vapour_->writeCheckpoint(file, "vapour"));
   if (les_) PetscCall(les_->writeCheckpoint(file));
+  PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(file.popGroup());
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FluidSolver::readCheckpoint(CheckpointReader &file) {
+PetscErrorCode FluidSolver::readCheckpoint(CheckpointReader &file, bool continue_series) {
   std::vector<double> grid, state;
   PetscFunctionBeginUser;
   const GridSpec &g = grid_.spec();
@@ -89,6 +90,7 @@ PetscErrorCode FluidSolver::readCheckpoint(CheckpointReader &file) {
   if (temperature_) PetscCall(temperature_->readCheckpoint(file, "temperature"));
   if (vapour_) PetscCall(vapour_->readCheckpoint(file, "vapour"));
   if (les_) PetscCall(les_->readCheckpoint(file));
+  if (continue_series) PetscCall(file.readSeries("output_series", &output_series_));
   PetscCall(file.popGroup());
   // As at the end of advance(): the ghosts the next stable-step query reads.
   PetscCall(updateVelocityGhosts(velocity_, time_));

@@ -34,6 +34,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -149,12 +150,18 @@ public:
   // updates <dir>/fields.xmf. `extra` must name the same fields at every call.
   PetscErrorCode writeFields(const std::string &dir, PetscInt index, double time,
                              const std::vector<OutputField> &extra = {});
+  // The field outputs so far (a checkpoint saves and restores it: output.h), and what each
+  // file holds (set by the first writeFields).
+  OutputSeries &outputSeries() { return output_series_; }
+  const OutputSeries &outputSeries() const { return output_series_; }
+  const XdmfGrid &outputLayout() const { return output_layout_; }
 
   // Checkpoint/restart (core/checkpoint.h), group /fluid: the state and all that the next
   // step reads of the last one (fluid_checkpoint.cpp). readCheckpoint follows a setUp with
   // the same options; the coupling restores its drag (setParticleDrag) before it.
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) const;
-  PetscErrorCode readCheckpoint(CheckpointReader &file);
+  // continue_series: the output series (fields.xmf) goes on from the saved one.
+  PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series);
   // Whether the state now restarts bit-for-bit (the pressure preconditioner, pressure.h).
   bool checkpointReady() const { return pressure_.preconditionerReproducible(); }
 
@@ -216,8 +223,9 @@ private:
   // holds a drag mobility that no longer applies.
   bool pressure_stale_ = false, pressure_has_mobility_ = false;
   Vec cell_velocity_ = nullptr;                     // output: velocity at cell centres
-  std::unique_ptr<XdmfTimeSeries> xdmf_;
-  std::string extra_output_names_; // the extra output fields of the first call
+  OutputSeries output_series_;
+  XdmfGrid output_layout_;
+  std::optional<std::string> extra_output_names_; // the extra output fields of the first call
 
   double time_ = 0; // time of the state in velocity_
   FluidTimings timings_;

@@ -94,6 +94,10 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
     checks.less(name + ": values that differ from the straight run", differ, 1)
     checks.at_least(name + ": monitor.csv identical", float(same_text(os.path.join(straight, "monitor.csv"),
                                                                        os.path.join(first, "monitor.csv"))), 1)
+    # The XDMF indices list every output, the ones before the checkpoint too.
+    indices = sorted(os.path.basename(p) for p in glob.glob(os.path.join(straight, "*.xmf")))
+    same = [same_text(os.path.join(straight, x), os.path.join(first, x)) for x in indices]
+    checks.at_least(name + ": XDMF indices identical (%s)" % ", ".join(indices), float(bool(same) and all(same)), 1)
     return straight, first
 
 
@@ -179,6 +183,15 @@ def main():
     worst = max(np.max(np.abs(pa[k] - pb[k])) / max(np.max(np.abs(pa[k])), 1e-300)
                 for k in ("position", "velocity"))
     checks.less("2-rank checkpoint on 1 rank: largest particle difference / magnitude", worst, 1e-6)
+    # Restarted into another folder: a new series, whose first output is at the restart time.
+    problems = common.xdmf_problems(other, "case.xmf")
+    for p in problems[:5]:
+        print("  case.xmf of the restart elsewhere:", p)
+    first_time = float(read_datasets(os.path.join(other, "fields_000000.h5"))["time"][0])
+    checkpoint_time = float(read_datasets(os.path.join(two, "fields_000000.h5"))["time"][0])
+    checks.less("restart elsewhere: problems in its case.xmf", len(problems), 1)
+    checks.at_least("restart elsewhere: its first output is at the restart time (> 0)",
+                    float(first_time > checkpoint_time), 1)
 
     crash_case(args, checks, jet, straight)
 
