@@ -77,19 +77,24 @@ PetscErrorCode CsvWriter::resume(MPI_Comm comm, const std::string &path, const s
     for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
     if (FILE *old = std::fopen(path.c_str(), "r")) {
       std::string line;
-      bool first = true;
+      bool first = true, other_columns = false;
       for (int c = std::fgetc(old);; c = std::fgetc(old)) {
         if (c != '\n' && c != EOF) {
           line += (char)c;
           continue;
         }
-        if (first && line != header) break; // another table: start anew
+        if (first && line != header) {
+          other_columns = true;
+          break;
+        }
         if (!first && !line.empty()) kept.push_back(line);
         first = false;
         line.clear();
         if (c == EOF || (PetscInt)kept.size() >= rows) break;
       }
       std::fclose(old);
+      // Other columns (the restart changed the monitors): the old table is kept beside the new.
+      if (other_columns) std::rename(path.c_str(), (path + ".before_restart").c_str());
     }
   }
   PetscCall(open(comm, path, columns));

@@ -28,7 +28,8 @@ public:
   PetscErrorCode open(MPI_Comm comm, const std::string &path,
                       const std::vector<std::string> &columns);
   // A restarted run's table: keeps the first `rows` rows of an existing file with the same
-  // columns (those written before the checkpoint), then appends; a new file otherwise.
+  // columns (those written before the checkpoint), then appends; a new file otherwise (an
+  // existing one with other columns is kept as <path>.before_restart).
   PetscErrorCode resume(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns,
                         PetscInt rows);
   PetscInt rows() const { return rows_; } // data rows in the file so far
