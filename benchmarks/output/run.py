@@ -17,6 +17,10 @@ XDMF indices. Reported per rank count:
   order, the HDF5 files and the indices), per output, and MB/s = bytes / that time;
 - HDF5 s: the time PETSc's -log_view gives the VecView calls (the collective dataset writes
   alone, the largest over the ranks), and MB/s over that.
+- checkpoint: the run also writes one checkpoint after its step (-checkpoint_every_steps 1;
+  the particles have friction, so each carries its 12 contact-history slots as a real run's
+  do): its size, and its time from -log_view's Checkpoint stage (written, flushed to disk
+  with fsync, renamed), and MB/s over that.
 MB = 1e6 bytes. The files go to --work; the figures are those of that file system (the
 page cache, unless the files outgrow it: nothing is synced). --repeat runs each rank count
 that many times and keeps the fastest output.
@@ -41,7 +45,8 @@ def run_case(args, ranks, attempt):
                "-fluid_grid", "%d,%d,%d" % (n, n, n), "-fluid_extent", "1,1,1", "-fluid_density", "1.2",
                "-fluid_viscosity", "1.8e-5", "-dem_hold_particles", "true", "-dem_size_parameters",
                repr(0.95 / n), "-dem_lattice_gap", "0.05", "-max_steps", "1", "-end_time", "1",
-               "-output_every", "1", "-output_dir", out, "-quiet", "-log_view"]
+               "-output_every", "1", "-dem_friction", "0.3", "-checkpoint_every_steps", "1",
+               "-output_dir", out, "-quiet", "-log_view"]
     started = time.monotonic()
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wall = time.monotonic() - started
@@ -51,11 +56,17 @@ def run_case(args, ranks, attempt):
         summary = json.load(f)
     # -log_view's event line: name, count, ratio, max time, ...
     view = re.search(r"^VecView\s+(\d+)\s+\S+\s+(\S+)", result.stdout, re.M)
-    files = glob.glob(os.path.join(out, "*.h5")) + glob.glob(os.path.join(out, "*.xmf"))
+    # -log_view's stage summary line: "N:      Checkpoint: <time> ..."
+    stage = re.search(r"^\s*\d+:\s+Checkpoint:\s+(\S+)", result.stdout, re.M)
+    checkpoints = glob.glob(os.path.join(out, "checkpoint_*.h5"))
+    files = [p for p in glob.glob(os.path.join(out, "*.h5")) if p not in checkpoints] + \
+        glob.glob(os.path.join(out, "*.xmf"))
     outputs = len(glob.glob(os.path.join(out, "fields_*.h5")))
     return {"ranks": ranks, "particles": summary["coupled"]["particles"], "cells": n ** 3, "outputs": outputs,
             "bytes": sum(os.path.getsize(p) for p in files),
             "output_s": summary["coupled"]["output_wall_time_s"], "hdf5_s": float(view.group(2)) if view else float("nan"),
+            "checkpoint_bytes": sum(os.path.getsize(p) for p in checkpoints), "checkpoints": len(checkpoints),
+            "checkpoint_s": float(stage.group(1)) if stage else float("nan"),
             "run_s": wall, "command": " ".join(command)}
 
 
@@ -74,13 +85,17 @@ def main():
         best = min((run_case(args, ranks, a) for a in range(args.repeat)), key=lambda r: r["output_s"])
         rows.append(best)
         print("ran %d rank(s): %.1f s in all; %s" % (ranks, best["run_s"], best["command"]))
-    header = ("ranks", "particles", "cells", "MB/output", "output s/output", "MB/s", "HDF5 s/output", "HDF5 MB/s")
+    header = ("ranks", "particles", "cells", "MB/output", "output s/output", "MB/s", "HDF5 s/output", "HDF5 MB/s",
+              "MB/checkpoint", "s/checkpoint", "checkpoint MB/s")
     table = []
     for r in rows:
         mb = r["bytes"] / 1e6 / r["outputs"]
         table.append(("%d" % r["ranks"], "%d" % r["particles"], "%d" % r["cells"], "%.1f" % mb,
                       "%.2f" % (r["output_s"] / r["outputs"]), "%.0f" % (mb * r["outputs"] / r["output_s"]),
-                      "%.2f" % (r["hdf5_s"] / r["outputs"]), "%.0f" % (mb * r["outputs"] / r["hdf5_s"])))
+                      "%.2f" % (r["hdf5_s"] / r["outputs"]), "%.0f" % (mb * r["outputs"] / r["hdf5_s"]),
+                      "%.1f" % (r["checkpoint_bytes"] / 1e6 / max(r["checkpoints"], 1)),
+                      "%.2f" % (r["checkpoint_s"] / max(r["checkpoints"], 1)),
+                      "%.0f" % (r["checkpoint_bytes"] / 1e6 / r["checkpoint_s"])))
     widths = [max(len(h), *(len(t[c]) for t in table)) for c, h in enumerate(header)]
     print()
     print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
