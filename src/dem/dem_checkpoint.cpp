@@ -52,10 +52,25 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
   for (size_t f = 0; f < scalar_fields_.size(); ++f)
     PetscCall(file.writeRankValues("scalar_" + scalar_fields_[f], asReals(set_.scalars[f], n)));
   if (K > 0) {
-    std::vector<double> keys(K * n);
-    for (size_t q = 0; q < K * n; ++q) keys[q] = keyToReal(set_.history_key[q]);
+    // Only the slots in use (most are free: a particle keeps the history of the contacts
+    // it is the keeper of), each with the file position of its slot: particle index in the
+    // file's order (this rank's offset + p) times K plus the slot.
+    PetscInt64 offset = 0, mine = (PetscInt64)n;
+    PetscCallMPI(MPI_Exscan(&mine, &offset, 1, MPIU_INT64, MPI_SUM, comm_));
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+    if (rank == 0) offset = 0; // MPI_Exscan leaves rank 0's result undefined
+    std::vector<double> where, keys, state;
+    for (size_t q = 0; q < K * n; ++q) {
+      if (set_.history_key[q] == kFreeSlot) continue;
+      where.push_back((double)((PetscInt64)K * offset + (PetscInt64)q));
+      keys.push_back(keyToReal(set_.history_key[q]));
+      state.insert(state.end(), set_.history_state.begin() + (std::ptrdiff_t)(W * q),
+                   set_.history_state.begin() + (std::ptrdiff_t)(W * (q + 1)));
+    }
+    PetscCall(file.writeRankValues("history_slot", where));
     PetscCall(file.writeRankValues("history_key", keys));
-    PetscCall(file.writeRankValues("history_state", asReals(set_.history_state, W * K * n)));
+    PetscCall(file.writeRankValues("history_state", state));
   }
   PetscCall(file.writeRankValues("rank_state", {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_,
                                                 conduction_rate_, (double)contacts_, max_overlap_}));
@@ -126,10 +141,24 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   a.history_key.assign((size_t)K * n, kFreeSlot);
   a.history_state.assign((size_t)(W * K) * n, 0.0);
   if (K > 0) {
-    PetscCall(read("history_key", &values));
-    for (size_t q = 0; q < values.size(); ++q) a.history_key[q] = realToKey(values[q]);
-    PetscCall(read("history_state", &values));
-    a.history_state.assign(values.begin(), values.end());
+    // The slots in use, at their file positions less this rank's offset in the file (on the
+    // same layout; otherwise rank 0 holds every particle in the file's order).
+    PetscInt64 offset = 0, mine = (PetscInt64)n;
+    PetscCallMPI(MPI_Exscan(&mine, &offset, 1, MPIU_INT64, MPI_SUM, comm_));
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+    if (rank == 0 || !file.sameRanks()) offset = 0;
+    std::vector<double> where, keys, state;
+    PetscCall(read("history_slot", &where));
+    PetscCall(read("history_key", &keys));
+    PetscCall(read("history_state", &state));
+    for (size_t u = 0; u < where.size(); ++u) {
+      const PetscInt64 q = (PetscInt64)where[u] - (PetscInt64)K * offset;
+      PetscCheck(q >= 0 && q < (PetscInt64)(K * (PetscInt)n), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+                 "The checkpoint %s is damaged: a contact-history slot lies outside its particles", file.path().c_str());
+      a.history_key[(size_t)q] = realToKey(keys[u]);
+      std::copy_n(state.begin() + (std::ptrdiff_t)(W * u), W, a.history_state.begin() + (std::ptrdiff_t)(W * q));
+    }
   }
   if (continue_series) PetscCall(file.readSeries("output_series", &output_series_));
   PetscCall(read("rank_state", &values));
