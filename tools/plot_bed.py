@@ -15,27 +15,15 @@ and prints the mean pressure drop, its standard deviation and dominant frequency
 The plane of the particles is x-y (a quasi-2D bed) or, for a 3D run, the x-y projection.
 """
 import argparse
-import glob
 import json
 import os
 import sys
 
-import h5py
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
-
-
-def read_monitor(path):
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-        rows = [[float(v) for v in line.split(",")] for line in f if line.strip()]
-    data = np.array(rows)
-    return {name: data[:, c] for c, name in enumerate(header)}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib  # noqa: E402
+from plotlib import plt  # noqa: E402
 
 
 def statistics(time, drop, skip):
@@ -57,51 +45,33 @@ def statistics(time, drop, skip):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("output_dir")
-    parser.add_argument("--snapshots", type=int, default=8)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("output_dir", help="output folder of a coupled run")
+    parser.add_argument("--snapshots", type=int, default=8, help="frames spread over the run (default 8)")
     parser.add_argument("--skip", type=float, default=0.2, help="start-up time left out of the statistics (s)")
     args = parser.parse_args()
     d = args.output_dir
-    files = sorted(glob.glob(os.path.join(d, "particles_*.h5")))
-    if not files:
-        sys.exit("no particles_*.h5 in %s" % d)
-    frames = [files[int(round(q))] for q in np.linspace(0, len(files) - 1, min(args.snapshots, len(files)))]
-    extent = None
-    case = os.path.join(d, "case.opts")
-    if os.path.isfile(case):
-        with open(case) as f:
-            for line in f:
-                words = line.split()
-                if len(words) == 2 and words[0] == "-fluid_extent":
-                    extent = [float(v) for v in words[1].split(",")]
+    frames = plotlib.spread(plotlib.particle_files(d), args.snapshots)
+    box = plotlib.scene_box(d)
     fig, axes = plt.subplots(1, len(frames), figsize=(1.6 * len(frames), 6.5), squeeze=False)
     for ax, path in zip(axes[0], frames):
-        with h5py.File(path, "r") as h:
-            x = np.array(h["position"])
-            r = np.array(h["radius"])
-            v = np.array(h["velocity"])
-            t = float(np.array(h.attrs["time"]).ravel()[0])
-        speed = np.linalg.norm(v, axis=1)
-        circles = PatchCollection([Circle((a, b), c) for a, b, c in zip(x[:, 0], x[:, 1], r)], cmap="viridis")
-        circles.set_array(speed)
-        circles.set_clim(0, max(1e-12, float(np.percentile(speed, 99))) if len(speed) else 1)
-        ax.add_collection(circles)
-        if extent:
-            ax.set_xlim(0, extent[0])
-            ax.set_ylim(0, extent[1])
+        p = plotlib.read_particles(path)
+        speed = plotlib.particle_field(p, "speed")
+        x = p["position"]
+        plotlib.draw_particles(ax, x[:, 0], x[:, 1], p["radius"], speed,
+                               clim=(0, max(1e-12, float(np.percentile(speed, 99))) if len(speed) else 1))
+        if box:
+            ax.set_xlim(box[0][0], box[1][0])
+            ax.set_ylim(box[0][1], box[1][1])
         else:
             ax.autoscale_view()
-        ax.set_aspect("equal")
-        ax.set_title("%.2f s" % t, fontsize=9)
+        ax.set_title("%.2f s" % p["time"], fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])
     fig.suptitle("Particles coloured by speed (%s)" % os.path.basename(os.path.normpath(d)))
-    fig.tight_layout()
-    fig.savefig(os.path.join(d, "snapshots.png"), dpi=120)
-    plt.close(fig)
+    plotlib.save(fig, os.path.join(d, "snapshots.png"))
 
-    monitor = read_monitor(os.path.join(d, "monitor.csv"))
+    monitor = plotlib.read_csv(os.path.join(d, "monitor.csv"))
     stats = {}
     if "pressure_drop" in monitor:
         time, drop = monitor["time"], monitor["pressure_drop"]
@@ -119,9 +89,7 @@ def main():
             if "dominant_frequency_hz" in stats:
                 a2.set_title("dominant %.2f Hz (resolution %.2f Hz)" % (stats["dominant_frequency_hz"],
                                                                         stats["frequency_resolution_hz"]))
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, "pressure_drop.png"), dpi=120)
-        plt.close(fig)
+        plotlib.save(fig, os.path.join(d, "pressure_drop.png"))
     with open(os.path.join(d, "bed_statistics.json"), "w") as f:
         json.dump(stats, f, indent=1)
     print("wrote %s, %s" % (os.path.join(d, "snapshots.png"), os.path.join(d, "pressure_drop.png")))

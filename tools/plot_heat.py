@@ -11,35 +11,17 @@ lines; with moisture in the run (particle_mean_moisture) a second panel shows it
 first and last values.
 """
 import argparse
-import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib  # noqa: E402
+from plotlib import plt  # noqa: E402
 
 
-def read_monitor(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header = rows[0]
-    data = np.array([[float(v) for v in r] for r in rows[1:] if r])
-    return {name: data[:, c] for c, name in enumerate(header)}
-
-
-def inlet_temperatures(case_path):
+def inlet_temperatures(output_dir):
     """{side: K} of the inlets' -fluid_bc_<side>_temperature in the resolved case."""
-    if not os.path.isfile(case_path):
-        return {}
-    options = {}
-    with open(case_path) as f:
-        for line in f:
-            parts = line.split()
-            if len(parts) >= 2 and parts[0].startswith("-"):
-                options[parts[0]] = parts[1]
+    options = plotlib.read_case_options(output_dir)
     out = {}
     for side in ("xlo", "xhi", "ylo", "yhi", "zlo", "zhi"):
         if options.get("-fluid_bc_" + side) == "inlet" and "-fluid_bc_%s_temperature" % side in options:
@@ -48,13 +30,13 @@ def inlet_temperatures(case_path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("output", help="output folder of a run with -heat")
     args = parser.parse_args()
     monitor = os.path.join(args.output, "monitor.csv")
     if not os.path.isfile(monitor):
         sys.exit("plot_heat: no %s" % monitor)
-    m = read_monitor(monitor)
+    m = plotlib.read_csv(monitor)
     if "particle_mean_temperature" not in m and "gas_mean_temperature" not in m:
         sys.exit("plot_heat: %s has no temperature columns (was the run made with -heat?)" % monitor)
     moisture = "particle_mean_moisture" in m
@@ -66,7 +48,7 @@ def main():
         if column in m:
             ax.plot(t, m[column], lw=1.0, label=label)
             print("  %s: %.3f K at t = %.3g s, %.3f K at t = %.3g s" % (column, m[column][0], t[0], m[column][-1], t[-1]))
-    for side, value in inlet_temperatures(os.path.join(args.output, "case.opts")).items():
+    for side, value in inlet_temperatures(args.output).items():
         ax.axhline(value, color="grey", lw=0.8, ls="--", label="inlet gas (%s)" % side)
     ax.set_ylabel("temperature (K)")
     ax.legend(fontsize=8)
@@ -76,10 +58,7 @@ def main():
         print("  particle_mean_moisture: %.5g at t = %.3g s, %.5g at t = %.3g s"
               % (m["particle_mean_moisture"][0], t[0], m["particle_mean_moisture"][-1], t[-1]))
     axes[-1][0].set_xlabel("time (s)")
-    fig.tight_layout()
-    path = os.path.join(args.output, "heating.png")
-    fig.savefig(path, dpi=120)
-    print("  plot: %s" % path)
+    print("  plot: %s" % plotlib.save(fig, os.path.join(args.output, "heating.png")))
 
 
 if __name__ == "__main__":
