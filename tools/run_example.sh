@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The default case end to end: set-up, build, run on 2 MPI ranks, draw its pictures, say
-# where the output is.
+# The default case end to end: set-up, build, run on 2 MPI ranks, draw its pictures (tools/plot_*.py),
+# say where the output is.
 #   tools/run_example.sh [options file] [extra tsunagi options]
 # Default: the Tsuji et al. (1993) jet bed (examples/tsuji1993_jet.opts), 1 s of it.
 set -euo pipefail
@@ -25,5 +25,10 @@ case $(basename "$case_file") in
     if ls "$root/$out"/particles_*.h5 >/dev/null 2>&1; then
       /usr/bin/python3 "$root/tools/plot_bed.py" "$root/$out" --skip 0.3 &&
         echo "Pictures: $root/$out/snapshots.png (particles), $root/$out/pressure_drop.png" || true
+    fi
+    if grep -q '^-heat true' "$root/$out/case.opts" 2>/dev/null; then
+      /usr/bin/python3 "$root/tools/plot_heat.py" "$root/$out" >/dev/null &&
+        /usr/bin/python3 "$root/tools/plot_particles.py" "$root/$out" --field temperature --slice 0.001 >/dev/null &&
+        echo "Heating: $root/$out/heating.png, $root/$out/particles_temperature.png" || true
     fi ;;
 esac
