@@ -29,11 +29,16 @@ def parse_arguments(description, add_arguments=None):
     parser.add_argument("--tsunagi", required=True, help="path of the tsunagi executable")
     parser.add_argument("--work", required=True,
                         help="scratch folder (created); each run gets its own subfolder")
+    parser.add_argument("--report", default=None,
+                        help="also write the checks and figures to this JSON file (tools/validation.py "
+                             "reads it); the exit status is the same")
     if add_arguments:
         add_arguments(parser)
     args = parser.parse_args()
     args.tsunagi = os.path.abspath(args.tsunagi)
     args.work = os.path.abspath(args.work)
+    _report["path"] = os.path.abspath(args.report) if args.report else None
+    _report["arguments"] = sys.argv[1:]
     if not (os.path.isfile(args.tsunagi) and os.access(args.tsunagi, os.X_OK)):
         # A missing build is a test failure (status 1), not a usage error (argparse's 2).
         print("FAILED: --tsunagi %s is not an executable file" % args.tsunagi)
@@ -175,25 +180,72 @@ def print_table(headers, rows):
     sys.stdout.flush()
 
 
+# What --report asks for: the JSON file's path, the script's arguments, and the Checks whose
+# records go into it (the last one made; every script makes one).
+_report = {"path": None, "arguments": [], "checks": None}
+
+
+def _plain(value):
+    """numpy scalars and arrays as plain JSON numbers and lists (a non-finite number as None)."""
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v) for v in value]
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def _write_report(title, checks, wall_time, error=None):
+    """The --report file: the script, its arguments, each check (name, value, relation,
+    tolerance, unit, passed), the figures recorded, and the error that stopped the script if one
+    did (then it fails, whatever its checks so far say)."""
+    records = checks.records if checks else []
+    report = {"script": os.path.basename(sys.argv[0]), "arguments": _report["arguments"], "title": title,
+              "wall_time_s": wall_time, "error": error,
+              "passed": error is None and bool(records) and all(r["passed"] for r in records),
+              "checks": records, "figures": checks.figures if checks else []}
+    with open(_report["path"], "w") as f:
+        json.dump(report, f, indent=1)
+    _report["path"] = None  # written once
+
+
 class Checks:
-    """Collects measured-versus-tolerance comparisons and turns them into the exit status."""
+    """Collects measured-versus-tolerance comparisons and turns them into the exit status (and,
+    with --report, into the report file)."""
 
     def __init__(self):
         self.rows = []
+        self.records = []
+        self.figures = []
+        _report["checks"] = self
+
+    def _record(self, name, measured, relation, tolerance, unit, ok):
+        self.rows.append((name, "%.4g%s" % (measured, unit), "%s %.4g%s" % (relation, tolerance, unit),
+                          "pass" if ok else "FAIL"))
+        self.records.append({"name": name, "value": _plain(measured), "relation": relation,
+                             "tolerance": _plain(tolerance), "unit": unit.strip(), "passed": ok})
+        return ok
 
     def less(self, name, measured, tolerance, unit=""):
         """Passes when measured < tolerance (NaN fails)."""
-        ok = bool(measured < tolerance)
-        self.rows.append((name, "%.4g%s" % (measured, unit), "< %.4g%s" % (tolerance, unit),
-                          "pass" if ok else "FAIL"))
-        return ok
+        return self._record(name, measured, "<", tolerance, unit, bool(measured < tolerance))
 
     def at_least(self, name, measured, threshold, unit=""):
         """Passes when measured >= threshold (NaN fails)."""
-        ok = bool(measured >= threshold)
-        self.rows.append((name, "%.4g%s" % (measured, unit), ">= %.4g%s" % (threshold, unit),
-                          "pass" if ok else "FAIL"))
-        return ok
+        return self._record(name, measured, ">=", threshold, unit, bool(measured >= threshold))
+
+    def figure(self, name, title, xlabel, ylabel, series, xscale="linear", yscale="linear", png=None):
+        """Records a plot of the case for the report (tools/validation.py draws it with
+        tools/plotlib.py): `series` is a list of (label, x, y, style), style a matplotlib format
+        string ('-' the code's values, 'o' reference data, drawn as open markers, '--' a closed
+        form). With `png`, also draws it there now (needs matplotlib)."""
+        spec = {"name": name, "title": title, "xlabel": xlabel, "ylabel": ylabel, "xscale": xscale,
+                "yscale": yscale, "series": [{"label": label, "x": _plain(np.ravel(x)), "y": _plain(np.ravel(y)),
+                                              "style": style} for label, x, y, style in series]}
+        self.figures.append(spec)
+        if png:
+            sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+                os.path.abspath(__file__)))), "tools"))
+            import plotlib
+            print("  plot: %s" % plotlib.draw_figure(spec, png))
 
     def finish(self, title, started):
         print()
@@ -202,6 +254,8 @@ class Checks:
         failed = [r[0] for r in self.rows if r[3] != "pass"]
         print()
         print("wall time %.1f s" % (time.monotonic() - started))
+        if _report["path"]:
+            _write_report(title, self, time.monotonic() - started)
         if failed:
             print("FAILED: %s" % "; ".join(failed))
             return 1
@@ -210,10 +264,19 @@ class Checks:
 
 
 def main_wrapper(main):
-    """Runs main() and turns a failed tsunagi run into exit status 1 with its output."""
+    """Runs main() and turns a failed tsunagi run into exit status 1 with its output (and, with
+    --report, into a report that names the error)."""
+    started = time.monotonic()
     try:
         status = main()
     except TsunagiFailed as e:
         print("FAILED: %s" % e)
         status = 1
+        if _report["path"]:
+            _write_report(None, _report["checks"], time.monotonic() - started, error=str(e))
+    except Exception as e:
+        if _report["path"]:
+            _write_report(None, _report["checks"], time.monotonic() - started,
+                          error="%s: %s" % (type(e).__name__, e))
+        raise
     sys.exit(status)

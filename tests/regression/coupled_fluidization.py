@@ -198,25 +198,16 @@ def main():
         f.write("time,superficial_velocity,pressure_drop\n")
         for row in zip(t, U, dp):
             f.write("%r,%r,%r\n" % row)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot(U[ramping], dp[ramping], lw=0.8, label="Tsunagi (ramp over %g s)" % RAMP)
-        u = np.linspace(0, u_mf, 50)
-        ax.plot(u, a * u + b * u * u, "k--", lw=0.8, label="fixed-bed fit")
-        ax.axhline(weight, color="grey", lw=0.8, label="bed weight / area")
-        ax.axvline(u_mf_wen_yu, color="r", lw=0.8, label="U_mf, Wen & Yu (1966)")
-        ax.axvline(u_mf, color="b", lw=0.8, ls=":", label="U_mf of the curve")
-        ax.set_xlabel("superficial velocity U (m/s)")
-        ax.set_ylabel("pressure drop (Pa)")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(run, "fluidization.png"), dpi=120)
-        print("  plot: %s" % os.path.join(run, "fluidization.png"))
-    except ImportError as e:
-        print("  no plot (%s)" % e)
+    u = np.linspace(0, u_mf, 50)
+    top = [0.0, 1.1 * max(float(dp[ramping].max()), weight)]
+    checks.figure("curve", "Fluidization curve, %d particles, %d x 30 x %d cells" % (n, args.cells, args.cells),
+                  "superficial velocity U (m/s)", "pressure drop (Pa)",
+                  [("Tsunagi (ramp over %g s)" % RAMP, U[ramping], dp[ramping], "-"),
+                   ("fixed-bed fit", u, a * u + b * u * u, "k--"),
+                   ("bed weight / area", [0.0, U_MAX], [weight, weight], "-"),
+                   ("U_mf, Wen & Yu (1966)", [u_mf_wen_yu] * 2, top, "r-"),
+                   ("U_mf of the curve", [u_mf] * 2, top, "b:")],
+                  png=os.path.join(run, "fluidization.png"))
     return checks.finish("Fluidization curve", started)
 
 
