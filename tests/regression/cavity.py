@@ -71,6 +71,10 @@ def main():
                             for i in range(len(error))])
         checks.less("max |%s - Ghia| (at %.4f)" % (component, coordinate[worst]), error.max(),
                     TOLERANCE[re])
+        checks.figure("centreline_" + component, "%s on the %s centre line, Re %d, %d^2"
+                      % (component, "vertical" if component == "u" else "horizontal", re, args.grid),
+                      "y" if component == "u" else "x", "%s / U_lid" % component,
+                      [("Tsunagi", along, samples[component], "-"), ("Ghia et al. 1982", coordinate, reference, "o")])
     monitor = common.read_csv(os.path.join(run, "monitor.csv"))
     energy = monitor["kinetic_energy"]
     checks.less("kinetic energy change over the last quarter", abs(energy[-1] / energy[-2] - 1), 0.02)

@@ -101,6 +101,12 @@ def main():
     print("  constant rate: %.6g kg/s at T_p = %.3f K; Sherwood: %.6g kg/s; T_p range %.3f-%.3f K"
           % (rate, t_p, expected, m["particle_mean_temperature"].min(), m["particle_mean_temperature"].max()))
     checks.less("constant rate: |rate / (k_m A rho (Y_s - Y_g)) - 1|", abs(rate / expected - 1), 0.02)
+    at_1s = float(np.interp(1.0, m["time"], m["particle_mean_moisture"]))
+    checks.figure("constant_rate", "Constant-rate drying of a wet 3.6 mm particle (X0 = 0.3)", "t (s)",
+                  "moisture X (kg water / kg dry solid)",
+                  [("Tsunagi", m["time"], m["particle_mean_moisture"], "-"),
+                   ("Sherwood rate k_m A rho (Y_s - Y_g) (through X at 1 s)", m["time"][::8],
+                    at_1s - expected / mass * (m["time"][::8] - 1.0), "o")])
     checks.less("constant rate: max |T_p - T_wet-bulb|", float(np.max(np.abs(m["particle_mean_temperature"] - t_wb))),
                 0.3, " K")
     checks.less("constant rate: water balance / evaporated", water_balance(m), 1e-10)

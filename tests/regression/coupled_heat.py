@@ -87,6 +87,9 @@ def main():
     print("  single: Re = %.2f, h = %.4f W/m2K, tau = %.4f s; T_p(3 tau) = %.4f K (lumped %.4f K); gas leaving at "
           "%.4f K" % (re, h, tau, T[-1], exact[-1], m["gas_outlet_temperature"][-1]))
     checks.less("single: max |T_p - lumped| / (T0 - T_g) over 3 tau", error, 0.01)
+    checks.figure("single", "A held 3.6 mm sphere at %.2f K in air at %.2f K, 6 m/s (Ranz-Marshall)" % (T_P0, T_G),
+                  "t (s)", "particle temperature (K)",
+                  [("Tsunagi", t, T, "-"), ("lumped: T_g + (T0 - T_g) exp(-t/tau)", t[::4], exact[::4], "o")])
     if os.path.isfile(DATA):
         rows = [line.split(",") for line in open(DATA) if line[0].isdigit()]
         t_ref = np.array([float(r[0]) for r in rows])

@@ -56,7 +56,7 @@ def main():
     args = common.parse_arguments(__doc__.splitlines()[0])
     started = time.monotonic()
     checks = common.Checks()
-    rows = []
+    rows, curve = [], []
     drops = {}
     for re, dt_scale, model in ((1.0, 1.0, "A"), (10.0, 1.0, "A"), (100.0, 1.0, "A"), (100.0, 0.25, "A"),
                                 (10.0, 1.0, "B"), (10.0, 1.0, "A cell"), (10.0, 1.0, "A on the inlet")):
@@ -107,8 +107,14 @@ def main():
         rows.append(("%g" % re, "%g" % dt_scale, model, "%.5g" % U, "%.6g" % expected, "%.6g" % measured,
                      "%.2e" % (measured / expected - 1)))
         if dt_scale == 1.0 and model == "A":
+            curve.append((U, measured))
             checks.less("Re = %g: |(-dp/dy) / Ergun - 1|" % re, abs(measured / expected - 1), 0.03)
             checks.less("Re = %g: steady (last change of the drop, relative)" % re, steady, 1e-6)
+    u = np.geomspace(0.5 * curve[0][0], 2 * curve[-1][0], 60)
+    checks.figure("ergun", "Fixed bed of 1 mm spheres, eps = %.4f: pressure gradient" % EPS,
+                  "superficial velocity U (m/s)", "-dp/dy (Pa/m)",
+                  [("Tsunagi", [c[0] for c in curve], [c[1] for c in curve], "o"), ("Ergun (1952)", u, ergun(u), "k--")],
+                  xscale="log", yscale="log")
     checks.less("Re = 100: the drop at dt/4 against dt (relative)",
                 abs(drops[(100.0, 0.25, "A")] / drops[(100.0, 1.0, "A")] - 1), 1e-6)
     checks.less("Re = 10: the drop of model B against model A (relative)",

@@ -176,6 +176,13 @@ def main():
     print("  max error (of T_in - T0): gas %.4f, solid %.4f; solid front (T = middle) at %.2f mm, Schumann %.2f mm"
           % (gas_error, solid_error, 1e3 * front, 1e3 * front_ref))
     checks.less("gas profile: max |T - T_Schumann| / (T_in - T0)", gas_error, 0.05)
+    fine = np.linspace(0.0, HEIGHT, 161)
+    checks.figure("profiles", "Packed bed heated from below, t = %.3g s, %d cells along the bed" % (t, CELLS),
+                  "height z (mm)", "(T - T0) / (T_in - T0)",
+                  [("gas: Tsunagi (cell layers)", 1e3 * z, gas_profile, "o"),
+                   ("solid: Tsunagi (particle layers)", 1e3 * z, solid_profile, "s"),
+                   ("gas: Schumann (1929)", 1e3 * fine, [gas_exact(zz, t) for zz in fine], "k-"),
+                   ("solid: Schumann (1929)", 1e3 * fine, [solid_exact(zz, t) for zz in fine], "k--")])
     checks.less("solid profile: max |T - T_Schumann| / (T_in - T0)", solid_error, 0.05)
     checks.less("solid front position: |z - z_Schumann| / z_Schumann", abs(front / front_ref - 1), 0.02)
     return checks.finish("Packed bed heated by hot gas (Schumann 1929)", started)

@@ -24,6 +24,8 @@ import math
 import os
 import time
 
+import numpy as np
+
 import common
 
 RHO_G, MU_G, G = 1.2, 1.8e-5, 9.81
@@ -60,7 +62,7 @@ def main():
     args = common.parse_arguments(__doc__.splitlines()[0])
     started = time.monotonic()
     checks = common.Checks()
-    rows = []
+    rows, speeds = [], {}
     cases = [("ergun_wen_yu", 30e-6), ("ergun_wen_yu", 170e-6), ("ergun_wen_yu", 1.0e-3), ("di_felice", 170e-6)]
     laws = {"ergun_wen_yu": beta_ergun_wen_yu, "di_felice": beta_di_felice}
     for law, d in cases:
@@ -99,6 +101,13 @@ def main():
         error = abs(speed / w - 1.0)
         rows.append((law, "%.0f um" % (d * 1e6), "%.3g" % re, "%.5g" % w, "%.5g" % speed, "%.2e" % error))
         checks.less("%s, d = %g um, Re = %.3g: |w / w_closed_form - 1|" % (law, d * 1e6, re), error, 0.02)
+        speeds.setdefault(law, []).append((d, speed, w))
+    series = []
+    for law, points in speeds.items():
+        d, measured, closed = (np.array(column) for column in zip(*points))
+        series += [("%s: Tsunagi" % law, d * 1e6, measured, "x"), ("%s: closed form" % law, d * 1e6, closed, "o")]
+    checks.figure("terminal_velocity", "Terminal velocity of a sphere settling in still air", "diameter (um)",
+                  "terminal velocity (m/s)", series, xscale="log", yscale="log")
     print()
     common.print_table(("drag law", "d", "Re", "closed form (m/s)", "measured (m/s)", "relative error"), rows)
     return checks.finish("Single sphere settling in still gas (one-way coupling)", started)

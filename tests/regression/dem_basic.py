@@ -89,6 +89,7 @@ def main():
     # R = 2.5 mm) hits a plane at 3.9 m/s; the rebound restitution equals the input e.
     # (Their plane is cast iron; ours is rigid: with Tsuji damping e does not depend on the
     # stiffness, so the expected result is the same.)
+    restitution = []
     for e in (0.2, 0.4, 0.6, 0.8, 1.0):
         path = os.path.join(args.work, "test3.csv")
         write_particles(path, [(0.1, 0.01, 0.1, 0.0025, 0, -3.9, 0)])
@@ -101,6 +102,11 @@ def main():
             ("-dem_dt_fraction", "0.005"), ("-dem_impact_speed", "3.9"), ("-end_time", "0.004")])
         v = last_particles(run)["velocity"][0]
         checks.less("Chung-Ooi test 3, e=%g: |e_out - e| / e" % e, abs(v[1] / 3.9 - e) / e, 0.01)
+        restitution.append((e, v[1] / 3.9))
+    checks.figure("restitution", "Chung & Ooi test 3: alumina sphere on a plane at 3.9 m/s, Hertz + Tsuji damping",
+                  "restitution coefficient given", "rebound speed / impact speed",
+                  [("Tsunagi", [r[0] for r in restitution], [r[1] for r in restitution], "o"),
+                   ("the coefficient given", [0, 1], [0, 1], "k--")])
 
     rng = random.Random(7)
     rows = []

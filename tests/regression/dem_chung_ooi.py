@@ -250,6 +250,7 @@ def test4(args, checks):
     radius, speed, e, mu = 0.0025, 3.9, 0.98, 0.092
     angles = [5, 10, 15, 20, 25, 30, 35, 40, 45, 55, 70, 85]
     threshold = math.degrees(math.atan(3.5 * mu * (1 + e)))
+    curves = []
     for label, sphere, wall in wall_cases(("alumina", ALUMINA), ("Al-alloy", AL_ALLOY)):
         impacts = [((speed * math.sin(math.radians(a)), -speed * math.cos(math.radians(a)), 0.0), 0.0) for a in angles]
         outcome = wall_impacts(args, "t4_" + slug(label), sphere, wall, radius, e, mu, impacts)
@@ -269,6 +270,7 @@ def test4(args, checks):
               "e_c = v_c'/v_c, tan theta_c', v_n'/v_n" % label)
         common.print_table(("theta", "v_t'/v_t", "theory", "spin/sl.", "Jt/muJn", "e_c", "tan_c'", "e_n"), rows)
         sliding = [r for r in results if r["theta"] > threshold]
+        curves.append((label, angles, [r["v"][0] / r["vt"] for r in results], "o-"))
         lever = max(0.5 * r["overlap"] for r in results)  # delta_max / 2R
         checks.less("test 4 %s: max |v_t' - (v_t - mu(1+e)v_n)| / mu(1+e)v_n, theta > %.1f" % (label, threshold),
                     max(abs(r["v"][0] - (r["vt"] - r["impulse"])) / r["impulse"] for r in sliding), 1e-2)
@@ -298,6 +300,11 @@ def test4(args, checks):
         theta = math.radians(20)
         no_slip_check(args, checks, 4, label, sphere, wall, radius, 1.0,
                       (speed * math.sin(theta), -speed * math.cos(theta), 0.0), 0.0)
+    sliding_angles = np.linspace(threshold, 85.0, 50)
+    checks.figure("test4", "Test 4: tangential restitution of oblique impacts (e = %g, mu = %g)" % (e, mu),
+                  "impact angle from the normal (deg)", "v_t' / v_t",
+                  curves + [("gross sliding: 1 - mu(1+e)/tan(theta)", sliding_angles,
+                             1 - mu * (1 + e) / np.tan(np.radians(sliding_angles)), "k--")])
 
 
 def test5(args, checks):
@@ -330,6 +337,7 @@ def test6(args, checks):
     radius, vn, e, mu = 0.1, 0.2, 0.5, 0.4
     spins = [0.175, 0.3, 1.0, 2.0, 3.0, 6.0, 8.0, 10.0, 14.0, 21.0]
     limit = 3.5 * mu * (1 + e) * vn
+    curves = []
     for label, sphere, wall in wall_cases(("Al-alloy", AL_ALLOY), ("nylon", NYLON)):
         outcome = wall_impacts(args, "t6_" + slug(label), sphere, wall, radius, e, mu,
                                [((0.0, -vn, 0.0), w0) for w0 in spins])
@@ -342,6 +350,8 @@ def test6(args, checks):
                          "%.4f" % (w[2] - w0), "%.4f" % (v[1] / vn)))
             if x < 1:
                 sliding.append((x, beta, v[0] / v[1], w[2] - w0))
+        curves.append((label, [limit / (radius * w0) for w0 in spins],
+                       [-(v[0] + radius * w[2]) / (radius * w0) for w0, (v, w, _) in zip(spins, outcome)], "o"))
         lever = 0.5 * outcome[0][2]
         print("\nTest 6, %s: w0, x = 3.5 mu(1+e) v_n / v_c, beta = -v_c'/v_c, sliding theory x - 1, "
               "tan recoil v_t'/v_n' (sliding -1.2), w' - w0 (sliding -3), v_n'/v_n" % label)
@@ -356,6 +366,9 @@ def test6(args, checks):
             checks.less("test 6 %s, %s: max |w' - w0 + 2.5 mu(1+e)v_n/R| / (2.5 mu(1+e)v_n/R)" % (label, name),
                         max(abs(d + spin_change) / spin_change for _, _, _, d in points), tolerance + lever)
         no_slip_check(args, checks, 6, label, sphere, wall, radius, e, (0.0, -vn, 0.0), 1.0)
+    checks.figure("test6", "Test 6: spinning sphere dropped on a plane (e = %g, mu = %g)" % (e, mu),
+                  "x = 3.5 mu (1+e) v_n / (R w0)", "beta = -v_c' / v_c",
+                  curves + [("gross sliding: x - 1", [0.02, 1.0], [-0.98, 0.0], "k--")], xscale="log")
 
 
 def test7(args, checks):

@@ -48,9 +48,12 @@ def main():
     fraction = inside.sum() * (np.pi / 6.0 * D ** 3) / float(np.prod(hi - lo))
     energy = monitor["kinetic_energy"]
     scale = n * mass * G * D
+    checks = common.Checks()
+    checks.figure("kinetic_energy", "Settling bed of %d spheres: kinetic energy" % n, "t (s)", "E_kin / (N m g d)",
+                  [("Tsunagi", monitor["time"], energy / scale, "o-"),
+                   ("at rest: 1e-4", [monitor["time"][0], monitor["time"][-1]], [1e-4, 1e-4], "k--")], yscale="log")
     print("  %d particles, bed surface at %.1f mm, %d centres in the measuring box" %
           (n, 1e3 * top, int(inside.sum())))
-    checks = common.Checks()
     checks.at_least("bulk solid fraction >= 0.57", fraction, 0.57)
     checks.less("bulk solid fraction <= 0.64", fraction, 0.64)
     checks.less("kinetic energy / (N m g d) at 0.4 s", energy[-1] / scale, 1e-4)

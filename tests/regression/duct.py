@@ -149,6 +149,10 @@ def main():
 
     checks = common.Checks()
     checks.less("max|u - exact| / u_peak", float(np.max(error)) / peak, TOLERANCE)
+    middle = N_ACROSS // 2  # the row of cells next to the mid-plane z = 0
+    checks.figure("profile", "u across the duct (y) in the cells next to z = 0", "y from the axis", "u / u_peak",
+                  [("Tsunagi (cell centres)", centres, velocity[middle, :, 0, 0] / peak, "o"),
+                   ("series solution", centres, u_exact[middle, :, 0] / peak, "k--")])
     checks.less("max|v|, |w| / u_peak", float(np.max(np.abs(velocity[..., 1:]))) / peak,
                 NORMAL_TOLERANCE)
     checks.less("steady: max|u(T)-u(0.9T)| / u_peak", late_change / peak,

@@ -89,6 +89,9 @@ def main():
     h = LENGTH / CELLS
     print("  front at x = %.4f m (u t = %.4f m); T in [%.12g, %.12g] K" % (x_front, U * t, T.min(), T.max()))
     checks.less("front: |x(T = 350 K) - u t| / cell", abs(x_front - U * t) / h, 1.5)
+    checks.figure("front", "Temperature front advected at u = %g m/s, t = %g s (no conduction)" % (U, t), "x (m)",
+                  "T (K)", [("Tsunagi (cell means)", x, profile, "o-"),
+                            ("exact (a step at u t)", x, np.where(x < U * t, T_IN, T0), "k--")])
     checks.less("front: overshoot beyond [300, 400] K (TVD)", max(T.max() - T_IN, T0 - T.min(), 0.0), 1e-9, " K")
     checks.less("front: outlet gas temperature - 300 K", abs(m["gas_outlet_temperature"][-1] - T0), 1e-9, " K")
     run2 = common.run_tsunagi(args.tsunagi, args.work, "front_2ranks", front, ranks=2)
@@ -111,6 +114,7 @@ def main():
     print("  conduction: t = %.1f s, max |T - T_exact| = %.3g K (wall at x = 0: %.4f K, exact %.4f K); enthalpy "
           "change %.9g J/m, heat in %.9g J/m" % (t, error, T.mean(axis=0)[0], exact[0], change, heat_in))
     checks.less("conduction: max |T - (300 + q (L - x)/k)|", error, 1e-6, " K")
+    conduction_profile = (x, T.mean(axis=0), exact)
     checks.less("conduction: |gas enthalpy change - heat in| / (q A t)", abs(change - heat_in) / scale, 1e-10)
     # The same rod with a conductivity that follows Sutherland's law (S = 194 K, k = K_COND at
     # 300 K): the steady profile solves the Kirchhoff form int_{300}^{T(x)} k(T) dT = q (L - x).
@@ -138,6 +142,9 @@ def main():
     print("  conduction with k(T) (Sutherland): max |T - Kirchhoff| = %.4g K (10 cells), %.4g K (20 cells)"
           % tuple(errors))
     checks.less("conduction, k(T): max |T - T_Kirchhoff| on 10 cells", errors[0], 0.05, " K")
+    checks.figure("conduction", "Steady conduction, heat flux q at x = 0, 300 K at x = L (constant k)", "x (m)",
+                  "T (K)", [("Tsunagi (cell centres)", conduction_profile[0], conduction_profile[1], "o"),
+                            ("300 + q (L - x) / k", conduction_profile[0], conduction_profile[2], "k--")])
     checks.at_least("conduction, k(T): error ratio 10 -> 20 cells (second order: 4)", errors[0] / errors[1], 3.0)
     # Couette flow between a wall at 300 K and a lid at 600 K moving at 0.1 m/s, mu and k by
     # Sutherland's law (given at 300 K): the temperature solves the Kirchhoff form across the
@@ -178,6 +185,10 @@ def main():
     print("  Couette with mu(T): max |u - u_exact| = %.3g of U (the constant-viscosity line is %.3g of U away)"
           % (error, linear))
     checks.less("Couette, mu(T) and k(T): max |u - u_exact| / U", error, 0.01)
+    checks.figure("couette", "Couette flow between 300 K and 600 K walls, Sutherland mu(T) and k(T)", "y (m)",
+                  "u / U_lid", [("Tsunagi (cell centres)", yc, u / LID, "o"),
+                                ("uniform-stress profile", yc, u_exact / LID, "k--"),
+                                ("constant viscosity (linear)", yc, yc / H, ":")])
     checks.at_least("Couette: the exact profile is not the linear one (|linear - exact| / U)", linear, 0.05)
     return checks.finish("Gas temperature: advection, conduction, energy balance", started)
 

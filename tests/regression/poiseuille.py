@@ -79,6 +79,9 @@ def periodic_channel(args, checks):
     u_error = float(np.max(np.abs(velocity[..., 0] - u_exact))) / U_C
     v_max = float(np.max(np.abs(velocity[..., 1]))) / U_C
     checks.less("(a) max|u - exact| / U_c", u_error, PROFILE_TOLERANCE)
+    checks.figure("periodic", "(a) periodic channel, body force: u across at steady state", "y / H", "u / U_c",
+                  [("Tsunagi (cell centres)", y, velocity[:, 0, 0] / U_C, "o"),
+                   ("exact", y, u_exact[:, 0] / U_C, "k--")])
     checks.less("(a) max|v| / U_c", v_max, NORMAL_TOLERANCE_A)
     checks.less("(a) steady: max|u(T)-u(0.9T)| / U_c", late_change(run_dir) / U_C,
                 STEADY_FRACTION * PROFILE_TOLERANCE)
@@ -113,6 +116,9 @@ def inlet_outlet_channel(args, checks):
     u_error = float(np.max(np.abs(probe["u"] - u_exact))) / peak
     v_max = float(np.max(np.abs(probe["v"]))) / peak
     checks.less("(b) probe x=%g: max|u - exact| / 1.5U" % x_probe, u_error, PROFILE_TOLERANCE)
+    checks.figure("inlet_outlet", "(b) inlet/outlet channel: u across at x = %g (probe)" % x_probe, "y / H",
+                  "u / U_mean", [("Tsunagi (probe)", y, probe["u"] / U_MEAN, "o"),
+                                 ("exact", y, u_exact / U_MEAN, "k--")])
     checks.less("(b) probe x=%g: max|v| / 1.5U" % x_probe, v_max, PROFILE_TOLERANCE)
 
     # Pressure gradient from the two cell columns whose centres straddle x = L/2, row by

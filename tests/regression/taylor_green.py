@@ -101,6 +101,11 @@ def main():
         rows.append(("%d^2" % n, "%.4e" % errors[c], "%.3f" % ratio, "%.2f" % math.log2(ratio)))
         checks.at_least("error ratio %d->%d" % (grids[c - 1], n), ratio, RATIO_THRESHOLD)
     common.print_table(("grid", "relative RMS error", "ratio", "observed order"), rows)
+    checks.figure("convergence", "Taylor-Green vortex, nu = %g, t = %g: error against the grid" % (nu, t_end),
+                  "cells per side", "relative RMS velocity error",
+                  [("Tsunagi", grids, errors, "o-"),
+                   ("second order", grids, [errors[0] * (grids[0] / n) ** 2 for n in grids], "k--")],
+                  xscale="log", yscale="log")
     return checks.finish("Taylor-Green convergence (threshold: ratio >= %g per halving)"
                          % RATIO_THRESHOLD, started)
 
