@@ -40,3 +40,14 @@ add_subdirectory(app)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(benchmarks)
+
+# The validation report, not a test: `cmake --build build --target validation` runs the
+# validation cases at their report sizes one after the other and writes validation/report.md
+# with its plots (see tools/validation.py --help; CTest runs its --quick subset).
+add_custom_target(validation
+  COMMAND bash -c ". tools/mpi_env.sh && exec \"$0\" tools/validation.py --tsunagi \"$1\" --work \"$2\""
+          ${SYSTEM_PYTHON} $<TARGET_FILE:tsunagi> ${CMAKE_BINARY_DIR}/validation
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  DEPENDS tsunagi
+  USES_TERMINAL VERBATIM
+  COMMENT "Validation report: validation/report.md")

@@ -77,3 +77,6 @@ tsunagi_regression(coupled_stability coupled_stability.py 600)
 tsunagi_regression(coupled_jet_bed coupled_jet_bed.py 900)
 set_tests_properties(coupled_jet_bed PROPERTIES PROCESSORS 2)
 tsunagi_regression(coupled_fluidization coupled_fluidization.py 900 --curve-only)
+# The validation report's short subset (tools/validation.py --quick; the full report is the
+# `validation` target, not a test).
+tsunagi_regression(validation_quick validation_quick.py 300)

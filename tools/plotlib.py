@@ -177,7 +177,7 @@ def check_ratio(check):
     return tolerance / value if value > 0 else (0.0 if tolerance <= value else float("inf"))
 
 
-def draw_checks(checks, title, path, low=1e-6, high=1e3):
+def draw_checks(checks, title, path, low=1e-12, high=1e3):
     """A bar per check of its check_ratio on a log axis (clipped to [low, high]), green where it
     passed and red where it failed, with the tolerance line at 1; returns the path."""
     ratios = np.clip([check_ratio(c) for c in checks], low, high)

@@ -1,0 +1,302 @@
+#!/usr/bin/python3
+"""The validation report: runs the validation cases and writes validation/report.md.
+
+  /usr/bin/python3 tools/validation.py [--quick] [--cases NAME,...] [--list]
+      [--tsunagi build/app/tsunagi] [--output validation] [--work build/validation]
+
+(or `cmake --build build --target validation`). Each case is one of the regression scripts
+of tests/regression (the ones CTest runs) at the size given below, run with --report so that
+its own checks, the same assertions that CTest judges, come back as figures: for every check
+the measured value, its tolerance and pass/fail, and the plots the script records (the code's
+values against the reference: Ghia's tables, the exact solution, the closed form...). The
+report gives, per case, its reference, every check, a chart of how close each check is to its
+tolerance, and those plots (PNG files beside report.md), and a summary of all cases with the
+machine, the commit and the run times. The cases run one after the other (a case that uses
+two MPI ranks runs alone: the machine has two cores).
+
+--quick runs a short subset (under 2 minutes on 2 cores; CTest's validation_quick test) into
+build/validation-quick unless --output says otherwise. The exit status is 0 when every case
+run passed, 1 otherwise.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib  # noqa: E402
+
+ROOT = plotlib.ROOT
+REGRESSION = os.path.join(ROOT, "tests", "regression")
+
+# name, script and its arguments, reference, the size chosen and why, and whether the case
+# is in the --quick subset (with the arguments it runs there).
+CASES = [
+    dict(name="cavity_re100", script="cavity.py", args=["--re", "100", "--grid", "128"],
+         reference="Ghia, Ghia & Shin (1982), Tables I-II: u and v on the centre lines",
+         size="128^2 cells (the CTest size: Ghia's 129 nodes are points of the 257-point probes)"),
+    dict(name="cavity_re1000", script="cavity.py", args=["--re", "1000", "--grid", "128"],
+         reference="Ghia, Ghia & Shin (1982), Tables I-II: u and v on the centre lines",
+         size="128^2 cells, 40 s (the CTest size)"),
+    dict(name="taylor_green", script="taylor_green.py", args=["--grids", "16,32,64,128,256"],
+         reference="exact decaying Taylor-Green vortex; second order (error ratio 4 per halving)",
+         size="16^2 ... 256^2 (CTest: up to 128^2)", quick=["--grids", "16,32,64"]),
+    dict(name="poiseuille", script="poiseuille.py", args=[],
+         reference="exact plane Poiseuille profile and pressure gradient (periodic and inlet/outlet)",
+         size="32 cells across (fixed in the script)", quick=[]),
+    dict(name="duct", script="duct.py", args=[],
+         reference="series solution of square-duct Poiseuille flow (3D)", size="fixed in the script"),
+    dict(name="gas_heat", script="gas_heat.py", args=[],
+         reference="advected front, 1D conduction, Kirchhoff k(T) profile, Couette flow with mu(T)",
+         size="fixed in the script"),
+    dict(name="dem_basic", script="dem_basic.py", args=[],
+         reference="restitution, rigid-body oblique impact, energy over 1e5 steps, rolling resistance 5/7 mu_r g",
+         size="fixed in the script"),
+    dict(name="dem_chung_ooi", script="dem_chung_ooi.py", args=[],
+         reference="Chung & Ooi (2011) tests 4-8: impulse theory of oblique and spinning impacts, Hertz",
+         size="fixed in the script"),
+    dict(name="dem_walls", script="dem_walls.py", args=[],
+         reference="incline (stick/slide), box faces and edges, Hertz contact time against a wall, EPSD rolling",
+         size="fixed in the script"),
+    dict(name="dem_settle", script="dem_settle.py", args=[],
+         reference="random packing of frictional spheres (0.57-0.64), walls carrying the weight",
+         size="about 5000 spheres (fixed in the script)"),
+    dict(name="dem_conduction", script="dem_conduction.py", args=[],
+         reference="Batchelor & O'Brien (1977) contact conduction (spheres, sphere on a wall)",
+         size="fixed in the script"),
+    dict(name="coupled_settling", script="coupled_settling.py", args=[],
+         reference="terminal velocity of the drag laws' closed form (Ergun/Wen-Yu, Di Felice), Re 0.1-500",
+         size="one sphere (fixed in the script)", quick=[]),
+    dict(name="coupled_packed_bed", script="coupled_packed_bed.py", args=[],
+         reference="Ergun (1952) pressure drop of a fixed bed at Re 1, 10, 100",
+         size="2 x 30 x 2 cells (fixed in the script)", quick=[]),
+    dict(name="coupled_fluidization", script="coupled_fluidization.py", args=["--cells", "10", "--ranks", "2"],
+         reference="Wen & Yu (1966) minimum fluidization velocity; the bed's buoyant weight per area",
+         size="10 x 30 x 10 cells of 2 mm, about 6900 particles, on 2 ranks (CTest: 4 x 30 x 4, 1100)",
+         note="the plateau (issue 4's 3 %) is judged here, not in CTest (--curve-only): the distributor plate "
+              "carries 3-5 % of the bed's weight, see the script's docstring"),
+    dict(name="coupled_heat", script="coupled_heat.py", args=[],
+         reference="lumped heating with Ranz-Marshall (CFDEM case); enthalpy conservation",
+         size="fixed in the script"),
+    dict(name="coupled_packed_heating", script="coupled_packed_heating.py", args=["--cells", "80"],
+         reference="Schumann (1929) thermal front in a packed bed",
+         size="80 cells along the bed (CTest: 40)", quick=["--cells", "40"]),
+    dict(name="coupled_drying", script="coupled_drying.py", args=[],
+         reference="constant- and falling-rate drying against the Sherwood closed form",
+         size="fixed in the script", quick=[]),
+]
+
+
+def parse_arguments():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="the short subset (CTest's validation_quick)")
+    parser.add_argument("--cases", default=None, help="comma-separated case names to run (default: all)")
+    parser.add_argument("--list", action="store_true", help="list the cases (with --quick: the subset's) and stop")
+    parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"),
+                        help="the tsunagi executable (default build/app/tsunagi)")
+    parser.add_argument("--output", default=None,
+                        help="folder of report.md and its PNGs (default validation/, with --quick "
+                             "build/validation-quick)")
+    parser.add_argument("--work", default=None,
+                        help="scratch folder of the runs (default build/validation, with --quick "
+                             "build/validation-quick/work)")
+    args = parser.parse_args()
+    cases = [c for c in CASES if not args.quick or "quick" in c]
+    if args.cases:
+        wanted = args.cases.split(",")
+        unknown = [w for w in wanted if w not in [c["name"] for c in CASES]]
+        if unknown:
+            parser.error("unknown case %s; --list shows them" % ", ".join(unknown))
+        cases = [c for c in cases if c["name"] in wanted]
+    args.selected = cases
+    quick = os.path.join(ROOT, "build", "validation-quick")
+    args.output = os.path.abspath(args.output or (quick if args.quick else os.path.join(ROOT, "validation")))
+    args.work = os.path.abspath(args.work or (os.path.join(quick, "work") if args.quick else
+                                              os.path.join(ROOT, "build", "validation")))
+    return args
+
+
+def case_arguments(case, quick):
+    return case["quick"] if quick else case["args"]
+
+
+def run_case(case, args):
+    """Runs one case's script with --report; returns its report (a failed script without one
+    gets a report that says so) with the command and the log's path added."""
+    work = os.path.join(args.work, case["name"])
+    os.makedirs(work, exist_ok=True)
+    report_path = os.path.join(work, "report.json")
+    if os.path.exists(report_path):
+        os.remove(report_path)
+    log_path = os.path.join(work, "log.txt")
+    command = [sys.executable, os.path.join(REGRESSION, case["script"]), "--tsunagi", args.tsunagi,
+               "--work", work, "--report", report_path] + case_arguments(case, args.quick)
+    started = time.monotonic()
+    with open(log_path, "w") as log:
+        status = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+    elapsed = time.monotonic() - started
+    if os.path.isfile(report_path):
+        with open(report_path) as f:
+            report = json.load(f)
+    else:
+        report = {"title": None, "checks": [], "figures": [], "passed": False,
+                  "error": "the script wrote no report (exit status %d); see its log" % status}
+    if status != 0 and report["passed"]:
+        report["passed"], report["error"] = False, "the script exited with status %d" % status
+    report.update(command=" ".join(["tests/regression/" + case["script"]] + case_arguments(case, args.quick)),
+                  log=log_path, wall_time_s=elapsed)
+    return report
+
+
+def machine():
+    """nproc, the CPU model and the memory of this machine."""
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    memory = ""
+    try:
+        with open("/proc/meminfo") as f:
+            kib = int(next(line.split()[1] for line in f if line.startswith("MemTotal")))
+        memory = ", %.0f GiB memory" % (kib / 2 ** 20)
+    except (OSError, StopIteration, ValueError):
+        pass
+    return "%d cores (nproc), %s%s, %s" % (os.cpu_count(), model, memory, platform.platform())
+
+
+def commit():
+    def git(*words):
+        return subprocess.run(["git", "-C", ROOT] + list(words), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                              text=True).stdout.strip()
+    head = git("rev-parse", "--short=12", "HEAD") or "unknown"
+    return head + (" with uncommitted changes" if git("status", "--porcelain", "--untracked-files=no") else "")
+
+
+def number(value, unit=""):
+    return "n/a" if value is None else "%.4g%s" % (value, (" " + unit) if unit else "")
+
+
+def minutes(seconds):
+    return "%.1f s" % seconds if seconds < 90 else "%.1f min" % (seconds / 60)
+
+
+def closest(report):
+    """The check nearest its tolerance (the largest plotlib.check_ratio), as text."""
+    if not report["checks"]:
+        return report.get("error") or "no checks"
+    c = max(report["checks"], key=plotlib.check_ratio)
+    return "%s: %s %s %s" % (c["name"], number(c["value"], c["unit"]), c["relation"], number(c["tolerance"], c["unit"]))
+
+
+def markdown_cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def write_report(args, results, started_at, total):
+    """report.md (and report.json, the same in JSON) in args.output, with the PNGs."""
+    lines = ["# Tsunagi validation report", ""]
+    passed = sum(1 for _, r in results if r["passed"])
+    lines += ["%d case%s: **%d PASS, %d FAIL**%s." % (len(results), "" if len(results) == 1 else "s", passed,
+                                                       len(results) - passed,
+                                                       " (the --quick subset)" if args.quick else ""),
+              "",
+              "- command: `/usr/bin/python3 tools/validation.py %s`" % " ".join(sys.argv[1:]),
+              "- date: %s; total wall time %s" % (started_at, minutes(total)),
+              "- commit: %s" % commit(),
+              "- machine: %s" % machine(),
+              "",
+              "Each case is a regression script of `tests/regression` (the same checks CTest judges) run "
+              "with `--report`. A check passes when its measured value is below its tolerance (`<`) or at "
+              "least its threshold (`>=`); a case passes when all its checks do. The chart of each case "
+              "shows every check's measured value as a fraction of its tolerance (log scale: a bar past 1 "
+              "fails).", "",
+              "## Summary", "",
+              "| case | reference | checks passed | nearest its tolerance | result | wall time |",
+              "|---|---|---|---|---|---|"]
+    for case, r in results:
+        good = sum(1 for c in r["checks"] if c["passed"])
+        lines.append("| [%s](#%s) | %s | %d / %d | %s | **%s** | %s |" % (
+            case["name"], case["name"], markdown_cell(case["reference"]), good, len(r["checks"]),
+            markdown_cell(closest(r)), "PASS" if r["passed"] else "FAIL", minutes(r["wall_time_s"])))
+    lines.append("")
+    for case, r in results:
+        lines += ["## %s" % case["name"], "",
+                  "%s." % (r["title"] or case["script"]), "",
+                  "- reference: %s" % case["reference"],
+                  "- size: %s" % (case["size"] if not args.quick else "the --quick subset's, `%s` (the full "
+                                  "report's: %s)" % (" ".join(case["quick"]) or "as CTest", case["size"])),
+                  "- command: `/usr/bin/python3 %s --tsunagi build/app/tsunagi --work DIR`" % r["command"],
+                  "- result: **%s** (%d of %d checks), %s" % ("PASS" if r["passed"] else "FAIL",
+                                                              sum(1 for c in r["checks"] if c["passed"]),
+                                                              len(r["checks"]), minutes(r["wall_time_s"]))]
+        if case.get("note"):
+            lines.append("- note: %s" % case["note"])
+        if r.get("error"):
+            lines.append("- error: %s" % markdown_cell(r["error"][:2000]))
+        lines += ["", "| check | measured | tolerance | result |", "|---|---|---|---|"]
+        for c in r["checks"]:
+            lines.append("| %s | %s | %s %s | %s |" % (markdown_cell(c["name"]), number(c["value"], c["unit"]),
+                                                      c["relation"], number(c["tolerance"], c["unit"]),
+                                                      "pass" if c["passed"] else "**FAIL**"))
+        lines.append("")
+        pictures = []
+        for spec in r["figures"]:
+            name = "%s_%s.png" % (case["name"], spec["name"])
+            plotlib.draw_figure(spec, os.path.join(args.output, name))
+            pictures.append((spec["title"], name))
+        if r["checks"]:
+            name = "%s_checks.png" % case["name"]
+            plotlib.draw_checks(r["checks"], "%s: measured / tolerance" % case["name"], os.path.join(args.output, name))
+            pictures.append(("checks against their tolerances", name))
+        lines += ["![%s](%s)" % (markdown_cell(title), name) for title, name in pictures] + [""]
+    with open(os.path.join(args.output, "report.md"), "w") as f:
+        f.write("\n".join(lines))
+    summary = [{"case": case["name"], "passed": r["passed"], "checks": len(r["checks"]),
+                "failed": [c["name"] for c in r["checks"] if not c["passed"]], "error": r.get("error"),
+                "wall_time_s": r["wall_time_s"]} for case, r in results]
+    with open(os.path.join(args.output, "report.json"), "w") as f:
+        json.dump({"quick": args.quick, "total_wall_time_s": total, "cases": summary}, f, indent=1)
+
+
+def main():
+    args = parse_arguments()
+    if args.list:
+        for c in args.selected:
+            print("%-24s %s %s%s\n%24s %s" % (c["name"], c["script"], " ".join(case_arguments(c, args.quick)),
+                                               "" if args.quick or "quick" not in c else "  (in --quick: %s)"
+                                               % (" ".join(c["quick"]) or "the same"), "", c["reference"]))
+        return 0
+    if not (os.path.isfile(args.tsunagi) and os.access(args.tsunagi, os.X_OK)):
+        print("validation: %s is not an executable; build first (tools/setup.sh)" % args.tsunagi)
+        return 1
+    # The folder is the report's own: an earlier report's pictures go with it.
+    if os.path.isdir(args.output):
+        for name in os.listdir(args.output):
+            if name.endswith(".png") or name in ("report.md", "report.json"):
+                os.remove(os.path.join(args.output, name))
+    os.makedirs(args.output, exist_ok=True)
+    started_at = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    start = time.monotonic()
+    results = []
+    for case in args.selected:
+        print("validation: %-24s ..." % case["name"], end=" ", flush=True)
+        r = run_case(case, args)
+        results.append((case, r))
+        print("%s (%s)%s" % ("PASS" if r["passed"] else "FAIL", minutes(r["wall_time_s"]),
+                             "" if r["passed"] else "; log: %s" % r["log"]), flush=True)
+    write_report(args, results, started_at, time.monotonic() - start)
+    failed = [case["name"] for case, r in results if not r["passed"]]
+    print("validation: %s (%d cases, %d failed%s) in %s" % (
+        os.path.join(args.output, "report.md"), len(results), len(failed),
+        ": " + ", ".join(failed) if failed else "", minutes(time.monotonic() - start)))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
