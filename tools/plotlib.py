@@ -77,9 +77,9 @@ def scene_box(output_dir):
 
 
 def particle_files(output_dir):
-    """The particles_NNNNNN.h5 files of a run, in output order (stops if there are none)."""
-    files = glob.glob(os.path.join(output_dir, "particles_*.h5"))
-    files.sort(key=lambda p: int(re.search(r"particles_(\d+)\.h5$", p).group(1)))
+    """The particles_NNNNNN.h5 files of a run, in output order (the six-digit numbers sort as
+    text); stops if there are none."""
+    files = sorted(glob.glob(os.path.join(output_dir, "particles_[0-9]*.h5")))
     if not files:
         raise SystemExit("no particles_*.h5 in %s" % output_dir)
     return files
