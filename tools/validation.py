@@ -208,7 +208,7 @@ def write_report(args, results, started_at, total):
               "",
               "- command: `/usr/bin/python3 tools/validation.py %s`" % " ".join(sys.argv[1:]),
               "- date: %s; total wall time %s" % (started_at, minutes(total)),
-              "- commit: %s" % commit(),
+              "- commit: %s" % args.commit,
               "- machine: %s" % machine(),
               "",
               "Each case is a regression script of `tests/regression` (the same checks CTest judges) run "
@@ -282,6 +282,7 @@ def main():
                 os.remove(os.path.join(args.output, name))
     os.makedirs(args.output, exist_ok=True)
     started_at = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    args.commit = commit()  # what runs: the tree as it is now
     start = time.monotonic()
     results = []
     for case in args.selected:
