@@ -31,15 +31,17 @@ import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-DATA = os.path.join(HERE, "..", "..", "..", "shared", "data", "channel_mkm1999_retau180_mean.csv")
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+import plotlib  # noqa: E402
+from plotlib import plt  # noqa: E402
+
+DATA = os.path.join(plotlib.DATA, "channel_mkm1999_retau180_mean.csv")
 RE_TAU = 178.12
 
 
 def read_dns():
-    rows = [line.split(",") for line in open(DATA) if line[0].isdigit()]
-    y = np.array([float(r[0]) for r in rows])
-    u = np.array([float(r[2]) for r in rows])
-    return y, u
+    """y / h and U+ of the DNS."""
+    return plotlib.columns(plotlib.read_csv(DATA), ["y_over_delta", "U_plus"], DATA)
 
 
 def command(args, name, les):
@@ -105,9 +107,6 @@ def main():
     y = (np.arange(ny) + 0.5) * 2.0 / ny
     half = y < 1
     rows = []
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ax.semilogx(y_dns * RE_TAU, u_dns, "k-", lw=1.2, label="DNS, Moser, Kim & Mansour (1999)")
     with open(os.path.join(args.work, "les_channel.csv"), "w") as csv:
@@ -128,8 +127,7 @@ def main():
     ax.set_ylabel("U+")
     ax.set_title("channel, Re_tau = 178, mean velocity (t > %g h/u_tau)" % args.average_from, fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.work, "les_channel.png"), dpi=120)
+    plotlib.save(fig, os.path.join(args.work, "les_channel.png"))
     print("  DNS bulk U+ %.3f, centreline %.3f" % (bulk_dns, u_dns[-1]))
     print("  run       bulk U+  (vs DNS)   U+ near centre  RMS dU+ (cells)  wall shear (1)  fields")
     for r in rows:
