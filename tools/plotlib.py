@@ -178,16 +178,19 @@ def check_ratio(check):
 
 
 def draw_checks(checks, title, path, low=1e-12, high=1e3):
-    """A bar per check of its check_ratio on a log axis (clipped to [low, high]), green where it
-    passed and red where it failed, with the tolerance line at 1; returns the path."""
+    """A bar per check of its check_ratio on a log axis (clipped to [low, high]: a value of 0 sits
+    at the left edge), green where it passed and red where it failed, with the tolerance line at
+    1; returns the path."""
     ratios = np.clip([check_ratio(c) for c in checks], low, high)
     names = [c["name"] if len(c["name"]) <= 70 else c["name"][:67] + "..." for c in checks]
     fig, ax = plt.subplots(figsize=(8, 0.9 + 0.22 * len(checks)))
     rows = np.arange(len(checks))[::-1]
     ax.barh(rows, ratios - low, left=low, color=["tab:green" if c["passed"] else "tab:red" for c in checks])
+    ax.plot(ratios, rows, "k|", ms=5, clip_on=False)  # also where a bar has no length (a value of 0)
     ax.axvline(1.0, color="k", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlim(low, high)
+    ax.set_ylim(-0.7, len(checks) - 0.3)
     ax.set_yticks(rows)
     ax.set_yticklabels(names, fontsize=6)
     ax.set_xlabel("measured / tolerance  (\"<\" checks),  threshold / measured  (\">=\" checks): passes left of 1",

@@ -167,7 +167,7 @@ def machine():
         memory = ", %.0f GiB memory" % (kib / 2 ** 20)
     except (OSError, StopIteration, ValueError):
         pass
-    return "%d cores (nproc), %s%s, %s" % (os.cpu_count(), model, memory, platform.platform())
+    return "%d cores (nproc), %s%s, %s" % (len(os.sched_getaffinity(0)), model, memory, platform.platform())
 
 
 def commit():
@@ -207,7 +207,8 @@ def write_report(args, results, started_at, total):
                                                        " (the --quick subset)" if args.quick else ""),
               "",
               "- command: `/usr/bin/python3 tools/validation.py %s`" % " ".join(sys.argv[1:]),
-              "- date: %s; total wall time %s" % (started_at, minutes(total)),
+              "- date: %s; total wall time %s (1-minute load average %.1f at the start)"
+              % (started_at, minutes(total), args.load),
               "- commit: %s" % args.commit,
               "- machine: %s" % machine(),
               "",
@@ -283,6 +284,7 @@ def main():
     os.makedirs(args.output, exist_ok=True)
     started_at = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
     args.commit = commit()  # what runs: the tree as it is now
+    args.load = os.getloadavg()[0]  # other work on the machine slows the runs
     start = time.monotonic()
     results = []
     for case in args.selected:
