@@ -33,60 +33,79 @@ import plotlib  # noqa: E402
 ROOT = plotlib.ROOT
 REGRESSION = os.path.join(ROOT, "tests", "regression")
 
-# name, script and its arguments, reference, the size chosen and why, and whether the case
+# name, script and its arguments, reference, the checks that give its headline figures (each
+# the worst check whose name contains the text), the size chosen and why, and whether the case
 # is in the --quick subset (with the arguments it runs there).
 CASES = [
     dict(name="cavity_re100", script="cavity.py", args=["--re", "100", "--grid", "128"],
          reference="Ghia, Ghia & Shin (1982), Tables I-II: u and v on the centre lines",
+         headline=["Ghia"],
          size="128^2 cells (the CTest size: Ghia's 129 nodes are points of the 257-point probes)"),
     dict(name="cavity_re1000", script="cavity.py", args=["--re", "1000", "--grid", "128"],
          reference="Ghia, Ghia & Shin (1982), Tables I-II: u and v on the centre lines",
+         headline=["Ghia"],
          size="128^2 cells, 40 s (the CTest size)"),
-    dict(name="taylor_green", script="taylor_green.py", args=["--grids", "16,32,64,128,256"],
+    dict(name="taylor_green", script="taylor_green.py", args=["--grids", "16,32,64,128,256,512"],
          reference="exact decaying Taylor-Green vortex; second order (error ratio 4 per halving)",
-         size="16^2 ... 256^2 (CTest: up to 128^2)", quick=["--grids", "16,32,64"]),
+         headline=["error ratio"],
+         size="16^2 ... 512^2 (CTest: up to 128^2)", quick=["--grids", "16,32,64"]),
     dict(name="poiseuille", script="poiseuille.py", args=[],
          reference="exact plane Poiseuille profile and pressure gradient (periodic and inlet/outlet)",
+         headline=["max|u - exact|"],
          size="32 cells across (fixed in the script)", quick=[]),
     dict(name="duct", script="duct.py", args=[],
-         reference="series solution of square-duct Poiseuille flow (3D)", size="fixed in the script"),
+         reference="series solution of square-duct Poiseuille flow (3D)", headline=["max|u - exact|"],
+         size="fixed in the script"),
     dict(name="gas_heat", script="gas_heat.py", args=[],
          reference="advected front, 1D conduction, Kirchhoff k(T) profile, Couette flow with mu(T)",
+         headline=["Couette, mu(T)", "T_Kirchhoff"],
          size="fixed in the script"),
     dict(name="dem_basic", script="dem_basic.py", args=[],
          reference="restitution, rigid-body oblique impact, energy over 1e5 steps, rolling resistance 5/7 mu_r g",
+         headline=["Chung-Ooi test 3", "rolling:"],
          size="fixed in the script"),
     dict(name="dem_chung_ooi", script="dem_chung_ooi.py", args=[],
          reference="Chung & Ooi (2011) tests 4-8: impulse theory of oblique and spinning impacts, Hertz",
+         headline=["max |v_t' - (v_t - mu(1+e)v_n)|"],
          size="fixed in the script"),
     dict(name="dem_walls", script="dem_walls.py", args=[],
          reference="incline (stick/slide), box faces and edges, Hertz contact time against a wall, EPSD rolling",
+         headline=["wall of glass", "incline"],
          size="fixed in the script"),
     dict(name="dem_settle", script="dem_settle.py", args=[],
          reference="random packing of frictional spheres (0.57-0.64), walls carrying the weight",
+         headline=["bulk solid fraction"],
          size="about 5000 spheres (fixed in the script)"),
     dict(name="dem_conduction", script="dem_conduction.py", args=[],
          reference="Batchelor & O'Brien (1977) contact conduction (spheres, sphere on a wall)",
+         headline=["Q_Batchelor-O'Brien - 1"],
          size="fixed in the script"),
     dict(name="coupled_settling", script="coupled_settling.py", args=[],
          reference="terminal velocity of the drag laws' closed form (Ergun/Wen-Yu, Di Felice), Re 0.1-500",
+         headline=["w_closed_form"],
          size="one sphere (fixed in the script)", quick=[]),
     dict(name="coupled_packed_bed", script="coupled_packed_bed.py", args=[],
          reference="Ergun (1952) pressure drop of a fixed bed at Re 1, 10, 100",
+         headline=["Ergun - 1"],
          size="2 x 30 x 2 cells (fixed in the script)", quick=[]),
     dict(name="coupled_fluidization", script="coupled_fluidization.py", args=["--cells", "10", "--ranks", "2"],
          reference="Wen & Yu (1966) minimum fluidization velocity; the bed's buoyant weight per area",
+         headline=["U_mf", "plateau"],
          size="10 x 30 x 10 cells of 2 mm, about 6900 particles, on 2 ranks (CTest: 4 x 30 x 4, 1100)",
-         note="the plateau (issue 4's 3 %) is judged here, not in CTest (--curve-only): the distributor plate "
-              "carries 3-5 % of the bed's weight, see the script's docstring"),
+         note="the plateau (issue 4's 3 %) is judged here, not in CTest (--curve-only); it is not met yet: "
+              "the distributor plate carries a few per cent of the bed's weight (the script's docstring "
+              "says where and why)"),
     dict(name="coupled_heat", script="coupled_heat.py", args=[],
          reference="lumped heating with Ranz-Marshall (CFDEM case); enthalpy conservation",
+         headline=["T_p - lumped"],
          size="fixed in the script"),
     dict(name="coupled_packed_heating", script="coupled_packed_heating.py", args=["--cells", "80"],
          reference="Schumann (1929) thermal front in a packed bed",
+         headline=["T_Schumann", "front position"],
          size="80 cells along the bed (CTest: 40)", quick=["--cells", "40"]),
     dict(name="coupled_drying", script="coupled_drying.py", args=[],
          reference="constant- and falling-rate drying against the Sherwood closed form",
+         headline=["rate /"],
          size="fixed in the script", quick=[]),
 ]
 
@@ -186,12 +205,22 @@ def minutes(seconds):
     return "%.1f s" % seconds if seconds < 90 else "%.1f min" % (seconds / 60)
 
 
-def closest(report):
-    """The check nearest its tolerance (the largest plotlib.check_ratio), as text."""
+def check_text(c):
+    return "%s: %s %s %s" % (c["name"], number(c["value"], c["unit"]), c["relation"], number(c["tolerance"], c["unit"]))
+
+
+def worst(checks):
+    """The check nearest its tolerance, or furthest past it (the largest plotlib.check_ratio)."""
+    return max(checks, key=plotlib.check_ratio)
+
+
+def headline(case, report):
+    """The case's headline figures: for each text of case["headline"], the worst check whose
+    name contains it; the worst check of all where none matches."""
     if not report["checks"]:
         return report.get("error") or "no checks"
-    c = max(report["checks"], key=plotlib.check_ratio)
-    return "%s: %s %s %s" % (c["name"], number(c["value"], c["unit"]), c["relation"], number(c["tolerance"], c["unit"]))
+    found = [worst(m) for m in ([c for c in report["checks"] if text in c["name"]] for text in case["headline"]) if m]
+    return "; ".join(check_text(c) for c in found or [worst(report["checks"])])
 
 
 def markdown_cell(text):
@@ -206,7 +235,8 @@ def write_report(args, results, started_at, total):
                                                        len(results) - passed,
                                                        " (the --quick subset)" if args.quick else ""),
               "",
-              "- command: `/usr/bin/python3 tools/validation.py %s`" % " ".join(sys.argv[1:]),
+              "- command: `/usr/bin/python3 tools/validation.py %s`"
+              % " ".join(a.replace(ROOT + os.sep, "") for a in sys.argv[1:]),
               "- date: %s; total wall time %s (1-minute load average %.1f at the start)"
               % (started_at, minutes(total), args.load),
               "- commit: %s" % args.commit,
@@ -218,13 +248,13 @@ def write_report(args, results, started_at, total):
               "shows every check's measured value as a fraction of its tolerance (log scale: a bar past 1 "
               "fails).", "",
               "## Summary", "",
-              "| case | reference | checks passed | nearest its tolerance | result | wall time |",
+              "| case | reference | headline figures | checks passed | result | wall time |",
               "|---|---|---|---|---|---|"]
     for case, r in results:
         good = sum(1 for c in r["checks"] if c["passed"])
-        lines.append("| [%s](#%s) | %s | %d / %d | %s | **%s** | %s |" % (
-            case["name"], case["name"], markdown_cell(case["reference"]), good, len(r["checks"]),
-            markdown_cell(closest(r)), "PASS" if r["passed"] else "FAIL", minutes(r["wall_time_s"])))
+        lines.append("| [%s](#%s) | %s | %s | %d / %d | **%s** | %s |" % (
+            case["name"], case["name"], markdown_cell(case["reference"]), markdown_cell(headline(case, r)), good,
+            len(r["checks"]), "PASS" if r["passed"] else "FAIL", minutes(r["wall_time_s"])))
     lines.append("")
     for case, r in results:
         lines += ["## %s" % case["name"], "",
@@ -236,6 +266,8 @@ def write_report(args, results, started_at, total):
                   "- result: **%s** (%d of %d checks), %s" % ("PASS" if r["passed"] else "FAIL",
                                                               sum(1 for c in r["checks"] if c["passed"]),
                                                               len(r["checks"]), minutes(r["wall_time_s"]))]
+        if r["checks"]:
+            lines.append("- nearest its tolerance: %s" % markdown_cell(check_text(worst(r["checks"]))))
         if case.get("note"):
             lines.append("- note: %s" % case["note"])
         if r.get("error"):
