@@ -88,3 +88,6 @@ tsunagi_regression(output_mpi output_mpi.py 300)
 set_tests_properties(output_mpi PROPERTIES PROCESSORS 2)
 tsunagi_regression(paraview_render paraview_render.py 300)
 set_tests_properties(paraview_render PROPERTIES SKIP_RETURN_CODE 77)
+# The validation report's short subset (tools/validation.py --quick; the full report is the
+# `validation` target, not a test).
+tsunagi_regression(validation_quick validation_quick.py 300)
