@@ -39,11 +39,6 @@ int syncPath(const std::string &path) {
   return error;
 }
 
-std::string folderOf(const std::string &path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-}
-
 } // namespace
 
 CheckpointWriter::~CheckpointWriter() {

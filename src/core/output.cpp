@@ -37,6 +37,11 @@ PetscErrorCode makeOutputDirectory(MPI_Comm comm, const std::string &path) {
   PetscFunctionReturn(0);
 }
 
+std::string folderOf(const std::string &path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+
 CsvWriter::~CsvWriter() {
   if (file_) std::fclose(file_);
 }

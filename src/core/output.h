@@ -16,6 +16,8 @@ namespace tsunagi {
 
 // Creates the folder (and parents) on rank 0; fails with a clear message if it cannot.
 PetscErrorCode makeOutputDirectory(MPI_Comm comm, const std::string &path);
+// The folder part of a path ("." for a bare name, "/" for a file in the root).
+std::string folderOf(const std::string &path);
 
 // A CSV table written row by row and flushed after each row, so a run that stops keeps
 // every row it completed.

@@ -152,11 +152,6 @@ bool isFolder(const std::string &path) {
   return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
 }
 
-std::string folderOf(const std::string &path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 } // namespace
 
 PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation,
