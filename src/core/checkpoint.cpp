@@ -188,7 +188,7 @@ PetscErrorCode CheckpointReader::has(const std::string &name, bool *present) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode CheckpointReader::readVec(const std::string &name, Vec v) {
+PetscErrorCode CheckpointReader::require(const std::string &name) {
   bool present;
   PetscFunctionBeginUser;
   PetscCall(has(name, &present));
@@ -196,6 +196,12 @@ PetscErrorCode CheckpointReader::readVec(const std::string &name, Vec v) {
              "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
              "version); restart with the options of the run that wrote it",
              path_.c_str(), name.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode CheckpointReader::readVec(const std::string &name, Vec v) {
+  PetscFunctionBeginUser;
+  PetscCall(require(name));
   PetscCall(withName(v, name, [&](Vec w) { return VecLoad(w, viewer_); }));
   PetscFunctionReturn(0);
 }
@@ -208,13 +214,7 @@ PetscErrorCode CheckpointReader::readValues(const std::string &name, std::vector
   Vec v;
   PetscCall(VecCreate(comm_, &v));
   PetscCall(VecSetType(v, VECMPI));
-  // Sized by the file: rank 0 takes the whole dataset.
-  bool present;
-  PetscCall(has(name, &present));
-  PetscCheck(present, comm_, PETSC_ERR_FILE_UNEXPECTED,
-             "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
-             "version); restart with the options of the run that wrote it",
-             path_.c_str(), name.c_str());
+  PetscCall(require(name));
   PetscCall(PetscObjectSetName((PetscObject)v, name.c_str()));
   PetscCall(VecLoad(v, viewer_)); // PETSc's own layout first, to learn the size
   PetscInt size;

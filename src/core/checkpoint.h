@@ -71,12 +71,17 @@ public:
   const std::string &path() const { return path_; }
 
 private:
+  PetscErrorCode require(const std::string &name); // fails, naming it, if the dataset is missing
+
   MPI_Comm comm_ = MPI_COMM_NULL;
   PetscViewer viewer_ = nullptr;
   std::string path_;
   PetscMPIInt written_ranks_ = 0;
   bool same_ranks_ = false;
 };
+
+// The dataset of component d of a per-axis field: <name>_x, _y, _z.
+inline std::string componentName(const std::string &name, int d) { return name + "_" + "xyz"[d]; }
 
 // The newest complete checkpoint_*.h5 in a folder ("" if there is none); rank 0 looks,
 // every rank gets the answer.

@@ -9,10 +9,6 @@
 
 namespace tsunagi::coupling {
 
-namespace {
-std::string component(const char *name, int d) { return std::string(name) + "_" + "xyz"[d]; }
-} // namespace
-
 PetscErrorCode CoupledSolver::writeCheckpoint(CheckpointWriter &file) {
   PetscFunctionBeginUser;
   PetscCall(fluid_.writeCheckpoint(file));
@@ -23,8 +19,8 @@ PetscErrorCode CoupledSolver::writeCheckpoint(CheckpointWriter &file) {
   PetscCall(file.writeVec("solid_volume", solid_previous_));
   if (two_way_)
     for (int d = 0; d < fluid_.grid().dim(); ++d) {
-      PetscCall(file.writeVec(component("beta", d), beta_[d]));
-      PetscCall(file.writeVec(component("beta_velocity", d), beta_velocity_[d]));
+      PetscCall(file.writeVec(componentName("beta", d), beta_[d]));
+      PetscCall(file.writeVec(componentName("beta_velocity", d), beta_velocity_[d]));
     }
   PetscCall(file.writeRankValues("relaxation_time", {relaxation_time_}));
   PetscCall(file.popGroup());
@@ -40,8 +36,8 @@ PetscErrorCode CoupledSolver::readCheckpoint(CheckpointReader &file, bool contin
   PetscCall(file.readVec("solid_volume", solid_previous_));
   if (two_way_) {
     for (int d = 0; d < fluid_.grid().dim(); ++d) {
-      PetscCall(file.readVec(component("beta", d), beta_[d]));
-      PetscCall(file.readVec(component("beta_velocity", d), beta_velocity_[d]));
+      PetscCall(file.readVec(componentName("beta", d), beta_[d]));
+      PetscCall(file.readVec(componentName("beta_velocity", d), beta_velocity_[d]));
     }
     // The gas's drag as after the step that wrote the checkpoint.
     PetscCall(fluid_.setParticleDrag(beta_, beta_velocity_, gas_implicit_));

@@ -55,11 +55,8 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     // Only the slots in use (most are free: a particle keeps the history of the contacts
     // it is the keeper of), each with the file position of its slot: particle index in the
     // file's order (this rank's offset + p) times K plus the slot.
-    PetscInt64 offset = 0, mine = (PetscInt64)n;
-    PetscCallMPI(MPI_Exscan(&mine, &offset, 1, MPIU_INT64, MPI_SUM, comm_));
-    PetscMPIInt rank;
-    PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-    if (rank == 0) offset = 0; // MPI_Exscan leaves rank 0's result undefined
+    PetscInt64 offset;
+    PetscCall(rankOffset(comm_, (PetscInt64)n, &offset));
     std::vector<double> where, keys, state;
     for (size_t q = 0; q < K * n; ++q) {
       if (set_.history_key[q] == kFreeSlot) continue;
@@ -143,11 +140,9 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   if (K > 0) {
     // The slots in use, at their file positions less this rank's offset in the file (on the
     // same layout; otherwise rank 0 holds every particle in the file's order).
-    PetscInt64 offset = 0, mine = (PetscInt64)n;
-    PetscCallMPI(MPI_Exscan(&mine, &offset, 1, MPIU_INT64, MPI_SUM, comm_));
-    PetscMPIInt rank;
-    PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-    if (rank == 0 || !file.sameRanks()) offset = 0;
+    PetscInt64 offset;
+    PetscCall(rankOffset(comm_, (PetscInt64)n, &offset));
+    if (!file.sameRanks()) offset = 0;
     std::vector<double> where, keys, state;
     PetscCall(read("history_slot", &where));
     PetscCall(read("history_key", &keys));

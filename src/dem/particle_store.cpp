@@ -211,6 +211,16 @@ PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode rankOffset(MPI_Comm comm, PetscInt64 mine, PetscInt64 *before) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  *before = 0;
+  PetscCallMPI(MPI_Exscan(&mine, before, 1, MPIU_INT64, MPI_SUM, comm));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) *before = 0; // MPI_Exscan leaves rank 0's result undefined
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode ParticleStore::replaceLocal(const ParticleSet &set, PetscInt64 next_id) {
   PetscFunctionBeginUser;
   PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, 64));
@@ -226,11 +236,8 @@ PetscErrorCode ParticleStore::add(const std::vector<NewParticle> &particles,
   PetscCall(PetscObjectGetComm((PetscObject)swarm_, &comm));
   const PetscInt64 mine = (PetscInt64)particles.size();
   PetscInt64 before = 0, total = 0;
-  PetscCallMPI(MPI_Exscan(&mine, &before, 1, MPIU_INT64, MPI_SUM, comm));
+  PetscCall(rankOffset(comm, mine, &before));
   PetscCallMPI(MPI_Allreduce(&mine, &total, 1, MPIU_INT64, MPI_SUM, comm));
-  PetscMPIInt rank;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (rank == 0) before = 0; // MPI_Exscan leaves rank 0's result undefined
 
   PetscInt old_count;
   PetscCall(DMSwarmGetLocalSize(swarm_, &old_count));

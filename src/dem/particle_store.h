@@ -78,6 +78,9 @@ struct ParticleArrays {
 
 constexpr PetscInt64 kFreeSlot = INT64_MIN;
 
+// Σ of `mine` over the lower ranks (0 on rank 0): where this rank's items start in rank order.
+PetscErrorCode rankOffset(MPI_Comm comm, PetscInt64 mine, PetscInt64 *before);
+
 // Reals of the external_force field per particle: F (3), β (1), u (3), at these offsets.
 constexpr size_t kExternalWidth = 7, kExternalF = 0, kExternalBeta = 3, kExternalU = 4;
 

@@ -4,10 +4,6 @@
 
 namespace tsunagi::fluid {
 
-namespace {
-std::string component(const char *name, int d) { return std::string(name) + "_" + "xyz"[d]; }
-} // namespace
-
 std::vector<double> FluidSolver::models() const {
   return {temperature_ ? 1.0 : 0.0, vapour_ ? 1.0 : 0.0, les_ ? 1.0 : 0.0};
 }
@@ -19,8 +15,8 @@ PetscErrorCode FluidSolver::writeCheckpoint(CheckpointWriter &file) const {
   PetscCall(file.writeValues("grid", {(double)g.dim, (double)g.cells[0], (double)g.cells[1], (double)g.cells[2]}));
   PetscCall(file.writeValues("models", models()));
   for (int d = 0; d < grid_.dim(); ++d) {
-    PetscCall(file.writeVec(component("velocity", d), velocity_[d]));
-    PetscCall(file.writeVec(component("drag_velocity", d), drag_velocity_[d]));
+    PetscCall(file.writeVec(componentName("velocity", d), velocity_[d]));
+    PetscCall(file.writeVec(componentName("drag_velocity", d), drag_velocity_[d]));
   }
   PetscCall(file.writeVec("pressure", pressure_field_));
   PetscCall(file.writeVec("step_mean_pressure", step_mean_pressure_));
@@ -74,8 +70,8 @@ PetscErrorCode FluidSolver::readCheckpoint(CheckpointReader &file, bool continue
   PetscCall(VecDestroy(&eps));
   PetscCall(VecDestroy(&rate));
   for (int d = 0; d < grid_.dim(); ++d) {
-    PetscCall(file.readVec(component("velocity", d), velocity_[d]));
-    PetscCall(file.readVec(component("drag_velocity", d), drag_velocity_[d]));
+    PetscCall(file.readVec(componentName("velocity", d), velocity_[d]));
+    PetscCall(file.readVec(componentName("drag_velocity", d), drag_velocity_[d]));
   }
   PetscCall(file.readVec("pressure", pressure_field_));
   PetscCall(file.readVec("step_mean_pressure", step_mean_pressure_));

@@ -127,12 +127,12 @@ def run_tsunagi(executable, work, name, options, timeout=600, ranks=None, fresh=
     return run_dir
 
 
-def field_files(run_dir):
-    """The fields_NNNNNN.h5 files of a run, in output order."""
-    files = glob.glob(os.path.join(run_dir, "fields_*.h5"))
-    files.sort(key=lambda p: int(re.search(r"fields_(\d+)\.h5$", p).group(1)))
+def field_files(run_dir, kind="fields"):
+    """The <kind>_NNNNNN.h5 files of a run (kind "fields" or "particles"), in output order."""
+    files = glob.glob(os.path.join(run_dir, kind + "_*.h5"))
+    files.sort(key=lambda p: int(re.search(kind + r"_(\d+)\.h5$", p).group(1)))
     if not files:
-        raise TsunagiFailed("no fields_*.h5 in %s" % run_dir)
+        raise TsunagiFailed("no %s_*.h5 in %s" % (kind, run_dir))
     return files
 
 

@@ -35,10 +35,7 @@ EXAMPLES = os.path.join(HERE, "..", "..", "examples")
 
 
 def last_output(run_dir, kind):
-    files = glob.glob(os.path.join(run_dir, kind + "_*.h5"))
-    if not files:
-        raise common.TsunagiFailed("no %s_*.h5 in %s" % (kind, run_dir))
-    return max(files, key=lambda p: int(p.rsplit("_", 1)[1].split(".")[0]))
+    return common.field_files(run_dir, kind)[-1]
 
 
 def read_datasets(path):
