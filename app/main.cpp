@@ -47,6 +47,14 @@ PetscErrorCode gasHeatValues(fluid::FluidSolver &fluid, double depth, std::vecto
 }
 
 // A scene with gas only.
+// Gas cells this rank owns.
+PetscInt ownedCellCount(const fluid::MacGrid &grid) {
+  const fluid::IndexBox box = grid.ownedCells();
+  PetscInt cells = 1;
+  for (int a = 0; a < grid.dim(); ++a) cells *= box.hi[(size_t)a] - box.lo[(size_t)a];
+  return cells;
+}
+
 class FluidScene : public Simulation {
 public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const std::string &dir) {
@@ -87,6 +95,11 @@ public:
     PetscCall(PetscTime(&t1));
     output_time_ += t1 - t0;
     PetscFunctionReturn(0);
+  }
+  MemoryUse memoryUse() const override {
+    MemoryUse use;
+    use.cells = ownedCellCount(fluid_.grid());
+    return use;
   }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return fluid_.writeCheckpoint(file); }
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
@@ -183,6 +196,12 @@ public:
     return dem_.readCheckpoint(file, continue_series);
   }
   std::string progressNote() const override { return std::to_string(dem_.particleCount()) + " particles"; }
+  MemoryUse memoryUse() const override {
+    MemoryUse use;
+    use.particle_bytes = dem_.memoryBytes();
+    use.particles = dem_.localParticleCount();
+    return use;
+  }
   PetscErrorCode finish(JsonObject *summary) override {
     dem::DemDiagnostics d;
     PetscFunctionBeginUser;
@@ -286,6 +305,13 @@ public:
   std::string progressNote() const override {
     return std::to_string(solver_.dem().particleCount()) + " particles";
   }
+  MemoryUse memoryUse() const override {
+    MemoryUse use;
+    use.particle_bytes = solver_.particleBytes();
+    use.particles = solver_.dem().localParticleCount();
+    use.cells = ownedCellCount(solver_.fluid().grid());
+    return use;
+  }
   PetscErrorCode finish(JsonObject *summary) override {
     dem::DemDiagnostics d;
     coupling::CouplingDiagnostics c;
@@ -323,6 +349,7 @@ PetscErrorCode run() {
                             "the scene has a gas phase (default: when it has no particles)", &fluid));
   PetscCheck(fluid || particles, comm, PETSC_ERR_USER_INPUT,
              "The scene has neither gas nor particles: set -fluid or -particles");
+  MemoryMeter meter; // its baseline: the heap before any scene is set up
   FluidScene fluid_scene;
   ParticleScene particle_scene;
   CoupledScene coupled_scene;
@@ -353,7 +380,7 @@ PetscErrorCode run() {
   PetscCall(options.writeResolved(settings.output_dir + "/case.opts"));
 
   JsonObject summary;
-  PetscCall(runLoop(comm, settings, scene, &summary));
+  PetscCall(runLoop(comm, settings, scene, meter, &summary));
   PetscMPIInt size;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   summary.set("ranks", (PetscInt)size);

@@ -4,6 +4,7 @@ add_library(tsunagi_core
   options.cpp
   error.cpp
   expression.cpp
+  memory.cpp
   output.cpp
   progress.cpp
   run_loop.cpp)

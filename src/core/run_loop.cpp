@@ -69,10 +69,11 @@ std::string safeValue(double x) {
   return text;
 }
 
-PetscErrorCode writeMonitorRow(CsvWriter &monitor, Simulation &simulation, double time,
+PetscErrorCode writeMonitorRow(CsvWriter &monitor, Simulation &simulation, MemoryMeter &meter, double time,
                                PetscInt step, double dt) {
   std::vector<double> values;
   PetscFunctionBeginUser;
+  meter.sample(simulation.memoryUse());
   PetscCall(simulation.monitorValues(&values));
   values.insert(values.begin(), {time, (double)step, dt});
   PetscCall(monitor.writeRow(values));
@@ -154,7 +155,7 @@ bool isFolder(const std::string &path) {
 
 } // namespace
 
-PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation,
+PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation, MemoryMeter &meter,
                        JsonObject *summary) {
   PetscLogDouble wall_start, wall_end;
   PetscLogStage output_stage, checkpoint_stage;
@@ -238,7 +239,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(PetscLogStagePush(output_stage));
     PetscCall(simulation.writeFields(s.output_index++, s.time));
     PetscCall(PetscLogStagePop());
-    PetscCall(writeMonitorRow(monitor, simulation, s.time, s.step, s.dt));
+    PetscCall(writeMonitorRow(monitor, simulation, meter, s.time, s.step, s.dt));
     s.last_output_time = s.time;
     PetscFunctionReturn(0);
   };
@@ -311,7 +312,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
       PetscCall(output());
       s.next_output = std::min(s.next_output + output_every, (double)settings.end_time);
     } else if (monitors_between && s.time >= s.next_monitor - time_tolerance) {
-      PetscCall(writeMonitorRow(monitor, simulation, s.time, s.step, s.dt));
+      PetscCall(writeMonitorRow(monitor, simulation, meter, s.time, s.step, s.dt));
     }
     if (monitors_between)
       while (s.next_monitor <= s.time + time_tolerance) s.next_monitor += settings.monitor_every;
@@ -345,6 +346,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   summary->set("checkpoints_written", checkpoints_written);
   if (!restart_path.empty()) summary->set("restarted_from", restart_path);
   summary->set("wall_time_s", (double)(wall_end - wall_start));
+  meter.sample(simulation.memoryUse());
+  PetscCall(meter.report(comm, summary));
   PetscCall(simulation.finish(summary));
   PetscFunctionReturn(0);
 }

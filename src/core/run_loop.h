@@ -2,6 +2,7 @@
 // The time loop shared by every scene: adaptive or fixed step, output at fixed simulated-time
 // intervals, the monitor table, the progress line, the end-of-run summary.
 #include "core/checkpoint.h"
+#include "core/memory.h"
 #include "core/options.h"
 #include "core/output.h"
 
@@ -55,6 +56,8 @@ public:
   virtual bool checkpointReady() const { return true; }
   // A few words for the progress line (e.g. "2400 particles"); cheap and local, no MPI.
   virtual std::string progressNote() const { return ""; }
+  // What the scene's data hold on this rank now (memory.h); cheap and local, no MPI.
+  virtual MemoryUse memoryUse() const { return {}; }
   // End of run: final outputs (probes) and the scene's part of summary.json.
   virtual PetscErrorCode finish(JsonObject *summary) = 0;
 };
@@ -65,7 +68,8 @@ PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, 
 
 // Runs the scene to -end_time; with settings.restart, from the checkpoint (read into the
 // scene here), continuing monitor.csv and the outputs when the run stays in its folder.
-PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation,
+// The meter samples the scene's memory at every monitor row and at the end.
+PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &simulation, MemoryMeter &meter,
                        JsonObject *summary);
 
 } // namespace tsunagi

@@ -1,6 +1,7 @@
 #include "coupling/coupled_solver.h"
 
 #include "core/log_stage.h"
+#include "core/memory.h"
 
 #include <algorithm>
 #include <cmath>
@@ -233,6 +234,10 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   // The initial void fraction, so that the first gas step starts from the bed as it is.
   PetscCall(updateVoidFraction());
   PetscFunctionReturn(0);
+}
+
+std::size_t CoupledSolver::particleBytes() const {
+  return dem_.memoryBytes() + bytesOf(particle_beta_) + bytesOf(particle_void_fraction_) + bytesOf(particle_slip_);
 }
 
 PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) {

@@ -123,6 +123,9 @@ public:
   fluid::FluidSolver &fluid() { return fluid_; }
   dem::DemSolver &dem() { return dem_; }
   const dem::DemSolver &dem() const { return dem_; }
+  const fluid::FluidSolver &fluid() const { return fluid_; }
+  // This rank's particle data (DemSolver::memoryBytes) and the coupling's per-particle arrays.
+  std::size_t particleBytes() const;
 
 private:
   PetscErrorCode step(PetscReal time, PetscReal dt); // advance() under the Coupling stage

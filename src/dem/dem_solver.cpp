@@ -2,6 +2,7 @@
 
 #include "core/expression.h"
 #include "core/log_stage.h"
+#include "core/memory.h"
 #include "dem/contact/time_step.h"
 #include "dem/sources.h"
 
@@ -1113,6 +1114,14 @@ PetscErrorCode DemSolver::computeForces(double dt) {
       a.torque[3 * p] = a.torque[3 * p + 1] = 0.0; // spin about z only in the plane
     }
   PetscFunctionReturn(0);
+}
+
+std::size_t DemSolver::memoryBytes() const {
+  return store_.bytes(set_.local) + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
+         bytesOf(box_candidates_) + bytesOf(pair_history_.state) + bytesOf(pair_history_.touching) +
+         bytesOf(plane_history_.state) + bytesOf(plane_history_.touching) + bytesOf(box_history_.state) +
+         bytesOf(box_history_.touching) + bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) +
+         bytesOf(ghosted_temperature_) + bytesOf(heat_rate_) + bytesOf(conductance_sum_);
 }
 
 PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {

@@ -130,6 +130,11 @@ public:
   const ParticleSet &particles() const { return set_; }
   // Particles in the box at the last list build (cached: no MPI).
   PetscInt particleCount() const { return particle_count_; }
+  PetscInt localParticleCount() const { return set_.local; }
+  // Bytes the particle data hold on this rank (core/memory.h): the store's swarm, the
+  // working set with its ghosts, the neighbour list, contact candidates and histories, the
+  // force loop's records and the heat arrays.
+  std::size_t memoryBytes() const;
   // Checkpoint/restart (core/checkpoint.h), group /dem: every particle with its contact
   // history and the positions of the last list build, in each rank's order, so that the
   // same ranks rebuild the same lists and continue bit-for-bit (another rank count

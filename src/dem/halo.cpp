@@ -1,5 +1,7 @@
 #include "dem/halo.h"
 
+#include "core/memory.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -319,5 +321,11 @@ PetscErrorCode GhostExchange::returnGhostRecords(const ParticleSet &set, PetscIn
   PetscCall(PetscSFReduceEnd(sf_, record_, ghosts, records, MPI_SUM));
   PetscFunctionReturn(0);
 }
+
+} // namespace tsunagi::dem
+
+namespace tsunagi::dem {
+
+std::size_t GhostExchange::bytes() const { return bytesOf(shift_); }
 
 } // namespace tsunagi::dem

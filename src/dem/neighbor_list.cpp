@@ -1,5 +1,7 @@
 #include "dem/neighbor_list.h"
 
+#include "core/memory.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -412,6 +414,18 @@ bool needsRebuild(const double *x, int n, const SearchBox &box, const NeighborLi
       return true; // NaN counts as moved
   }
   return false;
+}
+
+} // namespace tsunagi::dem
+
+namespace tsunagi::dem {
+
+std::size_t NeighborList::bytes() const {
+  const detail::NeighborScratch &s = scratch_;
+  return bytesOf(offsets) + bytesOf(partners) + bytesOf(shift) + bytesOf(reference_positions) +
+         bytesOf(s.sorted_xr) + bytesOf(s.sorted_index) + bytesOf(s.sorted_image) + bytesOf(s.particle_cell) +
+         bytesOf(s.particle_image) + bytesOf(s.cell_start) + bytesOf(s.image_in_cell) + bytesOf(s.pairs) +
+         bytesOf(s.cursor);
 }
 
 } // namespace tsunagi::dem

@@ -76,6 +76,8 @@ struct NeighborList {
   void clear();
 
   int size() const { return static_cast<int>(partners.size()); } // number of pairs
+  // Bytes of the list and its build scratch (their capacities).
+  std::size_t bytes() const;
 
 private:
   detail::NeighborScratch scratch_;

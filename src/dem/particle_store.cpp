@@ -1,5 +1,7 @@
 #include "dem/particle_store.h"
 
+#include "core/memory.h"
+
 #include <algorithm>
 
 namespace tsunagi::dem {
@@ -81,23 +83,45 @@ PetscErrorCode ParticleStore::create(MPI_Comm comm, int dim, PetscInt history_sl
   PetscCall(DMSetDimension(swarm_, dim));
   PetscCall(DMSwarmSetType(swarm_, DMSWARM_BASIC));
   PetscCall(DMSwarmInitializeFieldRegister(swarm_));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "DMSwarmPIC_coor", 3, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "velocity", 3, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "angular_velocity", 3, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "force", 3, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "torque", 3, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "radius", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "mass", 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "id", 1, PETSC_INT64));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "species", 1, PETSC_INT));
-  if (external_force) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "external_force", (PetscInt)kExternalWidth, PETSC_REAL));
-  for (const std::string &name : scalar_fields) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, name.c_str(), 1, PETSC_REAL));
+  // Every field registered, with its bytes per point (for bytes()).
+  bytes_per_point_ = 0;
+  auto field = [&](const char *name, PetscInt components, PetscDataType type) -> PetscErrorCode {
+    size_t size;
+    PetscFunctionBeginUser;
+    PetscCall(PetscDataTypeGetSize(type, &size));
+    bytes_per_point_ += (std::size_t)components * size;
+    PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, name, components, type));
+    PetscFunctionReturn(0);
+  };
+  PetscCall(field("DMSwarmPIC_coor", 3, PETSC_REAL));
+  PetscCall(field("velocity", 3, PETSC_REAL));
+  PetscCall(field("angular_velocity", 3, PETSC_REAL));
+  PetscCall(field("force", 3, PETSC_REAL));
+  PetscCall(field("torque", 3, PETSC_REAL));
+  PetscCall(field("radius", 1, PETSC_REAL));
+  PetscCall(field("mass", 1, PETSC_REAL));
+  PetscCall(field("id", 1, PETSC_INT64));
+  PetscCall(field("species", 1, PETSC_INT));
+  if (external_force) PetscCall(field("external_force", (PetscInt)kExternalWidth, PETSC_REAL));
+  for (const std::string &name : scalar_fields) PetscCall(field(name.c_str(), 1, PETSC_REAL));
   if (history_slots > 0) {
-    PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "history_key", history_slots, PETSC_INT64));
-    PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "history_state", history_width * history_slots, PETSC_REAL));
+    PetscCall(field("history_key", history_slots, PETSC_INT64));
+    PetscCall(field("history_state", history_width * history_slots, PETSC_REAL));
   }
   PetscCall(DMSwarmFinalizeFieldRegister(swarm_));
-  PetscCall(DMSwarmSetLocalSizes(swarm_, 0, 64));
+  PetscCall(DMSwarmSetLocalSizes(swarm_, 0, kSwarmBuffer));
+  // DMSwarm's own fields (the point's id and rank), registered by DMSwarmInitializeFieldRegister
+  // (readable once the local sizes are set).
+  for (const char *name : {DMSwarmField_pid, DMSwarmField_rank}) {
+    PetscInt components;
+    PetscDataType type;
+    void *data;
+    size_t size;
+    PetscCall(DMSwarmGetField(swarm_, name, &components, &type, &data));
+    PetscCall(DMSwarmRestoreField(swarm_, name, &components, &type, &data));
+    PetscCall(PetscDataTypeGetSize(type, &size));
+    bytes_per_point_ += (std::size_t)components * size;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -223,7 +247,7 @@ PetscErrorCode rankOffset(MPI_Comm comm, PetscInt64 mine, PetscInt64 *before) {
 
 PetscErrorCode ParticleStore::replaceLocal(const ParticleSet &set, PetscInt64 next_id) {
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, 64));
+  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, kSwarmBuffer));
   PetscCall(writeFrom(set));
   next_id_ = next_id;
   PetscFunctionReturn(0);
@@ -283,6 +307,16 @@ PetscErrorCode ParticleStore::migrate(const Decomposition &decomposition) {
   PetscCall(DMSwarmRestoreField(swarm_, "DMSwarmPIC_coor", nullptr, nullptr, (void **)&position));
   PetscCall(DMSwarmMigrate(swarm_, PETSC_TRUE));
   PetscFunctionReturn(0);
+}
+
+} // namespace tsunagi::dem
+
+namespace tsunagi::dem {
+
+std::size_t ParticleSet::bytes() const {
+  return bytesOf(position) + bytesOf(velocity) + bytesOf(angular_velocity) + bytesOf(force) + bytesOf(torque) +
+         bytesOf(radius) + bytesOf(mass) + bytesOf(id) + bytesOf(species) + bytesOf(history_key) +
+         bytesOf(history_state) + bytesOf(external_force) + bytesOf(scalars);
 }
 
 } // namespace tsunagi::dem

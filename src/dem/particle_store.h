@@ -107,6 +107,7 @@ struct ParticleSet {
   PetscInt total() const { return local + ghost; }
   // Keeps the owned particles and makes room for `ghosts` ghost entries after them.
   void resizeGhosts(PetscInt ghosts);
+  std::size_t bytes() const; // of the arrays' capacities
 };
 
 struct NewParticle {
@@ -147,6 +148,9 @@ public:
   PetscInt historySlots() const { return history_slots_; }
   DM swarm() const { return swarm_; }
   int dim() const { return dim_; }
+  // Bytes of the swarm's fields (DMSwarm's own included) for `local` points and the buffer
+  // kept beyond them; `local` is the swarm's local size (the ParticleSet's owned count).
+  std::size_t bytes(PetscInt local) const { return swarm_ ? (std::size_t)(local + kSwarmBuffer) * bytes_per_point_ : 0; }
 
 private:
   DM swarm_ = nullptr;
@@ -155,6 +159,10 @@ private:
   bool external_force_ = false;
   std::vector<std::string> scalar_fields_;
   PetscInt64 next_id_ = 0;
+  std::size_t bytes_per_point_ = 0; // of all the swarm's fields
+  // Points DMSwarm keeps allocated beyond the local size, so that a few arrivals in a
+  // migration do not reallocate every field.
+  static constexpr PetscInt kSwarmBuffer = 64;
 };
 
 } // namespace tsunagi::dem
