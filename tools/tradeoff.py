@@ -1,0 +1,388 @@
+#!/usr/bin/python3
+"""Speed against accuracy: sweep one knob at a time from a reference case and measure both.
+
+  /usr/bin/python3 tools/tradeoff.py CASE.opts --work DIR --end-time T --average-from T0
+      [--knob stiffness=0.1,0.01] [--knob interval=10,20] [--knob rtol=1e-4,1e-3]
+      [--knob grid=0.5,2] [--knob projection=pcm,gaussian] [--knob dt_fraction=0.1]
+      [--knob -ANY_OPTION=v1,v2] [--ranks N] [--option "-name value" ...] [--tsunagi BINARY]
+
+The reference is CASE.opts as written (with --option additions and the run-time options
+below). Each knob value is one run that differs from the reference in that knob alone:
+  stiffness=f     the contact stiffness times f: -dem_young (and -dem_wall_young when the case
+                  has walls of their own modulus) times f. For Hertz contacts the stiffness
+                  is proportional to E, so f is the factor on the spring constant. The DEM
+                  step follows from the contact time (t_c ~ f^-2/5), and with a fixed
+                  -coupling_interval the gas step with it;
+  grid=f          the gas cells per axis times f (rounded; axes of one cell stay one);
+  interval=n      -coupling_interval n (DEM steps per gas step);
+  rtol=x          -fluid_pressure_ksp_rtol x;
+  projection=k    -coupling_projection k (pcm, divided, gaussian);
+  dt_fraction=x   -dem_dt_fraction x (the DEM step as a fraction of the contact time);
+  -OPTION=v       any option of the case, set to v.
+Every run goes to DIR/<knob>_<value> (the reference to DIR/reference); a run already complete
+there (summary.json with status completed and the same command) is not run again, so a
+sweep can be extended or resumed.
+
+Measured over the window t >= --average-from, for each run:
+  - time-mean pressure drop and its standard deviation (monitor.csv pressure_drop: the case
+    needs -monitor_pressure_drop), and the dominant frequency of its fluctuations (the peak
+    of the periodogram of the mean-free series, Hann window, above 1/(window length/4));
+  - mean bed height: per particle output in the window, the height below which 95 % of the
+    particles' centres lie plus one radius (robust against a few thrown particles, unlike
+    the top particle), averaged over the outputs;
+  - the time-averaged solid fraction across the bed at two heights (--profile-heights,
+    default 1/4 and 1/2 of the reference's bed height): the fields' solid_fraction in the row
+    of cells containing that height, averaged over the outputs in the window (and over the
+    depth in 3D), compared by relative L2 norm with the reference (on the reference's cells;
+    a run on another grid is interpolated linearly across the bed first);
+  - wall time of the run (summary.json wall_time_s) and speed-up = reference / run.
+Errors are relative to the reference's value. The reference's own statistical uncertainty is
+given too: the standard error of the window means of pressure drop and bed height from
+batch means (8 batches), relative: an error below it is noise, not the knob.
+Writes DIR/tradeoff.csv, DIR/tradeoff.md and DIR/tradeoff.png (error against speed-up, one
+marker per run, the criterion lines of --criterion).
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import shlex
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib  # noqa: E402
+
+ROOT = plotlib.ROOT
+KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction")
+
+
+def read_options_file(path):
+    """[(name, value or None)] of an options file: '-name value' per line, '#' comments."""
+    options = []
+    with open(path) as f:
+        for line in f:
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            parts = shlex.split(line)
+            i = 0
+            while i < len(parts):
+                name = parts[i]
+                if not name.startswith("-"):
+                    raise SystemExit("%s: cannot read '%s'" % (path, line))
+                if i + 1 < len(parts) and not (parts[i + 1].startswith("-") and not is_number(parts[i + 1])):
+                    options.append((name, parts[i + 1]))
+                    i += 2
+                else:
+                    options.append((name, None))
+                    i += 1
+    return options
+
+
+def is_number(text):
+    try:
+        float(text.split(",")[0])
+        return True
+    except ValueError:
+        return False
+
+
+def parse_knob(text):
+    if "=" not in text:
+        raise SystemExit("--knob %s: give NAME=v1,v2,..." % text)
+    name, values = text.split("=", 1)
+    if not name.startswith("-") and name not in KNOBS:
+        raise SystemExit("--knob %s: unknown knob '%s' (knobs: %s, or an option -NAME)" % (text, name, ", ".join(KNOBS)))
+    return name, [v for v in values.split(",") if v]
+
+
+def knob_options(name, value, resolved):
+    """The options a knob value sets, from the reference's resolved case (case.opts)."""
+    def need(option):
+        if option not in resolved:
+            raise SystemExit("knob %s: the reference case has no %s" % (name, option))
+        return resolved[option]
+    if name.startswith("-"):
+        return [(name, value)]
+    if name == "stiffness":
+        f = float(value)
+        out = [("-dem_young", repr(float(need("-dem_young")) * f))]
+        wall = resolved.get("-dem_wall_young")
+        if wall is not None and float(wall) > 0:
+            out.append(("-dem_wall_young", repr(float(wall) * f)))
+        return out
+    if name == "grid":
+        f = float(value)
+        cells = [int(c) for c in need("-fluid_grid").split(",")]
+        return [("-fluid_grid", ",".join(str(c if c == 1 else max(1, int(round(c * f)))) for c in cells))]
+    if name == "interval":
+        return [("-coupling_interval", value)]
+    if name == "rtol":
+        return [("-fluid_pressure_ksp_rtol", value)]
+    if name == "projection":
+        return [("-coupling_projection", value)]
+    if name == "dt_fraction":
+        return [("-dem_dt_fraction", value)]
+    raise AssertionError(name)
+
+
+def run_case(args, label, extra):
+    out = os.path.join(args.work, label)
+    command = [args.tsunagi, "-options_file", os.path.abspath(args.case)]
+    for name, value in args.extra_options + [("-end_time", repr(args.end_time))] + extra:
+        command += [name] + ([value] if value is not None else [])
+    command += ["-output_dir", out, "-quiet"]
+    if args.ranks > 1:
+        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe"] + command
+    summary_path = os.path.join(out, "summary.json")
+    command_path = os.path.join(out, "tradeoff_command.txt")
+    text = " ".join(shlex.quote(c) for c in command)
+    if os.path.isfile(summary_path) and os.path.isfile(command_path):
+        with open(command_path) as f, open(summary_path) as g:
+            if f.read().strip() == text and json.load(g).get("status") == "completed":
+                print("  %-28s (done before)" % label, flush=True)
+                return out, None
+    os.makedirs(out, exist_ok=True)
+    print("  %-28s %s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)"), flush=True)
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    with open(os.path.join(out, "tradeoff_log.txt"), "w") as f:
+        f.write(result.stdout)
+    if result.returncode != 0:
+        lines = [line for line in result.stdout.splitlines() if line.strip()]
+        message = next((line for line in lines if "tsunagi:" in line or "ERROR:" in line), lines[-1] if lines else "")
+        return out, "failed (exit %d): %s" % (result.returncode, message.strip()[:300])
+    with open(command_path, "w") as f:
+        f.write(text + "\n")
+    return out, None
+
+
+def dominant_frequency(t, x):
+    if len(t) < 16:
+        return float("nan")
+    dt = float(np.median(np.diff(t)))
+    grid = np.arange(t[0], t[-1], dt)
+    y = np.interp(grid, t, x)
+    y = (y - y.mean()) * np.hanning(len(y))
+    power = np.abs(np.fft.rfft(y)) ** 2
+    freq = np.fft.rfftfreq(len(y), dt)
+    keep = freq >= 4.0 / (grid[-1] - grid[0])
+    return float(freq[keep][np.argmax(power[keep])]) if np.any(keep) else float("nan")
+
+
+def batch_error(x, batches=8):
+    """Standard error of the mean of a correlated series from batch means."""
+    n = len(x) // batches
+    if n < 2:
+        return float("nan")
+    means = [np.mean(x[i * n:(i + 1) * n]) for i in range(batches)]
+    return float(np.std(means, ddof=1) / math.sqrt(batches))
+
+
+def output_time(path):
+    with h5py.File(path, "r") as f:
+        return float(np.ravel(f.attrs["time"])[0])
+
+
+def measure(out, args):
+    monitor = plotlib.read_csv(os.path.join(out, "monitor.csv"))
+    t = monitor["time"]
+    if "pressure_drop" not in monitor:
+        raise SystemExit("%s: monitor.csv has no pressure_drop: give the case -monitor_pressure_drop" % out)
+    w = t >= args.average_from - 1e-12
+    if np.count_nonzero(w) < 16:
+        raise SystemExit("%s: fewer than 16 monitor rows after --average-from %g" % (out, args.average_from))
+    dp = monitor["pressure_drop"][w]
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    m = dict(wall_time_s=summary["wall_time_s"], dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
+             dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=batch_error(dp), steps=summary["steps"])
+    box = plotlib.scene_box(out)
+    options = plotlib.read_case_options(out)
+    vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else int(args.vertical)
+    heights = []
+    for path in plotlib.particle_files(out):
+        if output_time(path) < args.average_from - 1e-12:
+            continue
+        with h5py.File(path, "r") as f:
+            y, r = np.array(f["position"])[:, vertical], np.array(f["radius"])
+        heights.append(float(np.percentile(y, 95) + np.mean(r) - box[0][vertical]))
+    if not heights:
+        raise SystemExit("%s: no particle output after --average-from %g (lower -output_every)" % (out, args.average_from))
+    m["bed_height"] = float(np.mean(heights))
+    m["bed_height_se"] = batch_error(np.array(heights)) if len(heights) >= 16 else float("nan")
+    m["outputs"] = len(heights)
+    # Time-averaged solid fraction: (ny, nx) in 2D, (nz, ny, nx) in 3D, natural order.
+    total, count = None, 0
+    for path in sorted(glob.glob(os.path.join(out, "fields_*.h5"))):
+        if output_time(path) < args.average_from - 1e-12:
+            continue
+        with h5py.File(path, "r") as f:
+            phi = np.array(f["solid_fraction"])
+        total = phi if total is None else total + phi
+        count += 1
+    m["solid_fraction"] = total / count if count else None
+    m["box"] = box
+    m["vertical"] = vertical
+    return m
+
+
+def profile(m, height):
+    """Solid fraction across the bed in the row of cells at `height` above the bottom, as
+    (positions across, values): the first horizontal axis, averaged over the other."""
+    phi, box, vertical = m["solid_fraction"], m["box"], m["vertical"]
+    if phi.ndim == 2:  # (ny, nx)
+        ny, nx = phi.shape
+        row = min(ny - 1, int(height / ((box[1][1] - box[0][1]) / ny)))
+        values = phi[row, :]
+    else:  # (nz, ny, nx), vertical axis given
+        axis = {0: 2, 1: 1, 2: 0}[vertical]
+        n = phi.shape[axis]
+        row = min(n - 1, int(height / ((box[1][vertical] - box[0][vertical]) / n)))
+        plane = np.take(phi, row, axis=axis)  # 2D: the two horizontal axes
+        values = plane.mean(axis=0)
+    across = 0 if vertical != 0 else 1
+    width = box[1][across] - box[0][across]
+    x = (np.arange(len(values)) + 0.5) * width / len(values)
+    return x, values
+
+
+def profile_error(m, ref, height):
+    if m["solid_fraction"] is None or ref["solid_fraction"] is None:
+        return float("nan")
+    xr, vr = profile(ref, height)
+    x, v = profile(m, height)
+    v_on_ref = np.interp(xr, x, v)
+    return float(np.linalg.norm(v_on_ref - vr) / np.linalg.norm(vr)) if np.linalg.norm(vr) > 0 else float("nan")
+
+
+METRICS = [("dp_mean", "mean pressure drop"), ("dp_std", "std of pressure drop"),
+           ("bed_height", "mean bed height"), ("dp_frequency", "dominant frequency")]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], epilog=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", help="the reference case (a PETSc options file)")
+    parser.add_argument("--work", required=True, help="folder for the runs and the table")
+    parser.add_argument("--end-time", type=float, required=True, help="simulated time of every run (s)")
+    parser.add_argument("--average-from", type=float, required=True, help="start of the averaging window (s)")
+    parser.add_argument("--knob", action="append", default=[], help="NAME=v1,v2,... (repeatable)")
+    parser.add_argument("--option", action="append", default=[], help='"-name value" added to every run')
+    parser.add_argument("--profile-heights", default=None, help="two heights above the bottom (m), comma-separated")
+    parser.add_argument("--vertical", default="1", help="vertical axis of a 3D case (0, 1, 2; default 1)")
+    parser.add_argument("--criterion", default="0.05", help="error line drawn on the plot (default 0.05)")
+    parser.add_argument("--ranks", type=int, default=1)
+    parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"))
+    parser.add_argument("--title", default=None)
+    args = parser.parse_args()
+    if not os.path.isfile(args.case):
+        raise SystemExit("no case file %s" % args.case)
+    args.extra_options = []
+    for text in args.option:
+        parts = shlex.split(text)
+        args.extra_options.append((parts[0], parts[1] if len(parts) > 1 else None))
+    knobs = [parse_knob(k) for k in args.knob]
+    os.makedirs(args.work, exist_ok=True)
+    print("tradeoff: reference %s, %g s simulated, averaged from %g s" % (args.case, args.end_time, args.average_from))
+    out, failure = run_case(args, "reference", [])
+    if failure:
+        raise SystemExit("the reference run failed: %s" % failure)
+    resolved = plotlib.read_case_options(out)
+    ref = measure(out, args)
+    if args.profile_heights:
+        heights = [float(h) for h in args.profile_heights.split(",")]
+    else:
+        heights = [0.25 * ref["bed_height"], 0.5 * ref["bed_height"]]
+    rows = [dict(knob="reference", value="", status="ok", **{k: ref[k] for k in ("wall_time_s",)})]
+    measured = [("reference", "", ref, None)]
+    for name, values in knobs:
+        for value in values:
+            extra = knob_options(name, value, resolved)
+            label = "%s_%s" % (name.lstrip("-"), value)
+            out, failure = run_case(args, label, extra)
+            measured.append((name, value, measure(out, args) if not failure else None, failure))
+    rows = []
+    for name, value, m, failure in measured:
+        row = dict(knob=name, value=value, status="ok" if not failure else failure)
+        if m is not None:
+            row["wall_time_s"] = m["wall_time_s"]
+            row["speed_up"] = ref["wall_time_s"] / m["wall_time_s"]
+            for key, _ in METRICS:
+                row[key] = m[key]
+                row[key + "_error"] = m[key] / ref[key] - 1 if ref[key] else float("nan")
+            for i, h in enumerate(heights):
+                row["profile%d_error" % (i + 1)] = profile_error(m, ref, h)
+        rows.append(row)
+    fields = ["knob", "value", "status", "wall_time_s", "speed_up"] + \
+             [k for key, _ in METRICS for k in (key, key + "_error")] + ["profile1_error", "profile2_error"]
+    with open(os.path.join(args.work, "tradeoff.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+
+    def pct(v):
+        return "" if v is None or (isinstance(v, float) and math.isnan(v)) else "%+.1f %%" % (100 * v)
+    criterion = float(args.criterion)
+    lines = ["Reference: `%s`, %g s simulated, window from %g s: mean pressure drop %.1f Pa (standard error %.2f %%), "
+             "std %.1f Pa, bed height %.4f m (standard error %s), dominant frequency %.2f Hz, wall time %.1f s. "
+             "Solid-fraction profiles at %.4f and %.4f m." % (
+                 args.case, args.end_time, args.average_from, ref["dp_mean"], 100 * ref["dp_mean_se"] / ref["dp_mean"],
+                 ref["dp_std"], ref["bed_height"],
+                 "%.2f %%" % (100 * ref["bed_height_se"] / ref["bed_height"]) if not math.isnan(ref["bed_height_se"])
+                 else "n/a", ref["dp_frequency"], ref["wall_time_s"], heights[0], heights[1]), "",
+             "| knob | value | speed-up | mean dp | std dp | bed height | frequency | profile 1 | profile 2 | "
+             "dp and height within %g %% |" % (100 * criterion), "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["status"] != "ok":
+            lines.append("| %s | %s | %s |  |  |  |  |  |  |  |" % (r["knob"], r["value"], r["status"]))
+            continue
+        within = abs(r["dp_mean_error"]) <= criterion and abs(r["bed_height_error"]) <= criterion
+        lines.append("| %s | %s | %.2f | %s | %s | %s | %s | %.1f %% | %.1f %% | %s |" % (
+            r["knob"], r["value"], r["speed_up"], pct(r["dp_mean_error"]), pct(r["dp_std_error"]),
+            pct(r["bed_height_error"]), pct(r["dp_frequency_error"]), 100 * r["profile1_error"],
+            100 * r["profile2_error"], "yes" if within else "no"))
+    lines.append("")
+    lines.append("Errors relative to the reference; profiles: relative L2 difference of the time-averaged solid "
+                 "fraction across the bed. Command: `/usr/bin/python3 tools/tradeoff.py %s`" %
+                 " ".join(shlex.quote(a) for a in sys.argv[1:]))
+    with open(os.path.join(args.work, "tradeoff.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    draw(rows, criterion, args, os.path.join(args.work, "tradeoff.png"))
+    print("tradeoff: %s/tradeoff.csv, tradeoff.md, tradeoff.png" % args.work)
+
+
+def draw(rows, criterion, args, path):
+    plt = plotlib.plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    markers = dict(zip(["reference"] + list(KNOBS), "*ovs^Dp"))
+    for ax, key, label in [(axes[0], "dp_mean_error", "mean pressure drop"),
+                           (axes[1], "bed_height_error", "mean bed height")]:
+        for r in rows:
+            if r["status"] != "ok" or r["knob"] == "reference":
+                continue
+            err = max(abs(r[key]), 1e-4)
+            ax.loglog(r["speed_up"], err, markers.get(r["knob"], "x"), label=r["knob"], ms=7)
+            ax.annotate(r["value"], (r["speed_up"], err), textcoords="offset points", xytext=(4, 3), fontsize=7)
+        speed = [r["speed_up"] for r in rows if r["status"] == "ok"]
+        ax.set_xlim(min(0.5, 0.7 * min(speed)), max(20.0, 1.5 * max(speed)))
+        ax.axhline(criterion, color="r", ls="--", lw=1)
+        ax.axvline(10, color="g", ls=":", lw=1)
+        ax.set_xlabel("speed-up against the reference")
+        ax.set_ylabel("|relative error| in %s" % label)
+        handles, labels = ax.get_legend_handles_labels()
+        unique = dict(zip(labels, handles))
+        ax.legend(unique.values(), unique.keys(), fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(args.title or "Speed against accuracy: %s" % os.path.basename(args.case))
+    plotlib.save(fig, path)
+
+
+if __name__ == "__main__":
+    main()
