@@ -91,3 +91,5 @@ set_tests_properties(paraview_render PROPERTIES SKIP_RETURN_CODE 77)
 # The validation report's short subset (tools/validation.py --quick; the full report is the
 # `validation` target, not a test).
 tsunagi_regression(validation_quick validation_quick.py 300)
+# Memory per particle and per cell (summary.json), -heat false costing nothing, tools/tradeoff.py.
+tsunagi_regression(scene_cost scene_cost.py 600)

@@ -4,7 +4,7 @@
   /usr/bin/python3 tools/tradeoff.py CASE.opts --work DIR --end-time T --average-from T0
       [--knob stiffness=0.1,0.01] [--knob interval=10,20] [--knob rtol=1e-4,1e-3]
       [--knob grid=0.5,2] [--knob projection=pcm,gaussian] [--knob dt_fraction=0.1]
-      [--knob -ANY_OPTION=v1,v2] [--ranks N] [--option "-name value" ...] [--tsunagi BINARY]
+      [--knob=-ANY_OPTION=v1,v2] [--ranks N] [--option "-name value" ...] [--tsunagi BINARY]
 
 The reference is CASE.opts as written (with --option additions and the run-time options
 below). Each knob value is one run that differs from the reference in that knob alone:

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Memory per particle and per cell in summary.json, and the trade-off tool on a short bed.
+
+1. Memory (summary.json "memory", core/memory.h). A particle-only pour of frictional spheres
+   (d = 2 mm, random at solid fraction 0.3) at two sizes, N and 4 N, 200 steps each:
+   - the particle data's bytes per particle agree between the sizes within 10 % (the
+     containers grow with N, the fixed part is small), and lie between 0.5 and 4 kB (the
+     swarm's fields alone are 536 B with 12 history slots of a 3-real tangential spring:
+     a report of less is wrong, of much more a leak);
+   - the heap increase of the whole run, from N to 4 N, grows by the particle data's
+     bytes within 20 %: the accounted containers are what a particle costs;
+   - a gas-only cavity at 128^2 and 256^2 cells: bytes per cell agree within 25 % (PETSc's
+     Vecs, the pressure matrix and hypre's hierarchy scale with the cells; what does not,
+     about 2 MB of DMs and solver set-up, is in the per-cell figure too, 3 kB a cell at
+     32^2 against 1.3 kB at 64^2: the figure is for beds of some size).
+2. -heat false costs nothing in memory: the jet bed of examples/tsuji1993_jet.opts for
+   0.01 s plain and with -heat false has the same particle bytes exactly and heap
+   increase within 1 %; with -heat the particles carry one more field (their temperature).
+3. tools/tradeoff.py on the same bed (0.04 s, window from 0.02 s): a knob that sets an
+   option to the value it already has (-fluid_pressure_ksp_rtol at its resolved default)
+   reproduces the reference exactly (every error 0: the runs are deterministic, so any
+   difference is the tool's); a stiffness knob of 0.5 changes the pressure drop; the table,
+   CSV and plot are written, and a refused run is reported as a row, not a crash.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+
+import common
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+EXAMPLE = os.path.join(ROOT, "examples", "tsuji1993_jet.opts")
+TRADEOFF = os.path.join(ROOT, "tools", "tradeoff.py")
+
+
+def memory(run):
+    with open(os.path.join(run, "summary.json")) as f:
+        return json.load(f)["memory"]
+
+
+def pour(args, name, height):
+    return common.run_tsunagi(args.tsunagi, args.work, name, [
+        ("-particles", None), ("-dem_source", "random"), ("-dem_solid_fraction", "0.3"),
+        ("-dem_domain", common.csv_list([0, 0, 0, 0.03, height, 0.03])), ("-dem_size_parameters", "0.002"),
+        ("-dem_young", "5e6"), ("-dem_poisson", "0.45"), ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"),
+        ("-max_steps", "200"), ("-end_time", "1"), ("-output_every", "1"), ("-monitor_every", "1e-4")])
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    # 1. Particles at two sizes.
+    small, large = memory(pour(args, "pour_small", 0.025)), memory(pour(args, "pour_large", 0.1))
+    with open(os.path.join(args.work, "pour_small", "summary.json")) as f:
+        n_small = json.load(f)["particles"]["count"]
+    with open(os.path.join(args.work, "pour_large", "summary.json")) as f:
+        n_large = json.load(f)["particles"]["count"]
+    print("  pour: %d particles %.0f B each (heap +%.2f MB), %d particles %.0f B each (heap +%.2f MB)" % (
+        n_small, small["bytes_per_particle"], small["heap_increase_bytes"] / 1e6, n_large,
+        large["bytes_per_particle"], large["heap_increase_bytes"] / 1e6))
+    checks.less("bytes per particle, N and 4 N: relative difference",
+                abs(large["bytes_per_particle"] / small["bytes_per_particle"] - 1), 0.10)
+    checks.at_least("bytes per particle (at least the swarm's fields)", large["bytes_per_particle"], 536, "B")
+    checks.less("bytes per particle (no more than 4 kB)", large["bytes_per_particle"], 4000, "B")
+    grown_heap = large["heap_increase_bytes"] - small["heap_increase_bytes"]
+    grown_particles = large["particle_bytes"] - small["particle_bytes"]
+    checks.less("heap growth N -> 4 N against the particle data's growth: relative difference",
+                abs(grown_heap / grown_particles - 1), 0.20)
+    # 1b. Gas at two sizes.
+    cells = {}
+    for n in (128, 256):
+        run = common.run_tsunagi(args.tsunagi, args.work, "cavity_%d" % n, [
+            ("-fluid_grid", "%d,%d" % (n, n)), ("-fluid_bc_yhi", "moving"), ("-fluid_bc_yhi_velocity", "1,0,0"),
+            ("-fluid_viscosity", "0.01"), ("-max_steps", "5"), ("-end_time", "1"), ("-output_every", "1")])
+        cells[n] = memory(run)
+        print("  cavity %d^2: %.0f B per cell" % (n, cells[n]["bytes_per_cell"]))
+    checks.less("bytes per cell, 128^2 and 256^2: relative difference",
+                abs(cells[256]["bytes_per_cell"] / cells[128]["bytes_per_cell"] - 1), 0.25)
+    # 2. The jet bed plain, -heat false, -heat.
+    jet = {}
+    for label, extra in (("plain", []), ("heat_off", [("-heat", "false")]), ("heat_on", [("-heat", None)])):
+        run = common.run_tsunagi(args.tsunagi, args.work, "jet_" + label, [("-options_file", EXAMPLE)] + extra + [
+            ("-end_time", "0.01"), ("-output_every", "0.01")])
+        jet[label] = memory(run)
+        print("  jet bed %s: %.0f B per particle, %.0f B per cell, heap +%.2f MB" % (
+            label, jet[label]["bytes_per_particle"], jet[label]["bytes_per_cell"],
+            jet[label]["heap_increase_bytes"] / 1e6))
+    checks.less("-heat false: particle bytes against plain, relative difference",
+                abs(jet["heat_off"]["particle_bytes"] / jet["plain"]["particle_bytes"] - 1), 1e-12)
+    checks.less("-heat false: heap increase against plain, relative difference",
+                abs(jet["heat_off"]["heap_increase_bytes"] / jet["plain"]["heap_increase_bytes"] - 1), 0.01)
+    checks.at_least("-heat: particle bytes grow (the temperature field), bytes per particle",
+                    jet["heat_on"]["bytes_per_particle"] - jet["plain"]["bytes_per_particle"], 8, "B")
+    # 3. tools/tradeoff.py.
+    rtol = "1e-08"  # the pressure solver's default (fluid/pressure.cpp), given explicitly
+    work = os.path.join(args.work, "tradeoff")
+    command = [sys.executable, TRADEOFF, EXAMPLE, "--work", work, "--end-time", "0.04", "--average-from", "0.02",
+               "--option", "-output_every 0.004", "--option", "-monitor_every 0.001", "--tsunagi", args.tsunagi,
+               "--knob=-fluid_pressure_ksp_rtol=%s" % rtol, "--knob", "stiffness=0.5",
+               "--knob=-dem_dt_fraction=0.5"]
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    print("\n".join("    " + line for line in result.stdout.splitlines()[-8:]))
+    checks.less("tradeoff.py exit status", result.returncode, 0.5)
+    rows = {}
+    if result.returncode == 0:
+        with open(os.path.join(work, "tradeoff.csv"), newline="") as f:
+            for row in csv.DictReader(f):
+                rows[row["knob"] + "=" + row["value"]] = row
+    same = rows.get("-fluid_pressure_ksp_rtol=" + rtol)
+    soft = rows.get("stiffness=0.5")
+    refused = rows.get("-dem_dt_fraction=0.5")
+    keys = ["dp_mean_error", "dp_std_error", "bed_height_error", "dp_frequency_error", "profile1_error",
+            "profile2_error"]
+    checks.less("knob at the reference's own value: largest |error|",
+                max(abs(float(same[k])) for k in keys) if same else 1.0, 1e-14)
+    checks.at_least("stiffness 0.5: |mean pressure drop error|", abs(float(soft["dp_mean_error"])) if soft else 0.0,
+                    1e-6)
+    checks.less("a refused setting (-dem_dt_fraction 0.5 > 0.2) is a row marked failed",
+                0.0 if refused and refused["status"].startswith("failed") else 1.0, 0.5)
+    checks.less("tradeoff.png and tradeoff.md written",
+                0.0 if all(os.path.isfile(os.path.join(work, n)) for n in ("tradeoff.png", "tradeoff.md")) else 1.0,
+                0.5)
+    return checks.finish("Scene cost and trade-off tool", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
