@@ -1,0 +1,47 @@
+#!/bin/bash
+# Issue 7's trade-off benchmark: tools/tradeoff.py on its two reference cases.
+#   jet  the Tsuji et al. (1993) jet bed of examples/tsuji1993_jet.opts (2400 spheres of
+#        4 mm), with a reference modulus of 5e8 Pa (100 times the example's 5e6, whose
+#        stiffness is then the knob's 0.01) and the DEM steps per gas step chosen from the
+#        limits (-coupling_interval 0), so that a softer contact lengthens the DEM step;
+#   bed  the uniform-inflow 3D bubbling bed of benchmarks/tradeoff/bubbling_bed_3d.opts
+#        (20,100 spheres of 1.5 mm, reference modulus 5e7 Pa).
+# Each runs 3 s of simulated time, averaged from 1 s, one knob at a time (KNOBS_JET,
+# KNOBS_BED below, or from the environment). Runs already complete in WORKDIR are kept, so
+# the sweep can be extended. The tables (tradeoff.md, .csv) and plots (tradeoff.png) are in
+# WORKDIR/jet and WORKDIR/bed.
+#
+# usage: benchmarks/tradeoff/run.sh [WORKDIR]     (default /work/bench_tradeoff)
+# environment: CASES ["jet bed"], RANKS [1], END_TIME [3], AVERAGE_FROM [1],
+#              KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items), TSUNAGI
+set -euo pipefail
+HERE=$(cd "$(dirname "$0")" && pwd)
+ROOT=$(cd "$HERE/../.." && pwd)
+W=${1:-/work/bench_tradeoff}
+CASES=${CASES:-"jet bed"}
+RANKS=${RANKS:-1}
+END_TIME=${END_TIME:-3}
+AVERAGE_FROM=${AVERAGE_FROM:-1}
+TSUNAGI=${TSUNAGI:-$ROOT/build/app/tsunagi}
+KNOBS_JET=${KNOBS_JET:-"stiffness=0.1,0.01,0.001 grid=0.67,1.5 interval=20,100 rtol=1e-6,1e-4 projection=pcm,gaussian"}
+KNOBS_BED=${KNOBS_BED:-"stiffness=0.1,0.01,0.001 grid=0.67,1.33 interval=50,400 rtol=1e-6,1e-4 projection=pcm,gaussian"}
+# shellcheck disable=SC1091
+. "$ROOT/tools/mpi_env.sh"
+knob_args() { for k in $1; do printf -- '--knob=%s\n' "$k"; done; }
+for c in $CASES; do
+  case $c in
+    jet)
+      mapfile -t knobs < <(knob_args "$KNOBS_JET")
+      /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$ROOT/examples/tsuji1993_jet.opts" --work "$W/jet" \
+        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --tsunagi "$TSUNAGI" \
+        --option "-dem_young 5e8" --option "-coupling_interval 0" --option "-output_every 0.02" \
+        --title "Tsuji (1993) jet bed, 2400 particles: speed against accuracy" "${knobs[@]}" ;;
+    bed)
+      mapfile -t knobs < <(knob_args "$KNOBS_BED")
+      /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$HERE/bubbling_bed_3d.opts" --work "$W/bed" \
+        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --tsunagi "$TSUNAGI" \
+        --option "-output_every 0.02" \
+        --title "3D bubbling bed, 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
+    *) echo "unknown case $c (jet, bed)"; exit 2 ;;
+  esac
+done
