@@ -54,7 +54,10 @@ water (2.5 U_mf) the plateau is -0.3 % and the plate carries 0.01 %. In air, at 
 hold 3 s: plateau -2.6 %, -2.3 % and -3.2 % (three random packings: seeds default, 7, 13),
 U_mf -7.7 %, -6.7 %, -8.7 %, balance within 0.6 %; the plate still carries 2.2-2.3 % (the
 bed slugs in this narrow column, which water does not). So the 3 % criterion is met on
-average but not by every packing. U_mf depends on how the bed packs (E,
+average but not by every packing. The same on 10 x 10 cells (6875 particles, 2 ranks, 21 min,
+2026-12-17: --cells 10 --ranks 2 --distributor inlet --dp-from 0.001 --model B --u-max 1.2
+--hold 3): plateau -3.3 %, the plate 2.5 %, balance within 0.5 %, but U_mf -13 % of Wen-Yu:
+the wider column does not take the load off the distributor, and moves U_mf out of its 10 %. U_mf depends on how the bed packs (E,
 the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
 Run it with
   /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz
