@@ -35,6 +35,10 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
                            "stop after this many steps even before -end_time (0: no limit)",
                            &s->max_steps, Bound::nonNegative()));
   PetscCall(options.getBool("-quiet", s->quiet, "no progress line", &s->quiet));
+  PetscCall(options.getBool("-dt_guard", s->dt_guard,
+                            "refuse a fixed -dt above a stability limit (false: for stability studies only; the "
+                            "step is taken anyway, with one warning, and the run may diverge)",
+                            &s->dt_guard));
   PetscCall(options.getString("-output_dir", s->output_dir, "folder for every output of the run",
                               &s->output_dir));
   PetscCheck(!s->output_dir.empty(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
@@ -85,7 +89,7 @@ PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, 
   PetscReal stable_dt;
   std::string limit;
   PetscFunctionBeginUser;
-  if (settings.dt_fixed <= 0) PetscFunctionReturn(0);
+  if (settings.dt_fixed <= 0 || !settings.dt_guard) PetscFunctionReturn(0); // the loop warns instead
   PetscCall(simulation.stableTimeStep(&stable_dt, &limit));
   PetscCheck(settings.dt_fixed <= stable_dt, comm, PETSC_ERR_USER_INPUT,
              "-dt %s s is above the %s of %s s for the initial state; nothing was run. Use -dt %s "
@@ -277,6 +281,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   };
 
   ProgressLine progress(comm, settings.quiet, start_time, settings.end_time);
+  bool warned = false; // -dt_guard false: one warning, at the first step above a limit
   while (s.time < settings.end_time - time_tolerance) {
     if (settings.max_steps > 0 && s.step >= settings.max_steps) break;
     std::string limit;
@@ -287,7 +292,15 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
                "output and checkpoint in %s are intact. Reduce the time step (%s).",
                (int)s.step, s.time, dir.c_str(), limit.c_str());
     if (settings.dt_fixed > 0) {
-      PetscCheck(settings.dt_fixed <= stable_dt, comm, PETSC_ERR_USER_INPUT,
+      if (!settings.dt_guard && settings.dt_fixed > stable_dt && !warned) {
+        PetscCall(PetscPrintf(comm,
+                              "tsunagi: warning: -dt_guard false: -dt %s s is above the %s of %s s at step %d "
+                              "(t = %s s); it is not refused, and the run may diverge\n",
+                              formatReal(settings.dt_fixed).c_str(), limit.c_str(), safeValue(stable_dt).c_str(),
+                              (int)s.step, formatReal(s.time).c_str()));
+        warned = true;
+      }
+      PetscCheck(!settings.dt_guard || settings.dt_fixed <= stable_dt, comm, PETSC_ERR_USER_INPUT,
                  "-dt %s s is above the %s of %s s at step %d (t = %s s). Use -dt %s or less, or "
                  "leave -dt out for an adaptive step.",
                  formatReal(settings.dt_fixed).c_str(), limit.c_str(), safeValue(stable_dt).c_str(),

@@ -18,6 +18,9 @@ struct RunSettings {
   PetscReal monitor_every = 0.0; // s; 0 = at the outputs only
   PetscInt max_steps = 0;       // 0 = no limit
   PetscBool quiet = PETSC_FALSE;
+  // -dt_guard false: a fixed -dt above a stability limit is run anyway (with one warning),
+  // for stability studies (benchmarks/stability); a NaN still stops the run as diverged.
+  PetscBool dt_guard = PETSC_TRUE;
   std::string output_dir = "output";
   // Checkpoints (checkpoint.h) every so much simulated time and/or every so many steps
   // (0: never), written at the first step after each that Simulation::checkpointReady()
@@ -59,8 +62,9 @@ public:
   virtual PetscErrorCode finish(JsonObject *summary) = 0;
 };
 
-// Refuses a fixed -dt above the stability limit of the initial state, before any output.
-// (Not called on a restart: the state is the checkpoint's, and the loop checks every step.)
+// Refuses a fixed -dt above the stability limit of the initial state, before any output
+// (unless -dt_guard false: the loop then warns once instead). Not called on a restart: the
+// state is the checkpoint's, and the loop checks every step.
 PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, Simulation &simulation);
 
 // Runs the scene to -end_time; with settings.restart, from the checkpoint (read into the

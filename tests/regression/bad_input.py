@@ -5,6 +5,8 @@ the output folder).
 
 Each case names the options, a phrase the message must contain, and whether the output
 folder may exist (only for errors that can only be found once the run has started).
+Last, -dt_guard false: the time step above the contact limit that a case refuses is run
+(with one warning), and when it makes the run diverge, the run stops as diverged.
 """
 import os
 import shutil
@@ -77,6 +79,41 @@ FILES = {
 }
 
 
+def guard_off(args, checks):
+    """-dt_guard false (for stability studies): the fixed -dt above the contact limit that the
+    case above refuses is run, with one warning naming the limit, and a run it makes diverge
+    still stops with the diverged message and no summary.json."""
+    base = [args.tsunagi, "-quiet", "-particles", "-dt", "1e-3", "-dt_guard", "false"]
+    out = os.path.join(args.work, "dt_guard_false")
+    shutil.rmtree(out, ignore_errors=True)
+    result = subprocess.run(base + ["-end_time", "0.01", "-max_steps", "3", "-output_dir", out],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    message = result.stderr + result.stdout
+    warnings = [line for line in message.splitlines() if "-dt_guard false" in line]
+    ok = (result.returncode == 0 and os.path.exists(os.path.join(out, "summary.json")) and len(warnings) == 1
+          and "contact-time limit" in warnings[0])
+    if not ok:
+        print("-dt_guard false, 3 steps: exit %d\n%s" % (result.returncode, message))
+    else:
+        print("  %-36s exit 0: %s" % ("-dt_guard false: 3 steps", warnings[0][:110]))
+    checks.less("-dt_guard false: a -dt above the contact limit runs, one warning (0 = as expected)",
+                0 if ok else 1, 0.5)
+    out = os.path.join(args.work, "dt_guard_false_diverges")
+    shutil.rmtree(out, ignore_errors=True)
+    result = subprocess.run(base + ["-end_time", "0.05", "-output_dir", out],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    message = result.stderr + result.stdout
+    ok = (result.returncode != 0 and "diverged" in message and
+          not os.path.exists(os.path.join(out, "summary.json")))
+    if not ok:
+        print("-dt_guard false, until it diverges: exit %d\n%s" % (result.returncode, message))
+    else:
+        print("  %-36s exit %d: %s" % ("-dt_guard false: diverges", result.returncode,
+                                       [m for m in message.splitlines() if "diverged" in m][0][:110]))
+    checks.less("-dt_guard false: the run it makes diverge stops as diverged (0 = as expected)",
+                0 if ok else 1, 0.5)
+
+
 def main():
     args = common.parse_arguments(__doc__)
     started = time.monotonic()
@@ -101,6 +138,7 @@ def main():
         else:
             print("  %-36s exit %d: %s" % (name, result.returncode, message.strip().splitlines()[0][:110]))
         checks.less(name + " (0 = refused as expected)", 0 if ok else 1, 0.5)
+    guard_off(args, checks)
     return checks.finish("Bad input is refused with a clear message", started)
 
 
