@@ -26,7 +26,7 @@ that their monitor.csv are identical. Sweeps:
    max(50 gas steps, 0.02 s); explicit and semi-implicit schemes.
 3. size: the same coupled scene at a fixed gas step -dt = 2 ms, and again at 0.2 ms, for 50 gas steps, the DEM
    steps per gas step chosen by the code (-coupling_interval 0, -dem_dt_fraction 0.2, so that
-   the DEM is never the limit), d from 20 um to 2 mm; explicit and semi-implicit. The Stokes
+   the DEM is never the limit), d from 10 um to 2 mm; explicit and semi-implicit. The Stokes
    number is the particle relaxation time against the gas step, St = tau_p / dt, with
    tau_p = m_p / beta_p = rho_p eps d^2 / (150 (1 - eps) mu) the Ergun drag's (the code's
    default law at eps < 0.8) at the nominal eps = 0.7 and zero slip (the code's own limit
@@ -34,11 +34,11 @@ that their monitor.csv are identical. Sweeps:
    gas's relaxation time eps rho_g / beta, the explicit scheme's limit, is a fixed 1.1e-3
    tau_p in this suspension; both are in the CSV.
 
-Blown up (a run without the guard, or an accepted one) means any of:
-- it stopped with an error: the loop's "diverged" (no finite stable step: NaN), or a solver
-  failing on non-finite values (pressure or implicit viscous solve: DIVERGED_NANORINF /
-  DIVERGED_DTOL), or more contacts at one sphere than it can hold (particles driven into
-  each other); anything but the guard's refusal;
+Each run without the guard (and each accepted one) is judged bounded, blown up or failed.
+Blown up means any of:
+- it stopped with the loop's "diverged" (no finite stable step: a NaN or infinite velocity),
+  a solver's DIVERGED_NANORINF (non-finite values), or more contacts at one sphere than the
+  12 that equal spheres can touch (particles driven into each other);
 - the energy in the particles (kinetic + elastic for the DEM scene; particle + gas kinetic
   for the coupled one) at any monitor row exceeds 2 x the energy available: the initial
   kinetic energy plus the potential energy the particles would release if all reached the
@@ -47,13 +47,16 @@ Blown up (a run without the guard, or an accepted one) means any of:
   smaller radius, at every monitor row; coupled: from the particle outputs, every 10 gas
   steps, pairs and walls);
 - a particle left the box through a wall, or a position is not finite (particle outputs).
-A run that is not blown up is bounded. A guarded run refused at a later step is checked the
-same way up to where it stopped: refused only after it had blown up would count as accepted.
+Failed: not blown up by these measures, but stopped with another error (a pressure or
+implicit viscous solve giving up: DIVERGED_DTOL, _ITS, _INDEFINITE_PC; a timeout): no usable
+run either. Bounded: neither. The blow-up line is drawn at the first run that is not bounded
+(blown up or failed). A guarded run refused at a later step is judged the same way up to
+where it stopped: refused only after it had blown up or failed counts as accepted.
 
 Writes to --out (default --work): stability.csv (one row per point), stability.md (the
 tables) and stability.png (a map per sweep). Prints, per sweep and scheme, the refusal line
 (first refused knob value), the blow-up line (first blown-up knob value) and their margin.
-Exits 1 if any run the guard accepts blows up (the acceptance of issue 7).
+Exits 1 if any run the guard accepts blows up or fails (the acceptance of issue 7).
 """
 import argparse
 import csv
@@ -93,7 +96,7 @@ DEM_FRACTIONS = [0.01, 0.02, 0.045, 0.055, 0.1, 0.18, 0.22, 0.3, 0.4, 0.45, 0.5,
 INTERVAL_D, INTERVAL_H = 1e-3, 2e-5
 INTERVALS = [1, 2, 5, 10, 20, 30, 40, 50, 60, 80, 100, 150, 200, 400, 800]
 SIZE_DTS = (2e-3, 2e-4)
-SIZES_UM = [20, 25, 30, 35, 40, 50, 70, 100, 200, 400, 700, 1000, 1400, 2000]
+SIZES_UM = [10, 15, 20, 25, 30, 35, 40, 50, 70, 100, 200, 400, 700, 1000, 1400, 2000]
 SCHEMES = ("explicit", "semi_implicit")
 
 
@@ -145,7 +148,8 @@ class Runner:
         if status != 0 and not refusal:
             lines = [line for line in text.splitlines() if "error" in line.lower() or "timeout" in line]
             error = (lines[0] if lines else text.strip().splitlines()[-1] if text.strip() else "exit %d" % status)
-            error = error.replace("tsunagi: error: ", "")
+            # The first sentence, without the advice that follows it.
+            error = re.split(r" \(no finite|\. |; (?:try|raise)", error.replace("tsunagi: error: ", ""))[0]
         return {"dir": os.path.join(self.args.work, name), "status": status, "text": text, "wall": wall,
                 "refusal": refusal, "error": error}
 
@@ -199,11 +203,10 @@ def max_overlap(p, box, periodic):
 
 
 def evaluate(run, kind, box, periodic):
-    """Bounded or blown up (the docstring's criteria): returns (blown, reasons, energy ratio,
-    largest overlap / r)."""
+    """The docstring's verdict: returns ("bounded" | "blown up" | "failed", reasons, energy
+    ratio, largest overlap / r)."""
     reasons = []
-    if run["status"] != 0 and not run["refusal"]:
-        reasons.append("stopped: " + run["error"][:90])
+    error = run["error"] if run["status"] != 0 and not run["refusal"] else ""
     outputs = particle_outputs(run["dir"])
     monitor = read_monitor(run["dir"])
     energy_ratio, overlap = float("nan"), 0.0
@@ -235,7 +238,11 @@ def evaluate(run, kind, box, periodic):
         reasons.append("energy %.3g x available" % energy_ratio)
     if overlap > OVERLAP_LIMIT:
         reasons.append("overlap %.3g r" % overlap)
-    return bool(reasons), reasons, energy_ratio, overlap
+    blown_error = bool(re.search(r"diverged|NANORINF|contacts with history", error))
+    verdict = "blown up" if (reasons or blown_error) else ("failed" if error else "bounded")
+    if error:
+        reasons.insert(0, "stopped: " + error[:90])
+    return verdict, reasons, energy_ratio, overlap
 
 
 def point(runner, sweep, series, knob, value, name, options, kind, box, periodic, guards, extra):
@@ -243,8 +250,8 @@ def point(runner, sweep, series, knob, value, name, options, kind, box, periodic
     row = {"sweep": sweep, "series": series, "knob": knob, "value": value}
     row.update(extra)
     free = runner.run(name + "_noguard", options, guard=False)
-    blown, reasons, energy, overlap = evaluate(free, kind, box, periodic)
-    row.update({"no_guard": "blown up" if blown else "bounded", "no_guard_reason": "; ".join(reasons),
+    verdict, reasons, energy, overlap = evaluate(free, kind, box, periodic)
+    row.update({"no_guard": verdict, "no_guard_reason": "; ".join(reasons),
                 "energy_ratio": energy, "max_overlap_r": overlap, "no_guard_wall_s": round(free["wall"], 2)})
     for number, (label, guard_options) in enumerate(guards):
         key = "guard" + label
@@ -260,15 +267,18 @@ def point(runner, sweep, series, knob, value, name, options, kind, box, periodic
             # Refused at a later step: was it bounded up to there?
             late_blown, late_reasons = (False, [])
             if step is not None:
-                late_blown, late_reasons, _, _ = evaluate(guarded, kind, box, periodic)
+                late_verdict, late_reasons, _, _ = evaluate(guarded, kind, box, periodic)
+                late_blown = late_verdict != "bounded"
             row[key] = ("refused at start" if step is None else "refused at step %d" % step) + \
-                       (" (after blowing up: %s)" % "; ".join(late_reasons) if late_blown else "")
+                       (" (after it had %s: %s)" % (late_verdict, "; ".join(late_reasons)) if late_blown else "")
             row[key + "_limit"] = "%s of %.4g s" % (limit, limit_value)
+            row[key + "_dt_over_limit"] = row["dt_s"] / limit_value
             row[key + "_accepted_blown"] = late_blown
         else:
-            g_blown, g_reasons, _, _ = evaluate(guarded, kind, box, periodic)
+            g_verdict, g_reasons, _, _ = evaluate(guarded, kind, box, periodic)
+            g_blown = g_verdict != "bounded"
             same = identical_monitors(guarded["dir"], free["dir"])
-            row[key] = ("accepted, blown up (%s)" % "; ".join(g_reasons)) if g_blown else "accepted, bounded"
+            row[key] = ("accepted, %s (%s)" % (g_verdict, "; ".join(g_reasons))) if g_blown else "accepted, bounded"
             row[key + "_limit"] = "" if same else "monitor.csv differs from the unguarded run's"
             row[key + "_accepted_blown"] = g_blown
             row[key + "_same_as_unguarded"] = same
@@ -351,7 +361,8 @@ def sweep_size(runner):
 def lines(rows, guard_key, danger):
     """Where the guard and the blow-ups sit along a series, in the direction of danger: the most
     dangerous accepted point and the first refused point beyond it (the refusal line lies
-    between), the first blown-up point without the guard and the last bounded one before it
+    between), the first point that is not bounded without the guard (blown up or failed) and the
+    last bounded one before it
     (the blow-up line lies between), the margin danger(first blown up) / danger(most dangerous
     accepted) (> 1: every accepted point is safer than every blown-up one), and the accepted
     points that blew up."""
@@ -361,19 +372,26 @@ def lines(rows, guard_key, danger):
     beyond = [r["value"] for r in ordered if r[guard_key].startswith("refused")
               and (last_accepted is None or danger(r["value"]) > danger(last_accepted))]
     first_refused = beyond[0] if beyond else None
-    blown = [r["value"] for r in ordered if r["no_guard"] == "blown up"]
+    blown = [r["value"] for r in ordered if r["no_guard"] != "bounded"]
     first_blown = blown[0] if blown else None
     last_bounded = None
     for r in ordered:
-        if r["no_guard"] == "blown up":
+        if r["no_guard"] != "bounded":
             break
         last_bounded = r["value"]
     margin = None
     if last_accepted is not None and first_blown is not None:
         margin = danger(first_blown) / danger(last_accepted)
     bad = [r for r in rows if r[guard_key + "_accepted_blown"]]
+    # Against the limit the guard states (at the step it refuses): how far above it a run
+    # stayed bounded, and how far above it one blew up.
+    over = [(r[guard_key + "_dt_over_limit"], r["no_guard"]) for r in rows if guard_key + "_dt_over_limit" in r]
+    bounded_over = [x for x, verdict in over if verdict == "bounded"]
+    blown_over = [x for x, verdict in over if verdict != "bounded"]
     return {"last_accepted": last_accepted, "first_refused": first_refused, "first_blown": first_blown,
-            "last_bounded": last_bounded, "margin": margin, "accepted_blown": bad}
+            "last_bounded": last_bounded, "margin": margin, "accepted_blown": bad,
+            "bounded_over": max(bounded_over) if bounded_over else None,
+            "blown_over": min(blown_over) if blown_over else None}
 
 
 def between(a, b):
@@ -409,8 +427,9 @@ def write_outputs(rows, out):
         for r in rows:
             w.writerow([("%.6g" % r[c]) if isinstance(r.get(c), float) else r.get(c, "") for c in columns])
     md = ["# Stability map", "",
-          "Blown up: stopped with an error other than the guard's refusal, energy above %g x the energy "
-          "available, overlap above %g r, or a particle out of the box (benchmarks/stability/run.py)."
+          "Blown up: diverged (NaN), a solver's NANORINF, more than 12 contacts at a sphere, energy above %g x "
+          "the energy available, overlap above %g r, or a particle out of the box; failed: stopped by another "
+          "solver failure with none of these (benchmarks/stability/run.py)."
           % (ENERGY_FACTOR, OVERLAP_LIMIT), ""]
     summary = []
     for sweep in ("dem", "interval", "size"):
@@ -441,14 +460,19 @@ def write_outputs(rows, out):
                 summary.append((sweep, series, k, L))
     md += ["## Refusal line against blow-up line", "",
            "| sweep | series | guard | most dangerous accepted | first refused beyond it | last bounded | "
-           "first blown up | margin | accepted and blown up |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "first not bounded | margin | refused, yet bounded up to dt / limit | not bounded from dt / limit | "
+           "accepted and not bounded |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for sweep, series, k, L in summary:
-        md.append("| %s | %s | %s | %s | %s | %s | %s | %s | %d |" % (
+        md.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %d |" % (
             sweep, series, k, fmt(L["last_accepted"]), fmt(L["first_refused"]), fmt(L["last_bounded"]),
-            fmt(L["first_blown"]), fmt(L["margin"]), len(L["accepted_blown"])))
-    md += ["", "margin = first blown up / most dangerous accepted (for St: the inverse), in the direction of "
-           "danger; > 1: every run the guard accepts is safer than every run seen to blow up."]
+            fmt(L["first_blown"]), fmt(L["margin"]), fmt(L["bounded_over"]), fmt(L["blown_over"]),
+            len(L["accepted_blown"])))
+    md += ["", "margin = first not bounded (blown up or failed) / most dangerous accepted (for St: the inverse), in the direction of "
+           "danger; > 1: every run the guard accepts is safer than every run seen to blow up or fail. dt / limit: "
+           "-dt over the limit the guard states when it refuses (at that step; the stated value is rounded "
+           "down to 3 digits), the largest among the refused points that stayed bounded without the guard and "
+           "the smallest among those that blew up or failed."]
     with open(os.path.join(out, "stability.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     return summary
@@ -456,22 +480,28 @@ def write_outputs(rows, out):
 
 def plot(rows, summary, out):
     sweeps = [s for s in ("dem", "interval", "size") if any(r["sweep"] == s for r in rows)]
-    fig, axes = plt.subplots(len(sweeps), 2, figsize=(12, 3.4 * len(sweeps)), squeeze=False)
+    fig, axes = plt.subplots(len(sweeps), 2, figsize=(15, 3.6 * len(sweeps)), squeeze=False)
     titles = {"dem": "DEM bed: -dt / t_c", "interval": "coupled, d = 1 mm: -coupling_interval N (DEM step 2e-5 s)",
-              "size": "coupled, gas step 2 or 0.2 ms: St = tau_p / dt (d 20 um - 2 mm; danger to the right)"}
+              "size": "coupled, gas step 2 or 0.2 ms: St = tau_p / dt (d 10 um - 2 mm; danger to the right)"}
     for ax, ax2, sweep in zip(axes[:, 0], axes[:, 1], sweeps):
         part = [r for r in rows if r["sweep"] == sweep]
         keys = guard_keys(sweep)
         labels = []
+        labelled = set()  # the verdicts in the legend already
         y = 0
         for series in sorted(set(r["series"] for r in part)):
             mine = sorted([r for r in part if r["series"] == series], key=lambda r: r["value"])
             x = np.array([r["value"] for r in mine])
-            blown = np.array([r["no_guard"] == "blown up" for r in mine])
-            ax.plot(x[~blown], [y] * int((~blown).sum()), "o", color="tab:green", ms=7,
-                    label="no guard: bounded" if y == 0 else None)
-            ax.plot(x[blown], [y] * int(blown.sum()), "x", color="tab:red", ms=9, mew=2,
-                    label="no guard: blown up" if y == 0 else None)
+            verdicts = np.array([r["no_guard"] for r in mine])
+            blown = verdicts != "bounded"
+            for verdict, style, extra in (("bounded", "o", {"color": "tab:green", "ms": 7}),
+                                          ("blown up", "x", {"color": "tab:red", "ms": 9, "mew": 2}),
+                                          ("failed", "^", {"color": "tab:orange", "ms": 8})):
+                mask = verdicts == verdict
+                first = verdict not in labelled and (mask.any() or verdict != "failed")
+                labelled.update([verdict] if first else [])
+                ax.plot(x[mask], [y] * int(mask.sum()), style, label="no guard: " + verdict if first else None,
+                        **extra)
             labels.append("%s, no guard" % series)
             bottom = y
             for k in keys:
@@ -488,7 +518,7 @@ def plot(rows, summary, out):
                 ax.plot(x[later], [y] * int(later.sum()), "D", mfc="none", color="0.3", ms=7,
                         label="guard: refused at a later step" if y == 1 else None)
                 ax.plot(x[bad], [y] * int(bad.sum()), "*", color="magenta", ms=13,
-                        label="guard: ACCEPTED, BLOWN UP" if bad.any() else None)
+                        label="guard: ACCEPTED, NOT BOUNDED" if bad.any() else None)
                 labels.append("%s, %s" % (series, k.replace("guard_", "guard at ")))
                 L = [s[3] for s in summary if s[0] == sweep and s[1] == series and s[2] == k][0]
                 if L["first_refused"] is not None:
@@ -497,15 +527,15 @@ def plot(rows, summary, out):
             L = [s[3] for s in summary if s[0] == sweep and s[1] == series][0]
             if L["first_blown"] is not None:
                 ax.plot([between(L["last_bounded"], L["first_blown"])] * 2, [bottom - 0.4, y + 0.4], "--", color="tab:red", lw=1.5,
-                        label="blow-up line" if bottom == 0 else None)
+                        label="blow-up line (first not bounded)" if bottom == 0 else None)
             y += 1
             energy = np.clip([r["energy_ratio"] if np.isfinite(r["energy_ratio"]) else 1e6 for r in mine], 1e-6, 1e6)
             overlap = np.clip([r["max_overlap_r"] if np.isfinite(r["max_overlap_r"]) else 1e6 for r in mine],
                               1e-6, 1e6)
-            line, = ax2.plot(x, energy, "o-", ms=4, label="%s: energy / available" % series)
-            ax2.plot(x, overlap, "s:", ms=3, color=line.get_color(), label="%s: max overlap / r" % series)
+            line, = ax2.plot(x, energy, "o-", ms=4, lw=1, label="%s: energy / available" % series)
+            ax2.plot(x, overlap, "s", ms=3, mfc="none", color=line.get_color(), label="%s: max overlap / r" % series)
             ax2.plot(x[blown], energy[blown], "x", color="tab:red", ms=8, mew=1.5,
-                     label="blown up (stopped runs: their rows and outputs before the stop)" if y == len(keys) + 1
+                     label="not bounded (stopped runs: rows and outputs before the stop)" if y == len(keys) + 1
                      else None)
         ax.set_yticks(range(len(labels)))
         ax.set_yticklabels(labels, fontsize=7)
@@ -521,7 +551,7 @@ def plot(rows, summary, out):
         ax2.set_ylim(1e-6, 2e6)
         ax2.set_title("without the guard: largest energy / available (limit %g), overlap / r (limit %g)"
                       % (ENERGY_FACTOR, OVERLAP_LIMIT), fontsize=8)
-        ax2.legend(fontsize=6)
+        ax2.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
         ax2.grid(alpha=0.3)
         if sweep == "size":
             ax.invert_xaxis()
@@ -550,16 +580,17 @@ def main():
     summary = write_outputs(rows, out)
     print("plot: %s" % plot(rows, summary, out))
     print()
-    print("Refusal line against blow-up line (knob values; margin = first blown up / most dangerous accepted, "
+    print("Refusal line against blow-up line (knob values; margin = first not bounded / most dangerous accepted, "
           "in the direction of danger; > 1: refused first)")
     failed = []
     differ = [r for r in rows for k in guard_keys(r["sweep"]) if r.get(k + "_same_as_unguarded") is False]
     for sweep, series, k, L in summary:
-        print("  %-9s %-14s %-11s accepted up to %-8s refused from %-8s bounded up to %-8s blown up from %-8s "
-              "margin %s" % (sweep, series, k, fmt(L["last_accepted"]), fmt(L["first_refused"]),
-                             fmt(L["last_bounded"]), fmt(L["first_blown"]), fmt(L["margin"])))
+        print("  %-9s %-24s %-10s accepted up to %-8s refused from %-8s bounded up to %-8s not from %-8s "
+              "margin %-6s dt/limit: bounded up to %-6s not from %s" % (
+                  sweep, series, k, fmt(L["last_accepted"]), fmt(L["first_refused"]), fmt(L["last_bounded"]),
+                  fmt(L["first_blown"]), fmt(L["margin"]), fmt(L["bounded_over"]), fmt(L["blown_over"])))
         for r in L["accepted_blown"]:
-            failed.append("%s %s %s = %g: accepted by %s, blew up (%s)" % (sweep, series, r["knob"], r["value"], k,
+            failed.append("%s %s %s = %g: accepted by %s, not bounded (%s)" % (sweep, series, r["knob"], r["value"], k,
                                                                         r[k]))
     print("%d runs, %.0f s of tsunagi, %.0f s in all; outputs in %s" % (runner.count, runner.wall,
                                                                       time.monotonic() - started, out))
@@ -567,9 +598,9 @@ def main():
         print("NOTE: %s %s %g: the accepted guarded run's monitor.csv differs from the unguarded run's"
               % (r["sweep"], r["series"], r["value"]))
     if failed:
-        print("FAILED: runs the guard accepts blow up:\n  " + "\n  ".join(failed))
+        print("FAILED: runs the guard accepts blow up or fail:\n  " + "\n  ".join(failed))
         return 1
-    print("PASSED: no run the guard accepts blows up")
+    print("PASSED: no run the guard accepts blows up or fails")
     return 0
 
 
