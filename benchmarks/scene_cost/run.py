@@ -58,7 +58,9 @@ def run_variant(binary, extra, out, end_time):
         rss_kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", f.read()).group(1))
     coupled = summary["coupled"]
     memory = summary.get("memory", {})
-    particle_steps = coupled["dem_steps"] * coupled["particles"]
+    # (The binary from before the heat code has no dem_steps: its interval is fixed.)
+    dem_steps = coupled.get("dem_steps", coupled["gas_steps"] * coupled["dem_steps_per_gas_step"])
+    particle_steps = dem_steps * coupled["particles"]
     return dict(step_wall_time_s=coupled["step_wall_time_s"], particle_steps=particle_steps,
                 time_per_particle_step=coupled["step_wall_time_s"] / particle_steps,
                 particles=coupled["particles"],
