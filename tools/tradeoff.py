@@ -35,7 +35,10 @@ Measured over the window t >= --average-from, for each run:
     of cells containing that height, averaged over the outputs in the window (and over the
     depth in 3D), compared by relative L2 norm with the reference (on the reference's cells;
     a run on another grid is interpolated linearly across the bed first);
-  - wall time of the run (summary.json wall_time_s) and speed-up = reference / run.
+  - wall time of the run (summary.json wall_time_s), its CPU time (all ranks, from the
+    operating system: on a machine shared with other work the wall time of the same run
+    varies by tens of per cent, the CPU time much less) and speed-up = reference / run in
+    CPU time (in wall time for runs that have no CPU time recorded).
 Errors are relative to the reference's value. The reference's own statistical uncertainty is
 given too: the standard error of the window means of pressure drop and bed height from
 batch means (8 batches), relative: an error below it is noise, not the knob.
@@ -48,6 +51,7 @@ import glob
 import json
 import math
 import os
+import resource
 import shlex
 import subprocess
 import sys
@@ -150,9 +154,15 @@ def run_case(args, label, extra):
                 return out, None
     os.makedirs(out, exist_ok=True)
     print("  %-28s %s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)"), flush=True)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     with open(os.path.join(out, "tradeoff_log.txt"), "w") as f:
         f.write(result.stdout)
+    # CPU time of the run (all its ranks: mpiexec waits for them), which other work on the
+    # machine changes far less than the wall time.
+    with open(os.path.join(out, "tradeoff_cpu_s.txt"), "w") as f:
+        f.write("%r\n" % (after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime))
     if result.returncode != 0:
         lines = [line for line in result.stdout.splitlines() if line.strip()]
         message = next((line for line in lines if "tsunagi:" in line or "ERROR:" in line), lines[-1] if lines else "")
@@ -200,7 +210,9 @@ def measure(out, args):
     dp = monitor["pressure_drop"][w]
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    m = dict(wall_time_s=summary["wall_time_s"], dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
+    cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
+    cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
+    m = dict(wall_time_s=summary["wall_time_s"], cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=batch_error(dp), steps=summary["steps"])
     box = plotlib.scene_box(out)
     options = plotlib.read_case_options(out)
@@ -312,14 +324,20 @@ def main():
         row = dict(knob=name, value=value, status="ok" if not failure else failure)
         if m is not None:
             row["wall_time_s"] = m["wall_time_s"]
-            row["speed_up"] = ref["wall_time_s"] / m["wall_time_s"]
+            row["cpu_time_s"] = m["cpu_time_s"]
+            # From the CPU times where both runs have them (runs of an older tradeoff.py do
+            # not), else from the wall times.
+            row["speed_up_by"] = "cpu" if m["cpu_time_s"] and ref["cpu_time_s"] else "wall"
+            row["speed_up"] = (ref["cpu_time_s"] / m["cpu_time_s"] if row["speed_up_by"] == "cpu"
+                               else ref["wall_time_s"] / m["wall_time_s"])
+            row["wall_speed_up"] = ref["wall_time_s"] / m["wall_time_s"]
             for key, _ in METRICS:
                 row[key] = m[key]
                 row[key + "_error"] = m[key] / ref[key] - 1 if ref[key] else float("nan")
             for i, h in enumerate(heights):
                 row["profile%d_error" % (i + 1)] = profile_error(m, ref, h)
         rows.append(row)
-    fields = ["knob", "value", "status", "wall_time_s", "speed_up"] + \
+    fields = ["knob", "value", "status", "wall_time_s", "cpu_time_s", "speed_up", "speed_up_by", "wall_speed_up"] + \
              [k for key, _ in METRICS for k in (key, key + "_error")] + ["profile1_error", "profile2_error"]
     with open(os.path.join(args.work, "tradeoff.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
@@ -336,18 +354,22 @@ def main():
                  ref["dp_std"], ref["bed_height"],
                  "%.2f %%" % (100 * ref["bed_height_se"] / ref["bed_height"]) if not math.isnan(ref["bed_height_se"])
                  else "n/a", ref["dp_frequency"], ref["wall_time_s"], heights[0], heights[1]), "",
-             "| knob | value | speed-up | mean dp | std dp | bed height | frequency | profile 1 | profile 2 | "
-             "dp and height within %g %% |" % (100 * criterion), "|---|---|---|---|---|---|---|---|---|---|"]
+             "| knob | value | wall time (s) | CPU time (s) | speed-up | mean dp | std dp | bed height | frequency | "
+             "profile 1 | profile 2 | dp and height within %g %% |" % (100 * criterion),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] != "ok":
-            lines.append("| %s | %s | %s |  |  |  |  |  |  |  |" % (r["knob"], r["value"], r["status"]))
+            lines.append("| %s | %s | %s |  |  |  |  |  |  |  |  |  |" % (r["knob"], r["value"], r["status"]))
             continue
         within = abs(r["dp_mean_error"]) <= criterion and abs(r["bed_height_error"]) <= criterion
-        lines.append("| %s | %s | %.2f | %s | %s | %s | %s | %.1f %% | %.1f %% | %s |" % (
-            r["knob"], r["value"], r["speed_up"], pct(r["dp_mean_error"]), pct(r["dp_std_error"]),
+        lines.append("| %s | %s | %.1f | %s | %.2f%s | %s | %s | %s | %s | %.1f %% | %.1f %% | %s |" % (
+            r["knob"], r["value"], r["wall_time_s"], "%.1f" % r["cpu_time_s"] if r["cpu_time_s"] else "n/a",
+            r["speed_up"], "" if r["speed_up_by"] == "cpu" else " (wall)", pct(r["dp_mean_error"]), pct(r["dp_std_error"]),
             pct(r["bed_height_error"]), pct(r["dp_frequency_error"]), 100 * r["profile1_error"],
             100 * r["profile2_error"], "yes" if within else "no"))
     lines.append("")
+    lines.append("Speed-up: from the CPU times of the run and the reference (all ranks), or from the wall times "
+                 "where a run has no CPU time recorded (marked wall).")
     lines.append("Errors relative to the reference; profiles: relative L2 difference of the time-averaged solid "
                  "fraction across the bed. Command: `/usr/bin/python3 tools/tradeoff.py %s`" %
                  " ".join(shlex.quote(a) for a in sys.argv[1:]))
