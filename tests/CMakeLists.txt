@@ -6,7 +6,7 @@ set(TSUNAGI_TEST_ENV
 add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp
                           unit/test_limiters.cpp unit/test_contact.cpp unit/test_sources.cpp
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
-                          unit/test_interpolation.cpp unit/test_heat_transfer.cpp)
+                          unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)

@@ -2,6 +2,7 @@
 
 #include "fluid/stencil.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tsunagi::fluid {
@@ -33,20 +34,34 @@ int tangentialAxes(int dim, int axis, int out[2]) {
 }
 } // namespace
 
-std::array<double, 3> SideCondition::velocityAt(int dim, int axis, double x, double y, double z,
-                                                double t) const {
+std::array<double, 3> SideCondition::velocityAt(int dim, int axis, double x, double y, double z, double t,
+                                                const double *face_size) const {
   if (type != BoundaryType::Inlet && type != BoundaryType::Moving) return {0, 0, 0};
+  // Share of the point (0 or 1) or of the face (by length along each tangential axis) that
+  // lies in the jet patch.
+  double in_jet = 0.0;
   if (has_jet) {
     const double p[3] = {x, y, z};
     int tangential[2] = {0, 0};
     const int n = tangentialAxes(dim, axis, tangential);
-    bool inside = std::fabs(p[tangential[0]] - jet_centre[0]) <= 0.5 * jet_width;
-    if (n == 2 && jet_depth > 0)
-      inside = inside && std::fabs(p[tangential[1]] - jet_centre[1]) <= 0.5 * jet_depth;
-    if (inside) return {jet_velocity[0], jet_velocity[1], jet_velocity[2]};
+    const double half[2] = {0.5 * jet_width, n == 2 && jet_depth > 0 ? 0.5 * jet_depth : INFINITY};
+    in_jet = 1.0;
+    for (int c = 0; c < n; ++c) {
+      const double offset = p[tangential[c]] - jet_centre[(size_t)c];
+      if (std::isinf(half[c])) continue; // a slot: the whole second axis
+      if (!face_size) {
+        if (std::fabs(offset) > half[c]) in_jet = 0.0;
+        continue;
+      }
+      const double h = face_size[tangential[c]];
+      const double covered = std::min(offset + 0.5 * h, half[c]) - std::max(offset - 0.5 * h, -half[c]);
+      in_jet *= std::clamp(covered / h, 0.0, 1.0);
+    }
   }
   const double factor = profile.empty() ? 1.0 : profile.evaluate(x, y, z, t);
-  return {factor * velocity[0], factor * velocity[1], factor * velocity[2]};
+  std::array<double, 3> v;
+  for (int a = 0; a < 3; ++a) v[(size_t)a] = in_jet * jet_velocity[(size_t)a] + (1.0 - in_jet) * factor * velocity[(size_t)a];
+  return v;
 }
 
 bool BoundaryConditions::hasOutlet(int dim) const {
@@ -207,7 +222,9 @@ void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double 
       std::array<PetscInt, 3> p = {i, j, k};
       const double x = grid.facePosition(d, 0, i), y = grid.facePosition(d, 1, j),
                    z = dim == 3 ? grid.facePosition(d, 2, k) : 0.0;
-      const double value = side.velocityAt(dim, d, x, y, z, time)[d];
+      // The mean over the face (a jet by the share of the face it covers: its flux is kept).
+      const double size[3] = {grid.spacing(0), grid.spacing(1), dim == 3 ? grid.spacing(2) : 1.0};
+      const double value = side.velocityAt(dim, d, x, y, z, time, size)[d];
       u(p) = side.superficial && eps ? value / faceVoidFraction(*eps, p, d) : value;
     });
   }

@@ -40,8 +40,13 @@ struct SideCondition {
   bool fixesNormalVelocity() const {
     return type != BoundaryType::Outlet && type != BoundaryType::Periodic;
   }
-  // Velocity imposed at a point of this side (axis `axis`) at time t.
-  std::array<double, 3> velocityAt(int dim, int axis, double x, double y, double z, double t) const;
+  // Velocity imposed at a point of this side (axis `axis`) at time t. With `face_size` (the
+  // face's extent along each axis, m), the mean over a boundary face centred there: a jet
+  // patch then counts with the share of the face it covers, so that the jet's volume flux
+  // is the same on any grid (a jet narrower than a cell, or off the face centres, is spread
+  // over the faces it overlaps instead of being missed by their centres).
+  std::array<double, 3> velocityAt(int dim, int axis, double x, double y, double z, double t,
+                                   const double *face_size = nullptr) const;
 };
 
 struct BoundaryConditions {
