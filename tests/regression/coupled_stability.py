@@ -24,8 +24,9 @@
      step than the fixed case's 12, which are within the limit (measured 11; summary.json);
    - the semi-implicit case with model B (-coupling_model B: the gas takes -grad p, the
      particles the drag / eps and no pressure gradient): momentum as above, within 1e-10;
-   - explicit at the same step is refused before it starts, with a message that names the
-     limit and -coupling_scheme semi_implicit.
+   - explicit at the same step is refused at its first step (the drag limit is known once the
+     drag has been evaluated), with a message that names the limit and -coupling_scheme
+     semi_implicit.
    - a gas step of 6 ms, longer than the particles' drag relaxation time m_p/beta_p (about
      4 ms): semi-implicit (the particles' drag held over the step) is refused at its first
      step with the limit named; implicit runs it, bounded.
