@@ -66,37 +66,6 @@ ROOT = plotlib.ROOT
 KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction")
 
 
-def read_options_file(path):
-    """[(name, value or None)] of an options file: '-name value' per line, '#' comments."""
-    options = []
-    with open(path) as f:
-        for line in f:
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = shlex.split(line)
-            i = 0
-            while i < len(parts):
-                name = parts[i]
-                if not name.startswith("-"):
-                    raise SystemExit("%s: cannot read '%s'" % (path, line))
-                if i + 1 < len(parts) and not (parts[i + 1].startswith("-") and not is_number(parts[i + 1])):
-                    options.append((name, parts[i + 1]))
-                    i += 2
-                else:
-                    options.append((name, None))
-                    i += 1
-    return options
-
-
-def is_number(text):
-    try:
-        float(text.split(",")[0])
-        return True
-    except ValueError:
-        return False
-
-
 def parse_knob(text):
     if "=" not in text:
         raise SystemExit("--knob %s: give NAME=v1,v2,..." % text)
@@ -213,10 +182,10 @@ def measure(out, args):
     cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
     m = dict(wall_time_s=summary["wall_time_s"], cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
-             dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=batch_error(dp), steps=summary["steps"])
+             dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=batch_error(dp))
     box = plotlib.scene_box(out)
     options = plotlib.read_case_options(out)
-    vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else int(args.vertical)
+    vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else args.vertical
     heights = []
     for path in plotlib.particle_files(out):
         if output_time(path) < args.average_from - 1e-12:
@@ -287,7 +256,7 @@ def main():
     parser.add_argument("--knob", action="append", default=[], help="NAME=v1,v2,... (repeatable)")
     parser.add_argument("--option", action="append", default=[], help='"-name value" added to every run')
     parser.add_argument("--profile-heights", default=None, help="two heights above the bottom (m), comma-separated")
-    parser.add_argument("--vertical", default="1", help="vertical axis of a 3D case (0, 1, 2; default 1)")
+    parser.add_argument("--vertical", type=int, default=1, help="vertical axis of a 3D case (0, 1, 2; default 1)")
     parser.add_argument("--criterion", default="0.05", help="error line drawn on the plot (default 0.05)")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"))
@@ -311,7 +280,6 @@ def main():
         heights = [float(h) for h in args.profile_heights.split(",")]
     else:
         heights = [0.25 * ref["bed_height"], 0.5 * ref["bed_height"]]
-    rows = [dict(knob="reference", value="", status="ok", **{k: ref[k] for k in ("wall_time_s",)})]
     measured = [("reference", "", ref, None)]
     for name, values in knobs:
         for value in values:

@@ -165,10 +165,13 @@ def read_monitor(run_dir):
 
 
 def particle_outputs(run_dir):
-    import glob
     import h5py
+    try:
+        paths = common.field_files(run_dir, "particles")
+    except common.TsunagiFailed:  # a run that stopped before its first output
+        paths = []
     out = []
-    for path in sorted(glob.glob(os.path.join(run_dir, "particles_[0-9]*.h5"))):
+    for path in paths:
         with h5py.File(path, "r") as f:
             out.append({k: np.array(f[k], dtype=float) for k in ("position", "radius", "mass", "velocity")})
     return out

@@ -1118,10 +1118,9 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 
 std::size_t DemSolver::memoryBytes() const {
   return store_.bytes(set_.local) + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
-         bytesOf(box_candidates_) + bytesOf(pair_history_.state) + bytesOf(pair_history_.touching) +
-         bytesOf(plane_history_.state) + bytesOf(plane_history_.touching) + bytesOf(box_history_.state) +
-         bytesOf(box_history_.touching) + bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) +
-         bytesOf(ghosted_temperature_) + bytesOf(heat_rate_) + bytesOf(conductance_sum_);
+         bytesOf(box_candidates_) + pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() +
+         bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) +
+         bytesOf(heat_rate_) + bytesOf(conductance_sum_);
 }
 
 PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {

@@ -156,6 +156,7 @@ private:
   struct CandidateHistory {
     std::vector<PetscReal> state;
     std::vector<char> touching;
+    std::size_t bytes() const { return state.capacity() * sizeof(PetscReal) + touching.capacity(); }
     void reset(size_t candidates, PetscInt width) {
       state.assign(candidates * (size_t)width, 0.0);
       touching.assign(width > 0 ? candidates : 0, 0);

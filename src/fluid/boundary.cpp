@@ -218,12 +218,12 @@ void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double 
     IndexBox face = box;
     face.lo[d] = b;
     face.hi[d] = b + 1;
+    // The mean over each face (a jet by the share of the face it covers: its flux is kept).
+    const double size[3] = {grid.spacing(0), grid.spacing(1), dim == 3 ? grid.spacing(2) : 1.0};
     forEachIndex(face, [&](PetscInt i, PetscInt j, PetscInt k) {
       std::array<PetscInt, 3> p = {i, j, k};
       const double x = grid.facePosition(d, 0, i), y = grid.facePosition(d, 1, j),
                    z = dim == 3 ? grid.facePosition(d, 2, k) : 0.0;
-      // The mean over the face (a jet by the share of the face it covers: its flux is kept).
-      const double size[3] = {grid.spacing(0), grid.spacing(1), dim == 3 ? grid.spacing(2) : 1.0};
       const double value = side.velocityAt(dim, d, x, y, z, time, size)[d];
       u(p) = side.superficial && eps ? value / faceVoidFraction(*eps, p, d) : value;
     });

@@ -8,7 +8,8 @@
      swarm's fields alone are 536 B with 12 history slots of a 3-real tangential spring:
      a report of less is wrong, of much more a leak);
    - the heap increase of the whole run, from N to 4 N, grows by the particle data's
-     bytes within 20 %: the accounted containers are what a particle costs;
+     bytes within 10 % (measured 2 %; leaving the neighbour list out of the count, 15 % of
+     it, fails this): the accounted containers are what a particle costs;
    - a gas-only cavity at 128^2 and 256^2 cells: bytes per cell agree within 25 % (PETSc's
      Vecs, the pressure matrix and hypre's hierarchy scale with the cells; what does not,
      about 2 MB of DMs and solver set-up, is in the per-cell figure too, 3 kB a cell at
@@ -37,9 +38,13 @@ EXAMPLE = os.path.join(ROOT, "examples", "tsuji1993_jet.opts")
 TRADEOFF = os.path.join(ROOT, "tools", "tradeoff.py")
 
 
-def memory(run):
+def summary(run):
     with open(os.path.join(run, "summary.json")) as f:
-        return json.load(f)["memory"]
+        return json.load(f)
+
+
+def memory(run):
+    return summary(run)["memory"]
 
 
 def pour(args, name, height):
@@ -55,11 +60,8 @@ def main():
     started = time.monotonic()
     checks = common.Checks()
     # 1. Particles at two sizes.
-    small, large = memory(pour(args, "pour_small", 0.025)), memory(pour(args, "pour_large", 0.1))
-    with open(os.path.join(args.work, "pour_small", "summary.json")) as f:
-        n_small = json.load(f)["particles"]["count"]
-    with open(os.path.join(args.work, "pour_large", "summary.json")) as f:
-        n_large = json.load(f)["particles"]["count"]
+    pours = [summary(pour(args, name, height)) for name, height in (("pour_small", 0.025), ("pour_large", 0.1))]
+    (small, n_small), (large, n_large) = [(s["memory"], s["particles"]["count"]) for s in pours]
     print("  pour: %d particles %.0f B each (heap +%.2f MB), %d particles %.0f B each (heap +%.2f MB)" % (
         n_small, small["bytes_per_particle"], small["heap_increase_bytes"] / 1e6, n_large,
         large["bytes_per_particle"], large["heap_increase_bytes"] / 1e6))
@@ -70,7 +72,7 @@ def main():
     grown_heap = large["heap_increase_bytes"] - small["heap_increase_bytes"]
     grown_particles = large["particle_bytes"] - small["particle_bytes"]
     checks.less("heap growth N -> 4 N against the particle data's growth: relative difference",
-                abs(grown_heap / grown_particles - 1), 0.20)
+                abs(grown_heap / grown_particles - 1), 0.10)
     # 1b. Gas at two sizes.
     cells = {}
     for n in (128, 256):
