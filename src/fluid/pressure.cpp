@@ -57,10 +57,34 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(PCSetType(pc, PCHYPRE));
   PetscCall(PCHYPRESetType(pc, "boomeramg"));
   PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(configureSingularAmg());
   PetscCall(KSPGetTolerances(ksp_, &rtol_, &atol_, nullptr, nullptr));
   PetscCheck(rebuild_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "PressureSolver: rebuild_every must be >= 1");
   rebuild_every_ = rebuild_every;
   PetscCall(configureMultigrid());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PressureSolver::configureSingularAmg() {
+  PC pc;
+  PetscBool is_hypre, given;
+  PetscFunctionBeginUser;
+  if (!null_space_) PetscFunctionReturn(0);
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCHYPRE, &is_hypre));
+  if (!is_hypre) PetscFunctionReturn(0);
+  // Without an outlet the operator is singular, and so is BoomerAMG's coarsest matrix: its
+  // default direct solve there returns a round-off null-space component of either sign,
+  // which CG finds indefinite (DIVERGED_INDEFINITE_PC) on a fully periodic box depending on
+  // the last bits of ε. Smoothing on the coarsest level instead is well defined. Only
+  // PCHYPRE's options reach this setting; set it there unless the user gave it, and remove
+  // it again so that it is not taken for the user's.
+  const char *name = "-fluid_pressure_pc_hypre_boomeramg_relax_type_coarse";
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, name, &given));
+  if (given) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsSetValue(nullptr, name, "symmetric-SOR/Jacobi"));
+  PetscCall(PCSetFromOptions(pc));
+  PetscCall(PetscOptionsClearValue(nullptr, name));
   PetscFunctionReturn(0);
 }
 

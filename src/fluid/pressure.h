@@ -72,6 +72,8 @@ public:
   PetscErrorCode readCheckpoint(CheckpointReader &file);
 
 private:
+  // Coarsest-level smoothing for BoomerAMG on a singular (outlet-free) operator.
+  PetscErrorCode configureSingularAmg();
   PetscErrorCode configureMultigrid();
   // The next assemble() sets the preconditioner up: the set-up's, then every rebuild_every_.
   bool rebuildsNext() const { return assemblies_ <= 1 || (assemblies_ - 1) % rebuild_every_ == 0; }
