@@ -210,7 +210,8 @@ public:
     particles.set("count", d.particles).set("final_kinetic_energy", d.kinetic_energy)
         .set("step_wall_time_s", clock_.seconds)
         .set("particle_steps_per_s",
-             clock_.seconds > 0 ? (double)d.particles * (double)clock_.steps / clock_.seconds : 0.0);
+             clock_.seconds > 0 ? (double)d.particles * (double)clock_.steps / clock_.seconds : 0.0)
+        .set("neighbor_list_builds", dem_.listBuilds()).set("mean_skin_m", dem_.meanSkin());
     summary->set("particles", particles);
     PetscFunctionReturn(0);
   }
@@ -323,7 +324,8 @@ public:
         .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)solver_.demSteps() / (double)clock_.steps : 0.0)
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
-        .set("output_wall_time_s", output_time_);
+        .set("output_wall_time_s", output_time_)
+        .set("neighbor_list_builds", solver_.dem().listBuilds()).set("mean_skin_m", solver_.dem().meanSkin());
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
   }

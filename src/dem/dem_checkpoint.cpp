@@ -2,7 +2,7 @@
 //
 // Bit-for-bit continuation needs more than the particles: the force loop sums in the order
 // of the neighbour list, which was built from the positions at the last build, and the next
-// build comes when some particle has moved half the skin from there. So the checkpoint
+// build comes when some particle has moved half that build's skin from there. So the checkpoint
 // keeps each rank's particles in their order with those reference positions, and a restart
 // on the same ranks rebuilds the ghosts and lists from the reference positions (the same
 // lists, the same ghost shifts), then puts the current positions back.
@@ -38,6 +38,7 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
                                         external_forcing_ ? 1.0 : 0.0, (double)decomposition_->blocks(0),
                                         (double)decomposition_->blocks(1), (double)decomposition_->blocks(2)}));
   PetscCall(file.writeValues("next_id", {(double)store_.nextId()}));
+  PetscCall(file.writeValues("neighbor_skin", {skin_}));
   PetscCall(file.writeRankValues("position", asReals(set_.position, 3 * n)));
   PetscCall(file.writeRankValues("reference_position", asReals(reference_positions_, 3 * n)));
   PetscCall(file.writeRankValues("velocity", asReals(set_.velocity, 3 * n)));
@@ -92,6 +93,11 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
              layout[4] != 0 ? "" : " no", dim_, (int)K,
              (int)W, (int)scalar_fields_.size(), external_forcing_ ? "" : " no");
   PetscCall(file.readValues("next_id", &next_id, 1));
+  // The skin of the last build: the lists rebuilt from it are that build's, and the next
+  // build comes when the particles have moved half of it.
+  std::vector<double> skin;
+  PetscCall(file.readValues("neighbor_skin", &skin, 1));
+  skin_ = std::clamp(skin[0], skin_min_, skin_max_);
   // The same blocks on the same ranks: each rank reads its own particles back in order.
   bool same_layout = file.sameRanks();
   for (int a = 0; a < 3; ++a) same_layout = same_layout && layout[(size_t)(5 + a)] == decomposition_->blocks(a);

@@ -174,7 +174,9 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   for (int a = 0; a < 3; ++a) gravity_[a] = g[a];
   if (dim_ == 2) gravity_[2] = 0;
   PetscCall(options.getReal("-dem_skin", 0.0, "m",
-                            "neighbour-list skin (0: a tenth of the largest diameter)", &skin_, Bound::nonNegative()));
+                            "neighbour-list skin (0: chosen at each list build from the fastest particle and the "
+                            "step, between a tenth and half of the largest diameter)",
+                            &skin_fixed_, Bound::nonNegative()));
   PetscCall(options.getReal("-dem_dt_fraction", dt_fraction_, "",
                             "largest time step as a fraction of the shortest contact time", &dt_fraction_,
                             Bound::leftOpen(0, 0.2)));
@@ -307,7 +309,10 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
       p.mass = 4.0 / 3.0 * pi * s.radius * s.radius * s.radius * materials_[(size_t)s.species].density;
       particles->push_back(p);
     }
-  if (skin_ == 0) skin_ = 0.2 * r_max;
+  r_max_ = r_max;
+  // The ghost width is fixed at the smallest skin until the decomposition is known; then
+  // fitSkinRange() widens it as far as the blocks allow.
+  skin_min_ = skin_max_ = skin_ = skin_fixed_ > 0 ? skin_fixed_ : 0.2 * r_max;
   ghost_width_ = 2 * r_max + skin_;
   PetscFunctionReturn(0);
 }
@@ -331,6 +336,7 @@ PetscErrorCode DemSolver::createDecomposition(OptionRegistry &options, const Dem
     decomposition_ = std::make_unique<Decomposition>(
         dim_, std::array<double, 3>{box_.lo[0], box_.lo[1], box_.lo[2]},
         std::array<double, 3>{box_.hi[0], box_.hi[1], box_.hi[2]}, embedding.ranges);
+    fitSkinRange();
     PetscFunctionReturn(0);
   }
   std::vector<PetscInt> requested;
@@ -354,6 +360,56 @@ PetscErrorCode DemSolver::createDecomposition(OptionRegistry &options, const Dem
   decomposition_ = std::make_unique<Decomposition>(
       dim_, std::array<double, 3>{box_.lo[0], box_.lo[1], box_.lo[2]},
       std::array<double, 3>{box_.hi[0], box_.hi[1], box_.hi[2]}, ranges);
+  fitSkinRange();
+  PetscFunctionReturn(0);
+}
+
+void DemSolver::fitSkinRange() {
+  if (skin_fixed_ > 0) return;
+  // Up to half the largest diameter where every block cut or periodic along an axis stays
+  // at least the ghost width d_max + skin wide (and a periodic length twice that), so the
+  // adaptive skin never changes which decompositions are accepted.
+  double largest = r_max_;
+  for (int a = 0; a < dim_; ++a) {
+    const int blocks = decomposition_->blocks(a);
+    double smallest = INFINITY;
+    for (int b = 0; b < blocks; ++b) {
+      int block[3] = {0, 0, 0};
+      block[a] = b;
+      double lo[3], hi[3];
+      decomposition_->blockBounds(block, lo, hi);
+      smallest = std::min(smallest, hi[a] - lo[a]);
+    }
+    if (blocks > 1 || box_.periodic[a]) largest = std::min(largest, smallest - 2 * r_max_);
+    if (box_.periodic[a]) largest = std::min(largest, 0.5 * (box_.hi[a] - box_.lo[a]) - 2 * r_max_);
+  }
+  skin_max_ = std::max(skin_min_, largest);
+  ghost_width_ = 2 * r_max_ + skin_max_;
+}
+
+PetscErrorCode DemSolver::chooseSkin(double dt) {
+  PetscFunctionBeginUser;
+  if (skin_fixed_ > 0 || !(dt > 0)) {
+    skin_ = skin_min_;
+    PetscFunctionReturn(0);
+  }
+  // A list lasts until the fastest particle has moved half the skin: give it about
+  // kStepsPerBuild steps at the fastest particle's speed. A build (migration, re-sort, list,
+  // histories) costs as much as several force evaluations, and a wider skin only adds
+  // candidate pairs whose distance is checked and found too large; a tenth of a diameter
+  // rebuilt every two or three steps, as soft contacts gave, spent a third of the DEM time
+  // in builds.
+  constexpr double kStepsPerBuild = 20;
+  double fastest2 = 0;
+  for (PetscInt q = 0; q < set_.local; ++q) {
+    double v2 = 0;
+    for (int c = 0; c < 3; ++c) v2 += set_.velocity[3 * q + c] * set_.velocity[3 * q + c];
+    if (!(v2 <= fastest2)) fastest2 = v2; // NaN too: the skin then falls back to the smallest
+  }
+  // The same skin on every rank: a ghost's owner tests its moves against it.
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &fastest2, 1, MPI_DOUBLE, MPI_MAX, comm_));
+  const double wanted = 2 * kStepsPerBuild * std::sqrt(fastest2) * dt;
+  skin_ = std::isfinite(wanted) ? std::clamp(wanted, skin_min_, skin_max_) : skin_min_;
   PetscFunctionReturn(0);
 }
 
@@ -439,7 +495,7 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
                           embedding.external_force, scalar_fields_));
   PetscCall(store_.add(particles, *decomposition_));
   PetscCall(store_.readInto(&set_));
-  PetscCall(rebuild());
+  PetscCall(rebuild(0.0));
   // The first forces now, so that a problem they reveal (too few history slots) stops the
   // run before it writes anything.
   PetscCall(computeForces(0.0));
@@ -677,8 +733,9 @@ void DemSolver::wrapPeriodic(PetscReal *position, PetscInt n) const {
   }
 }
 
-PetscErrorCode DemSolver::rebuild() {
+PetscErrorCode DemSolver::rebuild(double dt) {
   PetscFunctionBeginUser;
+  PetscCall(chooseSkin(dt));
   PetscCall(storeHistories()); // the slots carry it through migration and the re-sort
   PetscCall(migrateAndSort());
   PetscCall(buildLists());
@@ -722,6 +779,8 @@ PetscErrorCode DemSolver::buildLists() {
   }
   const PetscInt n = set_.total();
   buildNeighborList(set_.position.data(), set_.radius.data(), (int)n, search, skin_, &neighbors_);
+  ++list_builds_;
+  skin_sum_ += skin_;
   // Keep each contact once in the whole run: pairs of owned particles, and an owned
   // particle with a ghost when the owned one has the smaller id (the ghost's owner skips
   // the mirror pair). Ghost rows (pairs of two ghosts) are dropped.
@@ -1260,7 +1319,7 @@ PetscErrorCode DemSolver::step(PetscReal dt) {
   for (PetscInt q = 0; q < 3 * a.local; ++q) a.position[q] += dt * a.velocity[q];
   bool rebuild_now;
   PetscCall(rebuildNeeded(&rebuild_now));
-  if (rebuild_now) PetscCall(rebuild());
+  if (rebuild_now) PetscCall(rebuild(dt));
   else PetscCall(halo_.updateGhosts(&a));
   // Conduction from the temperatures at the step's start, through the contacts at its end
   // (the contacts the force loop has just found).

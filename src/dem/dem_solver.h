@@ -131,6 +131,10 @@ public:
   // Particles in the box at the last list build (cached: no MPI).
   PetscInt particleCount() const { return particle_count_; }
   PetscInt localParticleCount() const { return set_.local; }
+  // Neighbour-list builds in this run (the first at set-up or restart included) and the
+  // mean skin they used, m.
+  PetscInt listBuilds() const { return list_builds_; }
+  double meanSkin() const { return list_builds_ > 0 ? skin_sum_ / (double)list_builds_ : skin_; }
   // Bytes the particle data hold on this rank (core/memory.h): the store's swarm, the
   // working set with its ghosts, the neighbour list, contact candidates and histories, the
   // force loop's records and the heat arrays.
@@ -186,7 +190,13 @@ private:
   // Wraps periodic positions, migrates, orders the owned particles by cell, rebuilds the
   // ghosts and the neighbour list: the contact histories into the slots, migrateAndSort(),
   // buildLists().
-  PetscErrorCode rebuild();
+  // `dt` the step being taken (0 before the first), from which the skin is chosen.
+  PetscErrorCode rebuild(double dt);
+  // The skin of the next build: -dem_skin if given, else from the fastest particle's speed
+  // and `dt`, within [skin_min_, skin_max_]; the same on every rank.
+  PetscErrorCode chooseSkin(double dt);
+  // The largest adaptive skin the decomposition's blocks allow, and the ghost width with it.
+  void fitSkinRange();
   // The owned particles (with their history slots) wrapped, migrated and sorted by cell.
   PetscErrorCode migrateAndSort();
   // Ghosts, neighbour list and wall candidates from the current positions, the candidates'
@@ -253,7 +263,12 @@ private:
   PetscInt history_width_ = 0;  // reals of state per contact: tangential spring, rolling spring
   PetscInt rolling_offset_ = 0; // where the rolling spring starts in a slot's state
   std::array<double, 3> gravity_ = {0, -9.81, 0};
-  double skin_ = 0, dt_fraction_ = contact_time_fraction, impact_speed_ = 1.0;
+  // The skin of the current list (skin_), the -dem_skin value (0: adaptive) and the range
+  // the adaptive skin keeps to; r_max_ the largest particle radius.
+  double skin_ = 0, skin_fixed_ = 0, skin_min_ = 0, skin_max_ = 0, r_max_ = 0;
+  PetscInt list_builds_ = 0;
+  double skin_sum_ = 0;
+  double dt_fraction_ = contact_time_fraction, impact_speed_ = 1.0;
   bool hold_ = false; // -dem_hold_particles: a fixed bed, nothing moves
   std::vector<PlaneWall> planes_; // box faces, then -dem_wall_planes
   std::vector<BoxWall> boxes_;

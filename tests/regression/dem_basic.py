@@ -12,10 +12,14 @@
    contacts) drifts < 1e-4 relative from the start at every output, and the momentum stays
    at its initial value to round-off (the pairs are found through periodic images).
 4. Gravity: a sphere falls freely for 0.1 s: y(t) = y0 - g t^2/2 to 1e-9 m.
+3b. The adaptive neighbour-list skin: soft spheres in the same box rebuild the list at least
+   1.5 times less often than with the smallest skin fixed, with a skin of at most half a
+   diameter, and end where the fixed-skin run ends (1e-7 m after 3000 steps).
 5. Oblique impact on a wall in gross sliding (v_t/v_n = 5 > 3.5 mu (1+e)): rigid-body
    theory gives v_t' = v_t - mu (1+e) v_n and spin R w' = (5/2) mu (1+e) v_n (Chung & Ooi
    2011, eq. for the sliding regime), within 1 %; the spin turns the way that rolls forward.
 """
+import json
 import os
 import random
 import time
@@ -36,7 +40,6 @@ def write_particles(path, rows):
 
 
 def last_particles(run_dir):
-    import h5py
     files = sorted(f for f in os.listdir(run_dir) if f.startswith("particles_") and f.endswith(".h5"))
     with h5py.File(os.path.join(run_dir, files[-1]), "r") as f:
         order = np.argsort(np.array(f["id"]))
@@ -132,6 +135,34 @@ def main():
     checks.less("periodic gas: particles outside the periodic box (0 = none)", 0 if inside else 1, 0.5)
     checks.less("periodic gas: particle count lost", count - len(p["id"]), 0.5)
 
+    # 3b. The adaptive skin: the same gas of soft spheres (E = 1 MPa: a 75 times longer step),
+    # where the step times the speed is a large share of the smallest skin (a tenth of the
+    # diameter). The default skin, chosen at each build for about 20 steps of the fastest
+    # particle, rebuilds the list less often than that smallest skin fixed (-dem_skin), and
+    # the two runs agree: every contact was found in both. (Round-off from the lists' other
+    # summation order grows to about 1e-9 m over these collisions; a missed contact shows
+    # as an overlap's worth, about 1e-5 m: the tolerance 1e-7 m lies between.)
+    soft = [("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+            ("-dem_domain", "0,0,0,%r,%r,%r" % (length, length, length)), ("-dem_periodic", "x,y,z"),
+            ("-gravity", "0,0,0"), ("-dem_restitution", "1"), ("-dem_dt_fraction", "0.02"),
+            ("-dem_contact_tangential", "none"), ("-dem_impact_speed", "3.5"), ("-max_steps", "3000"),
+            ("-end_time", "10"), ("-output_every", "10"), ("-dem_young", "1e6"), ("-dem_poisson", "0.2"),
+            ("-dem_density", "2800")]
+    smallest = 0.2 * radius
+    runs = {}
+    for label, extra in (("adaptive", []), ("fixed", [("-dem_skin", repr(smallest))])):
+        run = common.run_tsunagi(args.tsunagi, args.work, "soft_gas_" + label, soft + extra)
+        with open(os.path.join(run, "summary.json")) as f:
+            summary = json.load(f)["particles"]
+        runs[label] = (last_particles(run), 3000.0 / summary["neighbor_list_builds"], summary["mean_skin_m"])
+        print("  soft gas, %s skin: %.1f steps per list build, mean skin %.3g m (%.2f d)"
+              % (label, runs[label][1], runs[label][2], runs[label][2] / (2 * radius)))
+    checks.at_least("soft gas: steps per build, adaptive / fixed smallest skin", runs["adaptive"][1] / runs["fixed"][1], 1.5)
+    checks.less("soft gas: adaptive mean skin / d (at most 0.5)", runs["adaptive"][2] / (2 * radius), 0.5 + 1e-12)
+    checks.less("soft gas: fixed skin / smallest skin - 1", abs(runs["fixed"][2] / smallest - 1), 1e-12)
+    checks.less("soft gas: max |x_adaptive - x_fixed| after 3000 steps (m)",
+                float(np.abs(runs["adaptive"][0]["position"] - runs["fixed"][0]["position"]).max()), 1e-7)
+
     path = os.path.join(args.work, "fall.csv")
     write_particles(path, [(0.1, 0.15, 0.1, 0.005, 0, 0, 0)])
     run = common.run_tsunagi(args.tsunagi, args.work, "fall", [
@@ -152,7 +183,6 @@ def main():
         ("-dem_friction", repr(mu)), ("-dem_dt_fraction", "0.01"), ("-dem_impact_speed", "1"),
         ("-end_time", "0.002")] + GLASS)
     p = last_particles(run)
-    import h5py
     files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
     with h5py.File(os.path.join(run, files[-1]), "r") as f:
         spin = np.array(f["angular_velocity"])[0]
