@@ -4,7 +4,7 @@
   /usr/bin/python3 tools/tradeoff.py CASE.opts --work DIR --end-time T --average-from T0
       [--knob stiffness=0.1,0.01] [--knob interval=10,20] [--knob rtol=1e-4,1e-3]
       [--knob grid=0.5,2] [--knob projection=pcm,gaussian] [--knob dt_fraction=0.1]
-      [--knob=-ANY_OPTION=v1,v2] [--ranks N] [--option "-name value" ...] [--tsunagi BINARY]
+      [--knob=-ANY_OPTION=v1,v2] [--combine "stiffness=0.01 cfl=0.9"] [--jobs N] [--ranks N] [--option "-name value" ...] [--tsunagi BINARY]
 
 The reference is CASE.opts as written (with --option additions and the run-time options
 below). Each knob value is one run that differs from the reference in that knob alone:
@@ -18,7 +18,13 @@ below). Each knob value is one run that differs from the reference in that knob 
   rtol=x          -fluid_pressure_ksp_rtol x;
   projection=k    -coupling_projection k (pcm, divided, gaussian);
   dt_fraction=x   -dem_dt_fraction x (the DEM step as a fraction of the contact time);
+  cfl=x           -fluid_cfl x (the gas step's Courant number);
+  seed=n          -dem_seed n: another random initial packing and nothing else. Not a speed
+                  knob: its errors are the noise floor, what a chaotic bed's statistics over
+                  the window differ by between two equally valid runs;
   -OPTION=v       any option of the case, set to v.
+--combine "NAME=v NAME=v" makes one run with several knobs at once (knob "combined").
+--jobs N runs N cases at a time (the reference beside the others).
 Every run goes to DIR/<knob>_<value> (the reference to DIR/reference); a run already complete
 there (summary.json with status completed and the same command) is not run again, so a
 sweep can be extended or resumed.
@@ -51,10 +57,12 @@ import glob
 import json
 import math
 import os
-import resource
 import shlex
 import subprocess
 import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
 
 import h5py
 import numpy as np
@@ -63,7 +71,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib  # noqa: E402
 
 ROOT = plotlib.ROOT
-KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction")
+KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction", "cfl", "seed")
 
 
 def parse_knob(text):
@@ -102,10 +110,14 @@ def knob_options(name, value, resolved):
         return [("-coupling_projection", value)]
     if name == "dt_fraction":
         return [("-dem_dt_fraction", value)]
+    if name == "cfl":
+        return [("-fluid_cfl", value)]
+    if name == "seed":
+        return [("-dem_seed", value)]
     raise AssertionError(name)
 
 
-def run_case(args, label, extra):
+def case_command(args, label, extra):
     out = os.path.join(args.work, label)
     command = [args.tsunagi, "-options_file", os.path.abspath(args.case)]
     for name, value in args.extra_options + [("-end_time", repr(args.end_time))] + extra:
@@ -113,6 +125,13 @@ def run_case(args, label, extra):
     command += ["-output_dir", out, "-quiet"]
     if args.ranks > 1:
         command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe"] + command
+    return out, command
+
+
+def run_case(args, label, extra, started=None):
+    """Runs one case unless it is complete from before; (output folder, failure or None).
+    `started` (a threading.Event) is set once the run's case.opts exists (or it ended)."""
+    out, command = case_command(args, label, extra)
     summary_path = os.path.join(out, "summary.json")
     command_path = os.path.join(out, "tradeoff_command.txt")
     text = " ".join(shlex.quote(c) for c in command)
@@ -120,22 +139,33 @@ def run_case(args, label, extra):
         with open(command_path) as f, open(summary_path) as g:
             if f.read().strip() == text and json.load(g).get("status") == "completed":
                 print("  %-28s (done before)" % label, flush=True)
+                if started:
+                    started.set()
                 return out, None
     os.makedirs(out, exist_ok=True)
+    for path in (os.path.join(out, "case.opts"), summary_path, command_path):  # of a run that did not finish
+        if os.path.isfile(path):
+            os.remove(path)
     print("  %-28s %s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)"), flush=True)
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    with open(os.path.join(out, "tradeoff_log.txt"), "w") as f:
-        f.write(result.stdout)
-    # CPU time of the run (all its ranks: mpiexec waits for them), which other work on the
-    # machine changes far less than the wall time.
+    log_path = os.path.join(out, "tradeoff_log.txt")
+    with open(log_path, "w") as log:
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+        if started:
+            while process.poll() is None and not os.path.isfile(os.path.join(out, "case.opts")):
+                time.sleep(0.5)
+            started.set()
+        # CPU time of this run alone (all its ranks: mpiexec waits for them, and wait4 reports
+        # a process with its waited-for children), which other work on the machine changes
+        # far less than the wall time; with --jobs > 1 the runs share the machine.
+        _, status, usage = os.wait4(process.pid, 0)
+        process.returncode = os.waitstatus_to_exitcode(status)
     with open(os.path.join(out, "tradeoff_cpu_s.txt"), "w") as f:
-        f.write("%r\n" % (after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime))
-    if result.returncode != 0:
-        lines = [line for line in result.stdout.splitlines() if line.strip()]
+        f.write("%r\n" % (usage.ru_utime + usage.ru_stime))
+    if process.returncode != 0:
+        with open(log_path) as f:
+            lines = [line for line in f.read().splitlines() if line.strip()]
         message = next((line for line in lines if "tsunagi:" in line or "ERROR:" in line), lines[-1] if lines else "")
-        return out, "failed (exit %d): %s" % (result.returncode, message.strip()[:300])
+        return out, "failed (exit %d): %s" % (process.returncode, message.strip()[:300])
     with open(command_path, "w") as f:
         f.write(text + "\n")
     return out, None
@@ -258,6 +288,11 @@ def main():
     parser.add_argument("--profile-heights", default=None, help="two heights above the bottom (m), comma-separated")
     parser.add_argument("--vertical", type=int, default=1, help="vertical axis of a 3D case (0, 1, 2; default 1)")
     parser.add_argument("--criterion", default="0.05", help="error line drawn on the plot (default 0.05)")
+    parser.add_argument("--combine", action="append", default=[],
+                        help='"NAME=v NAME=v ...": one run with all these knob values (repeatable)')
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="runs at a time (default 1; more share the machine's cores, which slows each run's "
+                             "CPU time a little through shared memory bandwidth)")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"))
     parser.add_argument("--title", default=None)
@@ -269,24 +304,45 @@ def main():
         parts = shlex.split(text)
         args.extra_options.append((parts[0], parts[1] if len(parts) > 1 else None))
     knobs = [parse_knob(k) for k in args.knob]
+    # A combination: several knobs at one value each, in one run.
+    combos = []
+    for text in args.combine:
+        parts = [parse_knob(k) for k in text.split()]
+        if not parts or any(len(values) != 1 for _, values in parts):
+            raise SystemExit("--combine '%s': give NAME=v items with one value each, space-separated" % text)
+        combos.append([(name, values[0]) for name, values in parts])
     os.makedirs(args.work, exist_ok=True)
     print("tradeoff: reference %s, %g s simulated, averaged from %g s" % (args.case, args.end_time, args.average_from))
-    out, failure = run_case(args, "reference", [])
+    # The knobs' options come from the reference's resolved options (case.opts, written at
+    # its set-up), so the other runs can start beside it when --jobs > 1.
+    pool = ThreadPoolExecutor(max_workers=max(1, args.jobs))
+    started = threading.Event()
+    reference_run = pool.submit(run_case, args, "reference", [], started)
+    started.wait()
+    out = os.path.join(args.work, "reference")
+    if not os.path.isfile(os.path.join(out, "case.opts")):
+        raise SystemExit("the reference run failed: %s" % reference_run.result()[1])
+    resolved = plotlib.read_case_options(out)
+    planned = [(name, value, knob_options(name, value, resolved), "%s_%s" % (name.lstrip("-"), value))
+               for name, values in knobs for value in values]
+    for combo in combos:
+        extra = [option for name, value in combo for option in knob_options(name, value, resolved)]
+        planned.append(("combined", " ".join("%s=%s" % nv for nv in combo), extra,
+                        "+".join("%s_%s" % (name.lstrip("-"), value) for name, value in combo)))
+    runs = [pool.submit(run_case, args, label, extra) for _, _, extra, label in planned]
+    out, failure = reference_run.result()
     if failure:
         raise SystemExit("the reference run failed: %s" % failure)
-    resolved = plotlib.read_case_options(out)
     ref = measure(out, args)
     if args.profile_heights:
         heights = [float(h) for h in args.profile_heights.split(",")]
     else:
         heights = [0.25 * ref["bed_height"], 0.5 * ref["bed_height"]]
     measured = [("reference", "", ref, None)]
-    for name, values in knobs:
-        for value in values:
-            extra = knob_options(name, value, resolved)
-            label = "%s_%s" % (name.lstrip("-"), value)
-            out, failure = run_case(args, label, extra)
-            measured.append((name, value, measure(out, args) if not failure else None, failure))
+    for (name, value, _, _), run in zip(planned, runs):
+        out, failure = run.result()
+        measured.append((name, value, measure(out, args) if not failure else None, failure))
+    pool.shutdown()
     rows = []
     for name, value, m, failure in measured:
         row = dict(knob=name, value=value, status="ok" if not failure else failure)
@@ -338,6 +394,16 @@ def main():
     lines.append("")
     lines.append("Speed-up: from the CPU times of the run and the reference (all ranks), or from the wall times "
                  "where a run has no CPU time recorded (marked wall).")
+    unchanged = [r["value"] for r in rows if r["knob"] == "seed" and r["status"] == "ok" and
+                 all(r[key + "_error"] == 0 for key, _ in METRICS)]
+    if unchanged:
+        lines.append("**Seed %s changed nothing**: this case's particle source does not draw on -dem_seed (a lattice "
+                     "or a file), so those rows are no noise floor; perturb the packing another way." %
+                     ", ".join(unchanged))
+    if any(r["knob"] == "seed" for r in rows):
+        lines.append("Rows of knob seed differ from the reference in the random initial packing alone: their errors "
+                     "are the noise floor of these statistics over this window, below which no knob's error means "
+                     "anything.")
     lines.append("Errors relative to the reference; profiles: relative L2 difference of the time-averaged solid "
                  "fraction across the bed. Command: `/usr/bin/python3 tools/tradeoff.py %s`" %
                  " ".join(shlex.quote(a) for a in sys.argv[1:]))
@@ -351,7 +417,7 @@ def main():
 def draw(rows, criterion, args, path):
     plt = plotlib.plt
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    markers = dict(zip(["reference"] + list(KNOBS), "*ovs^Dp"))
+    markers = dict(zip(["reference"] + list(KNOBS) + ["combined"], "*ovs^Dp<>hP"))
     for ax, key, label in [(axes[0], "dp_mean_error", "mean pressure drop"),
                            (axes[1], "bed_height_error", "mean bed height")]:
         for r in rows:

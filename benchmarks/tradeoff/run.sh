@@ -12,8 +12,9 @@
 # WORKDIR/jet and WORKDIR/bed.
 #
 # usage: benchmarks/tradeoff/run.sh [WORKDIR]     (default /work/bench_tradeoff)
-# environment: CASES ["jet bed"], RANKS [1], END_TIME [3], AVERAGE_FROM [1],
-#              KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items), TSUNAGI
+# environment: CASES ["jet bed"], RANKS [1], JOBS [1] (runs at a time), END_TIME [3],
+#              AVERAGE_FROM [1], KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items),
+#              COMBINE_BED (combinations, separated by ';', each space-separated NAME=v), TSUNAGI
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -24,22 +25,25 @@ END_TIME=${END_TIME:-3}
 AVERAGE_FROM=${AVERAGE_FROM:-1}
 TSUNAGI=${TSUNAGI:-$ROOT/build/app/tsunagi}
 KNOBS_JET=${KNOBS_JET:-"stiffness=0.1,0.01,0.001 grid=0.67,1.5 interval=20,100 rtol=1e-6,1e-4 projection=pcm,gaussian"}
-KNOBS_BED=${KNOBS_BED:-"stiffness=0.1,0.01,0.001 grid=0.67,1.33 interval=50,400 rtol=1e-6,1e-4 projection=pcm,gaussian"}
+KNOBS_BED=${KNOBS_BED:-"seed=2 stiffness=0.1,0.01,0.001 rtol=1e-4"}
+COMBINE_BED=${COMBINE_BED:-"stiffness=0.01 cfl=0.9;stiffness=0.001 cfl=0.9"}
+JOBS=${JOBS:-1}
 # shellcheck disable=SC1091
 . "$ROOT/tools/mpi_env.sh"
 knob_args() { for k in $1; do printf -- '--knob=%s\n' "$k"; done; }
+combine_args() { local IFS=';'; for c in $1; do printf -- '--combine=%s\n' "$c"; done; }
 for c in $CASES; do
   case $c in
     jet)
       mapfile -t knobs < <(knob_args "$KNOBS_JET")
       /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$ROOT/examples/tsuji1993_jet.opts" --work "$W/jet" \
-        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --tsunagi "$TSUNAGI" \
+        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --jobs "$JOBS" --tsunagi "$TSUNAGI" \
         --option "-dem_young 5e8" --option "-coupling_interval 0" --option "-output_every 0.02" \
         --title "Tsuji (1993) jet bed, 2400 particles: speed against accuracy" "${knobs[@]}" ;;
     bed)
-      mapfile -t knobs < <(knob_args "$KNOBS_BED")
+      mapfile -t knobs < <(knob_args "$KNOBS_BED"; combine_args "$COMBINE_BED")
       /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$HERE/bubbling_bed_3d.opts" --work "$W/bed" \
-        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --tsunagi "$TSUNAGI" \
+        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --jobs "$JOBS" --tsunagi "$TSUNAGI" \
         --option "-output_every 0.02" \
         --title "3D bubbling bed, 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
     *) echo "unknown case $c (jet, bed)"; exit 2 ;;
