@@ -330,7 +330,7 @@ PetscErrorCode DemSolver::createDecomposition(OptionRegistry &options, const Dem
       const bool cut = embedding.ranges[a].size() > 1 || box_.periodic[a];
       PetscCheck(!cut || width >= ghost_width_, comm_, PETSC_ERR_USER_INPUT,
                  "The gas grid gives a rank a block %.4g m wide along %c, less than the particles' ghost width "
-                 "2 d_max + skin = %.4g m: use fewer ranks along %c (-fluid_processors) or a larger box",
+                 "d_max + skin = %.4g m: use fewer ranks along %c (-fluid_processors) or a larger box",
                  width, 'x' + a, ghost_width_, 'x' + a);
     }
     decomposition_ = std::make_unique<Decomposition>(

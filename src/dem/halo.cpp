@@ -115,7 +115,7 @@ bool chooseBlocks(const BlockLayoutRequest &request, std::array<int, 3> *blocks,
     const std::string problem = layoutProblem(request, b);
     if (!problem.empty()) {
       std::snprintf(text, sizeof text,
-                    "-dem_processors %d,%d,%d does not fit the particle box: %s 2 d_max + skin = %.4g m. "
+                    "-dem_processors %d,%d,%d does not fit the particle box: %s d_max + skin = %.4g m. "
                     "Use fewer blocks along that axis.",
                     b[0], b[1], b[2], problem.c_str(), request.ghost_width);
       *message = text;
@@ -135,7 +135,7 @@ bool chooseBlocks(const BlockLayoutRequest &request, std::array<int, 3> *blocks,
   }
   std::snprintf(text, sizeof text,
                 "The particle box (%.4g x %.4g x %.4g m) cannot be cut into %d blocks that are each at least "
-                "the ghost width 2 d_max + skin = %.4g m wide (with periodic lengths at least twice that). "
+                "the ghost width d_max + skin = %.4g m wide (with periodic lengths at least twice that). "
                 "Run on at most %d rank%s.",
                 request.length[0], request.length[1], request.dim == 3 ? request.length[2] : 0.0, request.ranks,
                 request.ghost_width, fits, fits == 1 ? "" : "s");
