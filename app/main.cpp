@@ -211,7 +211,8 @@ public:
         .set("step_wall_time_s", clock_.seconds)
         .set("particle_steps_per_s",
              clock_.seconds > 0 ? (double)d.particles * (double)clock_.steps / clock_.seconds : 0.0)
-        .set("neighbor_list_builds", dem_.listBuilds()).set("mean_skin_m", dem_.meanSkin());
+        .set("neighbor_list_builds", dem_.listBuilds()).set("mean_skin_m", dem_.meanSkin())
+        .set("stiffness_scale", dem_.stiffnessScale()).set("contact_time_factor", dem_.contactTimeFactor());
     summary->set("particles", particles);
     PetscFunctionReturn(0);
   }
@@ -325,7 +326,9 @@ public:
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
         .set("output_wall_time_s", output_time_)
-        .set("neighbor_list_builds", solver_.dem().listBuilds()).set("mean_skin_m", solver_.dem().meanSkin());
+        .set("neighbor_list_builds", solver_.dem().listBuilds()).set("mean_skin_m", solver_.dem().meanSkin())
+        .set("stiffness_scale", solver_.dem().stiffnessScale())
+        .set("contact_time_factor", solver_.dem().contactTimeFactor());
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
   }

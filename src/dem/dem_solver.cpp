@@ -92,11 +92,21 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   NormalContactInput input;
   PetscCall(options.getChoice("-dem_contact_normal", "hertz", normalModelNames(), "normal contact law",
                               &input.normal));
+  PetscCall(options.getReal("-dem_stiffness_scale", 1.0, "",
+                            "reduced contact stiffness k_R/k_O (linear) or E_R/E_O (Hertz) of the stiffness and "
+                            "moduli given: lengthens the contact and the DEM step (see -dem_cohesion_scaling)",
+                            &stiffness_scale_, Bound::leftOpen(0, 1)));
+  // The contact time goes as k^{-1/2} (linear) or E^{-2/5} (Hertz): the DEM step's gain.
+  contact_time_factor_ = std::pow(stiffness_scale_, input.normal == "linear" ? -0.5 : -0.4);
+  if (stiffness_scale_ != 1.0) {
+    for (Material &m : materials_) m.young *= stiffness_scale_;
+  }
   PetscCall(options.getChoice("-dem_contact_damping", input.normal == "linear" ? "linear_dashpot" : "tsuji",
                               dampingModelNames(), "normal damping law", &input.damping));
   if (input.normal == "linear" || options.helpRequested())
     PetscCall(options.getReal("-dem_stiffness", 1e4, "N/m", "spring constant of the linear contact law",
                               &input.normal_params.stiffness, Bound::positive()));
+  input.normal_params.stiffness *= stiffness_scale_;
   PetscCall(options.getReal("-dem_restitution", 0.9, "", "normal coefficient of restitution",
                             &input.restitution, Bound::leftOpen(0, 1)));
   std::string message;
@@ -109,6 +119,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   if (wall_young > 0 || options.helpRequested())
     PetscCall(options.getReal("-dem_wall_poisson", wall_poisson, "", "Poisson's ratio of the walls", &wall_poisson,
                               {-1.0, 0.5, true, true}));
+  if (wall_young > 0) wall_young *= stiffness_scale_; // a rigid wall (0) stays rigid
   moduli_ = PairModuli::of(materials_, wall_young, wall_poisson);
   wall_young_ = wall_young;
   wall_poisson_ = wall_poisson;
@@ -130,6 +141,30 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
     std::optional<MindlinCoulombDamped> t = MindlinCoulombDamped::create(mu, e_t, &message);
     PetscCheck(t, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
     if (tangential == "mindlin") tangential_ = std::make_unique<MindlinCoulombDamped>(*t);
+  }
+
+  std::string cohesion;
+  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant"},
+                              "cohesion (constant: a constant adhesion force while in contact, the setting of "
+                              "the dynamic adhesion force model)",
+                              &cohesion));
+  if (cohesion != "none" || options.helpRequested()) {
+    PetscReal adhesion = 0;
+    PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
+                              "adhesion force F_ad of the particles at their original stiffness", &adhesion,
+                              Bound::nonNegative()));
+    std::string scaling;
+    PetscCall(options.getChoice("-dem_cohesion_scaling", "none", cohesionScalingNames(),
+                                "rescaling of the attraction for -dem_stiffness_scale (dafm: F sqrt(s), linear "
+                                "contacts; rps: F sqrt(s) linear, F s^(2/5) Hertz)",
+                                &scaling));
+    const double exponent = std::visit([](const auto &n) { return std::decay_t<decltype(n)>::exponent; },
+                                       contact_->normal);
+    std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
+    PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
+    std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, &message);
+    PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
+    if (cohesion == "constant") adhesion_ = std::make_unique<ConstantAdhesion>(*a);
   }
 
   std::string rolling;
@@ -551,10 +586,11 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, std::ve
                                  &conductivity, Bound::positive()));
   PetscCall(perSpecies("-dem_conductivity", conductivity));
   std::vector<PetscReal> simulated;
-  for (const Material &m : materials_) simulated.push_back(m.young);
+  for (const Material &m : materials_) simulated.push_back(m.young / stiffness_scale_); // the unscaled modulus
   PetscCall(options.getRealArray("-dem_real_young", simulated, "Pa",
                                  "Young's modulus of the real particles, one per species, for the contact radius "
-                                 "of the conduction when the motion uses a softer -dem_young (default: -dem_young)",
+                                 "of the conduction when the motion uses a softer -dem_young (default: -dem_young, before "
+                                 "-dem_stiffness_scale)",
                                  1, 16, &real_young, Bound::positive()));
   PetscCall(perSpecies("-dem_real_young", real_young));
   std::string rule;
@@ -1027,6 +1063,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   double max_overlap = 0;
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
+  const ConstantAdhesion *adhesion = adhesion_.get();
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
@@ -1044,9 +1081,12 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     pair.young = young[s_ij];
     pair.shear = shear[s_ij];
     const double f = law.force(pair, overlap, approach);
+    // The attraction acts along the normal only: friction and rolling resistance below see
+    // the repulsive force f (no adhesion-enhanced Coulomb limit).
+    const double f_net = adhesion ? f - adhesion->force(pair, overlap) : f;
     for (int c = 0; c < 3; ++c) {
-      acc[kAcc * i + kAccF + c] -= f * normal[c];
-      acc[kAcc * j + kAccF + c] += f * normal[c];
+      acc[kAcc * i + kAccF + c] -= f_net * normal[c];
+      acc[kAcc * j + kAccF + c] += f_net * normal[c];
     }
     acc[kAcc * i + kAccContacts] += 1.0;
     acc[kAcc * j + kAccContacts] += 1.0;
@@ -1089,7 +1129,8 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     pair.radius = a.radius[p];
     pair.mass = a.mass[p];
     const double f = law.force(pair, overlap, approach);
-    for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f * n[c];
+    const double f_net = adhesion_ ? f - adhesion_->force(pair, overlap) : f;
+    for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f_net * n[c];
     acc_[kAcc * p + kAccContacts] += 1.0;
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.

@@ -20,6 +20,7 @@
 #include "core/checkpoint.h"
 #include "core/options.h"
 #include "core/output.h"
+#include "dem/contact/cohesion.h"
 #include "dem/contact/conduction.h"
 #include "dem/contact/registry.h"
 #include "dem/contact/rolling.h"
@@ -131,6 +132,10 @@ public:
   // Particles in the box at the last list build (cached: no MPI).
   PetscInt particleCount() const { return particle_count_; }
   PetscInt localParticleCount() const { return set_.local; }
+  // -dem_stiffness_scale s and the factor it lengthens the contact time (and the DEM step)
+  // by: s^{-1/2} for linear springs, s^{-2/5} for Hertz.
+  double stiffnessScale() const { return stiffness_scale_; }
+  double contactTimeFactor() const { return contact_time_factor_; }
   // Neighbour-list builds in this run (the first at set-up or restart included) and the
   // mean skin they used, m.
   PetscInt listBuilds() const { return list_builds_; }
@@ -257,6 +262,8 @@ private:
   PairModuli moduli_{};
   std::unique_ptr<NormalContact> contact_;
   std::unique_ptr<MindlinCoulombDamped> tangential_;           // null: frictionless
+  std::unique_ptr<ConstantAdhesion> adhesion_;                  // null: no cohesion
+  double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model
   PetscInt history_slots_ = 12;

@@ -1,0 +1,91 @@
+#pragma once
+// Cohesion sub-models: attractive normal forces added to the contact's repulsive one, and
+// the rescaling of an attraction when the contact stiffness is reduced.
+//
+// Sign convention as normal.h: forces along the normal, repulsive positive; an attraction
+// is returned as its magnitude and subtracted by the contact loop.
+//
+// Constant adhesion (the adhesion of the dynamic adhesion force model, Kobayashi, Tanaka,
+// Shimada & Kawaguchi 2013, Powder Technol. 248:143):
+//   F_c = F_ad   while the spheres overlap (δ > 0),   0 otherwise,
+// with F_ad [N] a parameter (e.g. the van der Waals force at contact A R*/(6 h_min²)). It
+// acts in contact only: the cut-off range of non-contact attraction is not modelled yet.
+// With a linear spring k, a linear dashpot of restitution e and this force, the motion in
+// contact is a damped oscillation about δ0 = F_ad/k: a pair approaching at v rebounds only
+// if the overlap comes back to 0, which for v >> the critical velocity gives
+//   v_c ≈ F_ad sqrt(1 - e²) / (e sqrt(m* k))            (second-wave-physics.md §1, derived)
+// (the exact v_c of the model solves e x_max(v) = δ0, x_max the first maximum of δ - δ0;
+// tests/regression/dem_cohesion.py evaluates it).
+//
+// Stiffness scaling. A reduced stiffness k_R = s k_O (linear) or E_R = s E_O (Hertz)
+// lengthens the contact and the DEM step, but v_c ∝ F_ad/sqrt(m* k) grows as s^{-1/2}: soft
+// particles stick too little. Rescaling the attraction restores it:
+//   none  F_R = F_O
+//   dafm  F_R = F_O s^{1/2}      (Kobayashi et al. 2013: v_c unchanged; derived for the linear
+//                                  spring, so refused with Hertz)
+//   rps   F_R = F_O s^{1/2}      linear,   F_R = F_O s^{2/5}   Hertz
+//         (reduced particle stiffness, Washino, Chan & Tanaka 2018, Powder Technol. 325:37:
+//         the energy a pair must shed to separate, F^{5/3} K^{-2/3} for Hertz with
+//         K = (4/3) E* sqrt(R*), kept unchanged; that the paper prints these exponents is
+//         not confirmed, see second-wave-physics.md §2. The test of v_c across s settles
+//         whether the exponent holds with Tsuji damping.)
+#include "dem/contact/contact_pair.h"
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tsunagi::dem {
+
+struct ConstantAdhesion {
+  static std::optional<ConstantAdhesion> create(double force, std::string *message) {
+    if (!(force >= 0) || !std::isfinite(force)) {
+      if (message) *message = "adhesion force F_ad = " + detail::showValue(force) + " N must be >= 0 and finite";
+      return std::nullopt;
+    }
+    return ConstantAdhesion(force);
+  }
+  // The attraction (N, >= 0) at overlap δ (m).
+  double force(const ContactPair &, double overlap) const { return overlap > 0 ? force_ : 0.0; }
+  double magnitude() const { return force_; }
+
+private:
+  explicit ConstantAdhesion(double force) : force_(force) {}
+  double force_;
+};
+
+// The names of -dem_cohesion_scaling, in registration order.
+inline const std::vector<std::string> &cohesionScalingNames() {
+  static const std::vector<std::string> names = {"none", "dafm", "rps"};
+  return names;
+}
+
+// The factor on an attraction for stiffness scale s = k_R/k_O (or E_R/E_O) in (0, 1] with
+// the normal law of exponent `normal_exponent` (1 linear, 1.5 Hertz); no factor and a
+// message if the scaling is unknown or does not fit the law.
+inline std::optional<double> attractionScale(const std::string &scaling, double stiffness_scale,
+                                             double normal_exponent, std::string *message) {
+  if (!(stiffness_scale > 0 && stiffness_scale <= 1)) {
+    if (message) *message = "stiffness scale " + detail::showValue(stiffness_scale) + " must be in (0, 1]";
+    return std::nullopt;
+  }
+  const bool linear = normal_exponent == 1.0, hertz = normal_exponent == 1.5;
+  if (scaling == "none") return 1.0;
+  if (scaling == "dafm") {
+    if (!linear) {
+      if (message)
+        *message = "-dem_cohesion_scaling dafm is derived for the linear spring (v_c ∝ F_ad/sqrt(m k)); with "
+                   "-dem_contact_normal hertz use rps";
+      return std::nullopt;
+    }
+    return std::sqrt(stiffness_scale);
+  }
+  if (scaling == "rps" && (linear || hertz)) return linear ? std::sqrt(stiffness_scale) : std::pow(stiffness_scale, 0.4);
+  if (message)
+    *message = scaling == "rps" ? "-dem_cohesion_scaling rps has a rule for linear and Hertz contacts only"
+                                : "unknown cohesion scaling '" + scaling + "' (none, dafm, rps)";
+  return std::nullopt;
+}
+
+} // namespace tsunagi::dem
