@@ -162,9 +162,16 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                        contact_->normal);
     std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
     PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-    std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, &message);
+    PetscReal range = 0;
+    PetscCall(options.getReal("-dem_adhesion_range", range, "m",
+                              "surface gap up to which the adhesion acts (0: in contact only)", &range,
+                              Bound::nonNegative()));
+    std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
     PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
-    if (cohesion == "constant") adhesion_ = std::make_unique<ConstantAdhesion>(*a);
+    if (cohesion == "constant") {
+      adhesion_ = std::make_unique<ConstantAdhesion>(*a);
+      cohesion_range_ = a->range();
+    }
   }
 
   std::string rolling;
@@ -348,7 +355,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
   // The ghost width is fixed at the smallest skin until the decomposition is known; then
   // fitSkinRange() widens it as far as the blocks allow.
   skin_min_ = skin_max_ = skin_ = skin_fixed_ > 0 ? skin_fixed_ : 0.2 * r_max;
-  ghost_width_ = 2 * r_max + skin_;
+  ghost_width_ = 2 * r_max + cohesion_range_ + skin_;
   PetscFunctionReturn(0);
 }
 
@@ -415,11 +422,12 @@ void DemSolver::fitSkinRange() {
       decomposition_->blockBounds(block, lo, hi);
       smallest = std::min(smallest, hi[a] - lo[a]);
     }
-    if (blocks > 1 || box_.periodic[a]) largest = std::min(largest, smallest - 2 * r_max_);
-    if (box_.periodic[a]) largest = std::min(largest, 0.5 * (box_.hi[a] - box_.lo[a]) - 2 * r_max_);
+    const double reach = 2 * r_max_ + cohesion_range_;
+    if (blocks > 1 || box_.periodic[a]) largest = std::min(largest, smallest - reach);
+    if (box_.periodic[a]) largest = std::min(largest, 0.5 * (box_.hi[a] - box_.lo[a]) - reach);
   }
   skin_max_ = std::max(skin_min_, largest);
-  ghost_width_ = 2 * r_max_ + skin_max_;
+  ghost_width_ = 2 * r_max_ + cohesion_range_ + skin_max_;
 }
 
 PetscErrorCode DemSolver::chooseSkin(double dt) {
@@ -814,7 +822,8 @@ PetscErrorCode DemSolver::buildLists() {
     search.hi[a] += ghost_width_;
   }
   const PetscInt n = set_.total();
-  buildNeighborList(set_.position.data(), set_.radius.data(), (int)n, search, skin_, &neighbors_);
+  // Pairs within the cohesion's range too; skin_ stays the move allowed between builds.
+  buildNeighborList(set_.position.data(), set_.radius.data(), (int)n, search, skin_ + cohesion_range_, &neighbors_);
   ++list_builds_;
   skin_sum_ += skin_;
   // Keep each contact once in the whole run: pairs of owned particles, and an owned
@@ -848,7 +857,8 @@ void DemSolver::findWallCandidates() {
     for (size_t w = 0; w < walls.size(); ++w)
       for (PetscInt p = 0; p < set_.local; ++p) {
         double overlap, n[3];
-        if (walls[w].contact(&set_.position[(size_t)(3 * p)], set_.radius[(size_t)p] + skin_, &overlap, n))
+        if (walls[w].contact(&set_.position[(size_t)(3 * p)], set_.radius[(size_t)p] + cohesion_range_ + skin_,
+                             &overlap, n))
           candidates->push_back({p, (PetscInt)w});
       }
   };
@@ -1008,7 +1018,7 @@ template <class NormalLaw>
   }
 }
 
-template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss) {
+template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss, double range) {
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int end_of_list = (int)neighbors_.partners.size();
@@ -1029,26 +1039,27 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
       const double *xj = &hot[kHot * j + kHotX];
       const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
       const double distance2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      const double reach = hot[kHot * i + kHotR] + hot[kHot * j + kHotR];
+      const double touch = hot[kHot * i + kHotR] + hot[kHot * j + kHotR], reach = touch + range;
       if (distance2 >= reach * reach) {
         miss(q);
         continue;
       }
       const double distance = std::sqrt(distance2), inverse = 1.0 / distance;
       const double normal[3] = {r[0] * inverse, r[1] * inverse, r[2] * inverse}; // from i to j
-      visit(i, j, q, normal, reach - distance);
+      visit(i, j, q, normal, touch - distance); // negative: a gap within the range
     }
   }
 }
 
 template <class Shape, class Visit, class Miss>
 void DemSolver::forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
-                                   Visit &&visit, Miss &&miss) {
+                                   Visit &&visit, Miss &&miss, double range) {
   for (size_t c = 0; c < candidates.size(); ++c) {
     const PetscInt p = candidates[c].particle;
     double overlap, n[3];
-    if (walls[(size_t)candidates[c].wall].contact(&hot_[kHot * p + kHotX], hot_[kHot * p + kHotR], &overlap, n))
-      visit(c, p, n, overlap);
+    if (walls[(size_t)candidates[c].wall].contact(&hot_[kHot * p + kHotX], hot_[kHot * p + kHotR] + range, &overlap,
+                                                  n))
+      visit(c, p, n, overlap - range);
     else miss(c);
   }
 }
@@ -1068,6 +1079,15 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
+    if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
+      const double attraction = adhesion->force(ContactPair{}, overlap);
+      for (int c = 0; c < 3; ++c) {
+        acc[kAcc * i + kAccF + c] += attraction * normal[c];
+        acc[kAcc * j + kAccF + c] -= attraction * normal[c];
+      }
+      if (friction) pair_history_.release((size_t)q, W);
+      return;
+    }
     const double *hi = &hot[kHot * i], *hj = &hot[kHot * j];
     const double approach = (hi[kHotV] - hj[kHotV]) * normal[0] + (hi[kHotV + 1] - hj[kHotV + 1]) * normal[1] +
                             (hi[kHotV + 2] - hj[kHotV + 2]) * normal[2];
@@ -1105,7 +1125,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
   };
-  forEachPairContact(visit, [&](int q) { pair_history_.release((size_t)q, W); });
+  forEachPairContact(visit, [&](int q) { pair_history_.release((size_t)q, W); }, cohesion_range_);
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
 }
@@ -1122,6 +1142,15 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     // force, friction included.
     double *force = &acc_[kAcc * p + kAccF];
     const double before[3] = {force[0], force[1], force[2]};
+    if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
+      const double attraction = adhesion_->force(ContactPair{}, overlap);
+      for (int k = 0; k < 3; ++k) {
+        force[k] -= attraction * n[k];
+        wall_impulse_[k] -= attraction * n[k] * dt;
+      }
+      if (friction) history->release(c, W);
+      return;
+    }
     pair.young = moduli_.young_pw[(size_t)a.species[p]];
     pair.shear = moduli_.shear_pw[(size_t)a.species[p]];
     double approach = 0; // the wall is at rest
@@ -1142,7 +1171,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
-  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); });
+  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); }, cohesion_range_);
 }
 
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {

@@ -212,14 +212,16 @@ private:
   // Forces and torques at the current positions, ghost contributions returned to their
   // owners; `dt` advances the tangential springs (0 for a first evaluation).
   PetscErrorCode computeForces(double dt);
-  // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact (each
-  // once; q its index in the neighbour list) and miss(q) for each listed pair that is not.
-  template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss);
+  // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact or, with
+  // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
+  // the neighbour list; and miss(q) for each listed pair beyond.
+  template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss, double range = 0);
   // Calls visit(c, p, normal from the wall to p, overlap) for each candidate c of `walls`
-  // (particle p near wall w) in contact, miss(c) for the others.
+  // (particle p near wall w) in contact or within range of it (overlap <= 0), miss(c) for
+  // the others.
   template <class Shape, class Visit, class Miss>
   void forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
-                          Visit &&visit, Miss &&miss);
+                          Visit &&visit, Miss &&miss, double range = 0);
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
   template <class NormalLaw, class Shape>
   void wallForces(const NormalLaw &law, const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
@@ -264,6 +266,7 @@ private:
   std::unique_ptr<MindlinCoulombDamped> tangential_;           // null: frictionless
   std::unique_ptr<ConstantAdhesion> adhesion_;                  // null: no cohesion
   double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
+  double cohesion_range_ = 0; // m: the largest gap a cohesion model acts across (0: contacts only)
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model
   PetscInt history_slots_ = 12;

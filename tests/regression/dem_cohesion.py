@@ -24,12 +24,15 @@ gravity, and a constant adhesion F_ad acts while they overlap (-dem_cohesion con
 The closed form of 1. is exact for the model; the estimate F sqrt(1-e^2)/(e sqrt(m* k)) of
 second-wave-physics.md section 1 (undamped amplitude, then one factor e) is 41 % low at
 e = 0.5 and is printed for comparison only.
+4. The linear pair with the adhesion acting across gaps up to s_c = 1 um (-dem_adhesion_range):
+   v_c within 2 % of the closed form m* v_out(v_c)^2 / 2 = F_ad s_c.
 Writes cohesion_restitution.png: e_out against v for every case, with the closed form.
 """
 import math
 import os
 import time
 
+import h5py
 import numpy as np
 
 import common
@@ -51,7 +54,7 @@ def write_pair(path, v):
         f.write("%r,%r,%r,%r,%r,0,0\n" % (x1, 0.5 * BOX, 0.5 * BOX, R, -0.5 * v))
 
 
-def impact(args, label, options, v, contact_time):
+def impact(args, label, options, v, contact_time, range_=0.0):
     """(rebound e_out, stuck) of one impact at relative speed v. The rebound speed is read
     from the kinetic energy at the first monitor row after the pair's contact has ended
     (total momentum zero: KE = m v_rel^2 / 4); later the spheres may reach the box walls.
@@ -64,7 +67,18 @@ def impact(args, label, options, v, contact_time):
         ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX)), ("-gravity", "0,0,0"), ("-dem_density", repr(RHO)),
         ("-dem_contact_tangential", "none"), ("-dem_cohesion", "constant"), ("-dem_dt_fraction", "0.005"),
         ("-dem_impact_speed", repr(v)), ("-end_time", repr(end)), ("-output_every", repr(end)),
-        ("-monitor_every", repr(contact_time / 20)), ("-quiet", None)] + options)
+        ("-monitor_every", repr(contact_time / 20)), ("-quiet", None)] + options +
+        ([("-dem_adhesion_range", repr(range_))] if range_ > 0 else []))
+    if range_ > 0:
+        # Past the contact the attraction still acts across the gap: escaped if the pair
+        # ends beyond the cut-off.
+        files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
+        with h5py.File(os.path.join(run, files[-1]), "r") as f:
+            order = np.argsort(np.array(f["id"]))
+            x = np.array(f["position"])[order][:, 0]
+            u = np.array(f["velocity"])[order][:, 0]
+        escaped = x[1] - x[0] - 2 * R > range_ and u[1] > u[0]
+        return ((u[1] - u[0]) / v if escaped else 0.0), not escaped
     monitor = common.read_csv(os.path.join(run, "monitor.csv"))
     touching = np.nonzero(monitor["contacts"] > 0)[0]
     assert len(touching), "%s: the spheres never touched at %g m/s" % (label, v)
@@ -81,11 +95,11 @@ def hertz_contact_time(scale, v):
     return 2.87 * (M_STAR ** 2 / ((R / 2) * (scale * e_star) ** 2 * v)) ** 0.2
 
 
-def critical_velocity(args, label, options, contact_time, lo, hi, tolerance=2e-3):
+def critical_velocity(args, label, options, contact_time, lo, hi, tolerance=2e-3, range_=0.0):
     """v_c of the runs: the pair sticks below, rebounds above (bracket widened by factors of 2
     from [lo, hi] as needed, then bisection in log v). contact_time(v) sets each run's window."""
     def sticks(v):
-        return impact(args, label, options, v, contact_time(v))[1]
+        return impact(args, label, options, v, contact_time(v), range_)[1]
     for _ in range(12):
         if sticks(lo):
             break
@@ -185,6 +199,22 @@ def main():
     vc = critical_velocity(args, "linear_vc", linear, linear_time(1.0), 0.5 * vc_model, 2 * vc_model)
     checks.less("linear: |v_c runs / closed form - 1|", abs(vc / vc_model - 1), 0.02)
     print("  linear: v_c of the runs %.5g m/s" % vc)
+
+    # With a cut-off s_c the pair that leaves contact at v_out must still climb out of the
+    # attraction: it escapes if m* v_out^2 / 2 > F_ad s_c, v_out = e_out(v) v from the closed form.
+    cutoff = 1e-6
+    lo, hi = vc_model, 100 * vc_model
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        if 0.5 * M_STAR * (model.restitution(mid) * mid) ** 2 < force * cutoff:
+            lo = mid
+        else:
+            hi = mid
+    vc_cutoff_model = math.sqrt(lo * hi)
+    vc_cutoff = critical_velocity(args, "linear_cutoff", linear, linear_time(1.0), 0.5 * vc_cutoff_model,
+                                  2 * vc_cutoff_model, range_=cutoff)
+    print("  linear, cut-off %g m: v_c = %.5g m/s, closed form %.5g m/s" % (cutoff, vc_cutoff, vc_cutoff_model))
+    checks.less("linear, cut-off 1 um: |v_c runs / closed form - 1|", abs(vc_cutoff / vc_cutoff_model - 1), 0.02)
 
     for scaling in ("none", "dafm"):
         options = linear + [("-dem_stiffness_scale", "0.01"), ("-dem_cohesion_scaling", scaling)]

@@ -7,9 +7,10 @@
 //
 // Constant adhesion (the adhesion of the dynamic adhesion force model, Kobayashi, Tanaka,
 // Shimada & Kawaguchi 2013, Powder Technol. 248:143):
-//   F_c = F_ad   while the spheres overlap (δ > 0),   0 otherwise,
-// with F_ad [N] a parameter (e.g. the van der Waals force at contact A R*/(6 h_min²)). It
-// acts in contact only: the cut-off range of non-contact attraction is not modelled yet.
+//   F_c = F_ad   while the surface gap s = -δ is below the cut-off s_c (δ > -s_c),   0 beyond,
+// with F_ad [N] a parameter (e.g. the van der Waals force at contact A R*/(6 h_min²)) and
+// s_c >= 0 [m] the cut-off (0: in contact only). A pair leaving contact at speed v_out
+// then escapes only if m* v_out²/2 > F_ad s_c.
 // With a linear spring k, a linear dashpot of restitution e and this force, the motion in
 // contact is a damped oscillation about δ0 = F_ad/k: a pair approaching at v rebounds only
 // if the overlap comes back to 0, which for v >> the critical velocity gives
@@ -39,20 +40,25 @@
 namespace tsunagi::dem {
 
 struct ConstantAdhesion {
-  static std::optional<ConstantAdhesion> create(double force, std::string *message) {
+  static std::optional<ConstantAdhesion> create(double force, double range, std::string *message) {
     if (!(force >= 0) || !std::isfinite(force)) {
       if (message) *message = "adhesion force F_ad = " + detail::showValue(force) + " N must be >= 0 and finite";
       return std::nullopt;
     }
-    return ConstantAdhesion(force);
+    if (!(range >= 0) || !std::isfinite(range)) {
+      if (message) *message = "adhesion cut-off s_c = " + detail::showValue(range) + " m must be >= 0 and finite";
+      return std::nullopt;
+    }
+    return ConstantAdhesion(force, range);
   }
-  // The attraction (N, >= 0) at overlap δ (m).
-  double force(const ContactPair &, double overlap) const { return overlap > 0 ? force_ : 0.0; }
-  double magnitude() const { return force_; }
+  // The attraction (N, >= 0) at overlap δ (m; a gap is δ < 0).
+  double force(const ContactPair &, double overlap) const { return overlap > -range_ ? force_ : 0.0; }
+  // s_c: the largest gap at which the attraction acts, m.
+  double range() const { return range_; }
 
 private:
-  explicit ConstantAdhesion(double force) : force_(force) {}
-  double force_;
+  ConstantAdhesion(double force, double range) : force_(force), range_(range) {}
+  double force_, range_;
 };
 
 // The names of -dem_cohesion_scaling, in registration order.
