@@ -8,11 +8,13 @@
 
 The reference is CASE.opts as written (with --option additions and the run-time options
 below). Each knob value is one run that differs from the reference in that knob alone:
-  stiffness=f     the contact stiffness times f: -dem_young (and -dem_wall_young when the case
-                  has walls of their own modulus) times f. For Hertz contacts the stiffness
-                  is proportional to E, so f is the factor on the spring constant. The DEM
-                  step follows from the contact time (t_c ~ f^-2/5), and with a fixed
-                  -coupling_interval the gas step with it;
+  stiffness=f     the contact stiffness times f: -dem_stiffness_scale f (times the case's own),
+                  which multiplies the linear spring, or for Hertz contacts the moduli of
+                  particles and walls (the stiffness is proportional to E). The DEM step
+                  follows from the contact time (t_c ~ f^-1/2 linear, f^-2/5 Hertz), and with
+                  a fixed -coupling_interval the gas step with it. (Before 2026-12-17 this
+                  knob set -dem_young times f, the same contacts for Hertz, none for linear
+                  springs);
   grid=f          the gas cells per axis times f (rounded; axes of one cell stay one);
   interval=n      -coupling_interval n (DEM steps per gas step);
   rtol=x          -fluid_pressure_ksp_rtol x;
@@ -92,12 +94,8 @@ def knob_options(name, value, resolved):
     if name.startswith("-"):
         return [(name, value)]
     if name == "stiffness":
-        f = float(value)
-        out = [("-dem_young", repr(float(need("-dem_young")) * f))]
-        wall = resolved.get("-dem_wall_young")
-        if wall is not None and float(wall) > 0:
-            out.append(("-dem_wall_young", repr(float(wall) * f)))
-        return out
+        # -dem_stiffness_scale multiplies the linear spring or the moduli (walls included).
+        return [("-dem_stiffness_scale", repr(float(resolved.get("-dem_stiffness_scale", "1")) * float(value)))]
     if name == "grid":
         f = float(value)
         cells = [int(c) for c in need("-fluid_grid").split(",")]
@@ -418,14 +416,18 @@ def draw(rows, criterion, args, path):
     plt = plotlib.plt
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     markers = dict(zip(["reference"] + list(KNOBS) + ["combined"], "*ovs^Dp<>hP"))
+    knobs = list(dict.fromkeys(r["knob"] for r in rows))
+    colours = {k: "C%d" % (i % 10) for i, k in enumerate(knobs)}
     for ax, key, label in [(axes[0], "dp_mean_error", "mean pressure drop"),
                            (axes[1], "bed_height_error", "mean bed height")]:
         for r in rows:
             if r["status"] != "ok" or r["knob"] == "reference":
                 continue
             err = max(abs(r[key]), 1e-4)
-            ax.loglog(r["speed_up"], err, markers.get(r["knob"], "x"), label=r["knob"], ms=7)
-            ax.annotate(r["value"], (r["speed_up"], err), textcoords="offset points", xytext=(4, 3), fontsize=7)
+            # One colour and marker per knob, so that the legend names every point's knob.
+            ax.loglog(r["speed_up"], err, markers.get(r["knob"], "x"), color=colours[r["knob"]], label=r["knob"], ms=7)
+            text = r["value"].replace("stiffness=", "k×").replace(" ", ", ") if r["knob"] == "combined" else r["value"]
+            ax.annotate(text, (r["speed_up"], err), textcoords="offset points", xytext=(4, 3), fontsize=7)
         speed = [r["speed_up"] for r in rows if r["status"] == "ok"]
         ax.set_xlim(min(0.5, 0.7 * min(speed)), max(20.0, 1.5 * max(speed)))
         ax.axhline(criterion, color="r", ls="--", lw=1)
