@@ -144,15 +144,11 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   }
 
   std::string cohesion;
-  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant"},
-                              "cohesion (constant: a constant adhesion force while in contact, the setting of "
-                              "the dynamic adhesion force model)",
+  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant", "vdw"},
+                              "cohesion (constant: a constant adhesion force, the setting of the dynamic adhesion "
+                              "force model; vdw: van der Waals, Hamaker A R*/(6 h^2))",
                               &cohesion));
   if (cohesion != "none" || options.helpRequested()) {
-    PetscReal adhesion = 0;
-    PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
-                              "adhesion force F_ad of the particles at their original stiffness", &adhesion,
-                              Bound::nonNegative()));
     std::string scaling;
     PetscCall(options.getChoice("-dem_cohesion_scaling", "none", cohesionScalingNames(),
                                 "rescaling of the attraction for -dem_stiffness_scale (dafm: F sqrt(s), linear "
@@ -162,16 +158,36 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                        contact_->normal);
     std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
     PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-    PetscReal range = 0;
-    PetscCall(options.getReal("-dem_adhesion_range", range, "m",
-                              "surface gap up to which the adhesion acts (0: in contact only)", &range,
-                              Bound::nonNegative()));
-    std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
-    PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
-    if (cohesion == "constant") {
-      adhesion_ = std::make_unique<ConstantAdhesion>(*a);
-      cohesion_range_ = a->range();
+    if (cohesion == "constant" || options.helpRequested()) {
+      PetscReal adhesion = 0, range = 0;
+      PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
+                                "adhesion force F_ad of the particles at their original stiffness", &adhesion,
+                                Bound::nonNegative()));
+      PetscCall(options.getReal("-dem_adhesion_range", range, "m",
+                                "surface gap up to which the attraction acts (constant: 0, in contact only; vdw: "
+                                "the cut-off, default 100 h_min)",
+                                &range, Bound::nonNegative()));
+      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
+      PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
+      if (cohesion == "constant") cohesion_ = std::make_unique<Cohesion>(Cohesion{*a});
     }
+    if (cohesion == "vdw" || options.helpRequested()) {
+      PetscReal hamaker = 0, h_min = 4e-10;
+      PetscCall(options.getReal("-dem_hamaker", hamaker, "J", "Hamaker constant A of the particles' material",
+                                &hamaker, Bound::nonNegative()));
+      PetscCall(options.getReal("-dem_vdw_min_separation", h_min, "m",
+                                "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
+                                Bound::positive()));
+      PetscReal range = 100 * h_min;
+      if (cohesion == "vdw")
+        PetscCall(options.getReal("-dem_adhesion_range", range, "m",
+                                  "surface gap up to which the attraction acts (vdw: the cut-off)", &range,
+                                  Bound::positive()));
+      std::optional<VanDerWaals> w = VanDerWaals::create(hamaker, h_min, range, *factor, &message);
+      PetscCheck(w, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion vdw: %s", message.c_str());
+      if (cohesion == "vdw") cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
+    }
+    if (cohesion_) cohesion_range_ = cohesion_->range();
   }
 
   std::string rolling;
@@ -1074,13 +1090,16 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   double max_overlap = 0;
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
-  const ConstantAdhesion *adhesion = adhesion_.get();
+  const Cohesion *cohesion = cohesion_.get();
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
-      const double attraction = adhesion->force(ContactPair{}, overlap);
+      const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
+      ContactPair pair;
+      pair.radius = r_i * r_j / (r_i + r_j);
+      const double attraction = cohesion->force(pair, overlap);
       for (int c = 0; c < 3; ++c) {
         acc[kAcc * i + kAccF + c] += attraction * normal[c];
         acc[kAcc * j + kAccF + c] -= attraction * normal[c];
@@ -1103,7 +1122,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     const double f = law.force(pair, overlap, approach);
     // The attraction acts along the normal only: friction and rolling resistance below see
     // the repulsive force f (no adhesion-enhanced Coulomb limit).
-    const double f_net = adhesion ? f - adhesion->force(pair, overlap) : f;
+    const double f_net = cohesion ? f - cohesion->force(pair, overlap) : f;
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
       acc[kAcc * j + kAccF + c] += f_net * normal[c];
@@ -1143,7 +1162,9 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     double *force = &acc_[kAcc * p + kAccF];
     const double before[3] = {force[0], force[1], force[2]};
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
-      const double attraction = adhesion_->force(ContactPair{}, overlap);
+      ContactPair pair;
+      pair.radius = a.radius[p]; // a plane: R* = R
+      const double attraction = cohesion_->force(pair, overlap);
       for (int k = 0; k < 3; ++k) {
         force[k] -= attraction * n[k];
         wall_impulse_[k] -= attraction * n[k] * dt;
@@ -1158,7 +1179,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     pair.radius = a.radius[p];
     pair.mass = a.mass[p];
     const double f = law.force(pair, overlap, approach);
-    const double f_net = adhesion_ ? f - adhesion_->force(pair, overlap) : f;
+    const double f_net = cohesion_ ? f - cohesion_->force(pair, overlap) : f;
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f_net * n[c];
     acc_[kAcc * p + kAccContacts] += 1.0;
     if (friction) {

@@ -264,7 +264,7 @@ private:
   PairModuli moduli_{};
   std::unique_ptr<NormalContact> contact_;
   std::unique_ptr<MindlinCoulombDamped> tangential_;           // null: frictionless
-  std::unique_ptr<ConstantAdhesion> adhesion_;                  // null: no cohesion
+  std::unique_ptr<Cohesion> cohesion_;                          // null: no cohesion
   double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
   double cohesion_range_ = 0; // m: the largest gap a cohesion model acts across (0: contacts only)
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model

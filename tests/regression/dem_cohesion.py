@@ -26,6 +26,9 @@ second-wave-physics.md section 1 (undamped amplitude, then one factor e) is 41 %
 e = 0.5 and is printed for comparison only.
 4. The linear pair with the adhesion acting across gaps up to s_c = 1 um (-dem_adhesion_range):
    v_c within 2 % of the closed form m* v_out(v_c)^2 / 2 = F_ad s_c.
+5. Van der Waals (-dem_cohesion vdw, A = 1e-19 J, h_min = 0.4 nm, cut-off 40 nm): the force
+   on a resting pair and on a sphere near a wall against A R*/(6 max(h, h_min)^2) within
+   1e-7 (one step of 1e-9 s), equal and opposite, none beyond the cut-off.
 Writes cohesion_restitution.png: e_out against v for every case, with the closed form.
 """
 import math
@@ -253,6 +256,47 @@ def main():
             series.append(("hertz E x %g %s" % (scale, scaling), [v / vc_model for v in sped],
                            [impact(args, "hertz_e", options, v, hertz_contact_time(scale, v))[0] for v in sped],
                            "^-"))
+    # 5. Van der Waals (-dem_cohesion vdw): the force on two spheres at rest a gap h apart, from
+    # their velocity after one step of 1e-9 s (v = F dt / m; they move 1e-19 m), against
+    # A R* / (6 max(h, h_min)^2), and nothing beyond the cut-off; a sphere at a gap h from a
+    # wall of the box the same with R* = R.
+    hamaker, h_min, cutoff = 1e-19, 4e-10, 4e-8
+    vdw = [("-dem_cohesion", "vdw"), ("-dem_hamaker", repr(hamaker)), ("-dem_vdw_min_separation", repr(h_min)),
+           ("-dem_adhesion_range", repr(cutoff)), ("-dem_contact_tangential", "none"), ("-gravity", "0,0,0"),
+           ("-dem_density", repr(RHO)), ("-dt", "1e-9"), ("-max_steps", "1"), ("-end_time", "1"), ("-quiet", None)]
+    worst, beyond = 0.0, 0.0
+    for label, gap, wall in [("half_hmin", 0.5 * h_min, False), ("1nm", 1e-9, False), ("10nm", 1e-8, False),
+                             ("30nm", 3e-8, False), ("50nm", 5e-8, False), ("wall_5nm", 5e-9, True)]:
+        path = os.path.join(args.work, "vdw_%s.csv" % label)
+        with open(path, "w") as f:
+            f.write("x,y,z,r,vx,vy,vz\n")
+            # Near the box's low x wall (ulp of the positions ~ 4e-19 m, far below the gaps).
+            f.write("%r,0.02,0.02,%r,0,0,0\n" % ((R + gap) if wall else 0.002, R))
+            if not wall:
+                f.write("%r,0.02,0.02,%r,0,0,0\n" % (0.004 + gap, R))
+        run = common.run_tsunagi(args.tsunagi, args.work, "vdw_" + label, [
+            ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+            ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX))] + vdw)
+        files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
+        with h5py.File(os.path.join(run, files[-1]), "r") as f:
+            order = np.argsort(np.array(f["id"]))
+            u = np.array(f["velocity"])[order][:, 0]
+        # Attraction: sphere 0 is pulled towards +x by its partner, towards -x by the wall.
+        measured = MASS * u[0] / 1e-9 * (-1 if wall else 1)
+        r_star = R if wall else R / 2
+        expected = hamaker * r_star / (6 * max(gap, h_min) ** 2) if gap < cutoff else 0.0
+        print("  vdw, %s: F = %.6g N, closed form %.6g N" % (label, measured, expected))
+        if expected > 0:
+            worst = max(worst, abs(measured / expected - 1))
+        else:
+            beyond = max(beyond, abs(measured))
+        if not wall and expected > 0:
+            checks.less("vdw %s: the pair's forces opposite (|F_0 + F_1| / F)" % label, abs(u[0] + u[1]) / abs(u[0]),
+                        1e-12)
+    checks.less("vdw: |F runs / A R*/(6 max(h, h_min)^2) - 1|, worst over gaps 0.2 nm - 30 nm and a wall", worst,
+                1e-7)
+    checks.less("vdw: force beyond the cut-off (N)", beyond, 1e-30)
+
     checks.figure("cohesion_restitution", "Two spheres with a constant adhesion: rebound against impact speed",
                   "impact speed / closed-form v_c of the linear pair at its original stiffness", "e_out",
                   series, xscale="log", png=os.path.join(args.work, "cohesion_restitution.png"))

@@ -33,8 +33,10 @@
 #include "dem/contact/contact_pair.h"
 
 #include <cmath>
+#include <algorithm>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace tsunagi::dem {
@@ -59,6 +61,55 @@ struct ConstantAdhesion {
 private:
   ConstantAdhesion(double force, double range) : force_(force), range_(range) {}
   double force_, range_;
+};
+
+// Van der Waals attraction of two spheres (Hamaker 1937, Physica 4:1058, in the close-approach
+// limit h << R*, the form of Kobayashi et al. 2013 and of LIGGGHTS-PFM's cohesion models):
+//   F_vdW = A R* / (6 h²),   h = max(s, h_min)   for gaps s = -δ below the cut-off s_c,
+//   F_vdW = A R* / (6 h_min²)                      in contact (δ > 0), 0 beyond s_c,
+// with A [J] the Hamaker constant, h_min [m] the minimum separation (about 0.4 nm: the
+// interatomic distance at contact) and R* [m] the pair's effective radius (a plane: R* = R).
+// `scale` multiplies the whole force (-dem_cohesion_scaling); its range is not rescaled.
+struct VanDerWaals {
+  static std::optional<VanDerWaals> create(double hamaker, double min_separation, double range, double scale,
+                                           std::string *message) {
+    auto fail = [&](const std::string &text) {
+      if (message) *message = text;
+      return std::nullopt;
+    };
+    if (!(hamaker >= 0) || !std::isfinite(hamaker))
+      return fail("Hamaker constant A = " + detail::showValue(hamaker) + " J must be >= 0 and finite");
+    if (!(min_separation > 0) || !std::isfinite(min_separation))
+      return fail("minimum separation h_min = " + detail::showValue(min_separation) + " m must be > 0 and finite");
+    if (!(range > min_separation) || !std::isfinite(range))
+      return fail("van der Waals cut-off s_c = " + detail::showValue(range) +
+                  " m must be finite and above the minimum separation h_min = " + detail::showValue(min_separation) +
+                  " m (-dem_adhesion_range)");
+    return VanDerWaals(hamaker * scale, min_separation, range);
+  }
+  double force(const ContactPair &pair, double overlap) const {
+    if (!(overlap > -range_)) return 0.0;
+    const double h = std::max(-overlap, h_min_);
+    return a_ * pair.radius / (6.0 * h * h);
+  }
+  double range() const { return range_; }
+
+private:
+  VanDerWaals(double scaled_hamaker, double h_min, double range) : a_(scaled_hamaker), h_min_(h_min), range_(range) {}
+  double a_, h_min_, range_;
+};
+
+// One cohesion model, chosen by -dem_cohesion.
+struct Cohesion {
+  std::variant<ConstantAdhesion, VanDerWaals> model;
+  // The attraction (N, >= 0) of the pair at overlap δ (m; a gap is δ < 0).
+  double force(const ContactPair &pair, double overlap) const {
+    return std::visit([&](const auto &m) { return m.force(pair, overlap); }, model);
+  }
+  // The largest gap it acts across, m.
+  double range() const {
+    return std::visit([](const auto &m) { return m.range(); }, model);
+  }
 };
 
 // The names of -dem_cohesion_scaling, in registration order.
