@@ -128,7 +128,16 @@ def case_command(args, label, extra):
 
 def run_case(args, label, extra, started=None):
     """Runs one case unless it is complete from before; (output folder, failure or None).
-    `started` (a threading.Event) is set once the run's case.opts exists (or it ended)."""
+    `started` (a threading.Event) is set once the run's case.opts exists, or it ended, or
+    could not start (the caller waits on it)."""
+    try:
+        return _run_case(args, label, extra, started)
+    finally:
+        if started:
+            started.set()
+
+
+def _run_case(args, label, extra, started):
     out, command = case_command(args, label, extra)
     summary_path = os.path.join(out, "summary.json")
     command_path = os.path.join(out, "tradeoff_command.txt")

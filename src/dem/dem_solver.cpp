@@ -1097,9 +1097,9 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
       const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
-      ContactPair pair;
-      pair.radius = r_i * r_j / (r_i + r_j);
-      const double attraction = cohesion->force(pair, overlap);
+      ContactPair gap_pair;
+      gap_pair.radius = r_i * r_j / (r_i + r_j);
+      const double attraction = cohesion->force(gap_pair, overlap);
       for (int c = 0; c < 3; ++c) {
         acc[kAcc * i + kAccF + c] += attraction * normal[c];
         acc[kAcc * j + kAccF + c] -= attraction * normal[c];
@@ -1162,9 +1162,9 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     double *force = &acc_[kAcc * p + kAccF];
     const double before[3] = {force[0], force[1], force[2]};
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
-      ContactPair pair;
-      pair.radius = a.radius[p]; // a plane: R* = R
-      const double attraction = cohesion_->force(pair, overlap);
+      ContactPair gap_pair;
+      gap_pair.radius = a.radius[p]; // a plane: R* = R
+      const double attraction = cohesion_->force(gap_pair, overlap);
       for (int k = 0; k < 3; ++k) {
         force[k] -= attraction * n[k];
         wall_impulse_[k] -= attraction * n[k] * dt;
