@@ -20,7 +20,8 @@ gravity, and a constant adhesion F_ad acts while they overlap (-dem_cohesion con
    original (the hypothesis F_R = F_O s^(2/5) of second-wave-physics.md sections 1-2,
    tested here with the damping law on; with Tsuji damping the impact is self-similar under
    that rule, so v_c is unchanged exactly but for the time step); without, it rises (printed:
-   4.6 times at 1e-2, close to s^(-1/3)).
+   4.6 times at 1e-2, close to s^(-1/3)). Unscaled at 1e-4 it is not measured: near its v_c
+   the spheres would overlap by more than their radius and pass through each other.
 The closed form of 1. is exact for the model; the estimate F sqrt(1-e^2)/(e sqrt(m* k)) of
 second-wave-physics.md section 1 (undamped amplitude, then one factor e) is 41 % low at
 e = 0.5 and is printed for comparison only.
@@ -237,6 +238,11 @@ def main():
     vc_original = None
     for scale in (1.0, 1e-2, 1e-4):
         for scaling in (("rps", "none") if scale < 1 else ("none",)):
+            if scale == 1e-4 and scaling == "none":
+                # Its v_c lies where a pair would overlap by more than R (Hertz: delta_max =
+                # (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), 3 R at 3.6 m/s): the spheres pass
+                # through each other, which the code does not detect yet (issue 8's note).
+                continue
             options = hertz + [("-dem_stiffness_scale", repr(scale)), ("-dem_cohesion_scaling", scaling)]
             # Unscaled, v_c grows as the contact softens (as s^(-1/3) if the separation energy
             # F^(5/3) K^(-2/3) sets it).
@@ -252,7 +258,11 @@ def main():
                             0.05)
             if scaling == "none" and scale < 1:
                 continue  # above its v_c the softest pair overlaps by more than R: no rebound to plot
-            sped = [vc_h * f for f in (1.2, 2, 5)]
+            # Only speeds whose elastic overlap (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) stays below
+            # 0.7 R: beyond, the softest pairs pass through each other.
+            e_star = scale * 1e8 / (2 * (1 - 0.3 ** 2))
+            sped = [vc_h * f for f in (1.2, 2, 5) if
+                    (15 * M_STAR * (vc_h * f) ** 2 / (16 * e_star * math.sqrt(R / 2))) ** 0.4 < 0.7 * R]
             series.append(("hertz E x %g %s" % (scale, scaling), [v / vc_model for v in sped],
                            [impact(args, "hertz_e", options, v, hertz_contact_time(scale, v))[0] for v in sped],
                            "^-"))
