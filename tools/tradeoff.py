@@ -146,8 +146,6 @@ def _run_case(args, label, extra, started):
         with open(command_path) as f, open(summary_path) as g:
             if f.read().strip() == text and json.load(g).get("status") == "completed":
                 print("  %-28s (done before)" % label, flush=True)
-                if started:
-                    started.set()
                 return out, None
     os.makedirs(out, exist_ok=True)
     for path in (os.path.join(out, "case.opts"), summary_path, command_path):  # of a run that did not finish

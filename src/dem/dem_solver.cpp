@@ -158,34 +158,32 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                        contact_->normal);
     std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
     PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-    if (cohesion == "constant" || options.helpRequested()) {
-      PetscReal adhesion = 0, range = 0;
+    PetscReal adhesion = 0, hamaker = 0, h_min = 4e-10;
+    if (cohesion == "constant" || options.helpRequested())
       PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
                                 "adhesion force F_ad of the particles at their original stiffness", &adhesion,
                                 Bound::nonNegative()));
-      PetscCall(options.getReal("-dem_adhesion_range", range, "m",
-                                "surface gap up to which the attraction acts (constant: 0, in contact only; vdw: "
-                                "the cut-off, default 100 h_min)",
-                                &range, Bound::nonNegative()));
-      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
-      PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
-      if (cohesion == "constant") cohesion_ = std::make_unique<Cohesion>(Cohesion{*a});
-    }
     if (cohesion == "vdw" || options.helpRequested()) {
-      PetscReal hamaker = 0, h_min = 4e-10;
       PetscCall(options.getReal("-dem_hamaker", hamaker, "J", "Hamaker constant A of the particles' material",
                                 &hamaker, Bound::nonNegative()));
       PetscCall(options.getReal("-dem_vdw_min_separation", h_min, "m",
                                 "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
                                 Bound::positive()));
-      PetscReal range = 100 * h_min;
-      if (cohesion == "vdw")
-        PetscCall(options.getReal("-dem_adhesion_range", range, "m",
-                                  "surface gap up to which the attraction acts (vdw: the cut-off)", &range,
-                                  Bound::positive()));
+    }
+    PetscReal range = cohesion == "vdw" ? 100 * h_min : 0;
+    PetscCall(options.getReal("-dem_adhesion_range", range, "m",
+                              "surface gap up to which the attraction acts (constant: default 0, in contact only; "
+                              "vdw: the cut-off, default 100 h_min)",
+                              &range, Bound::nonNegative()));
+    if (cohesion == "constant" || options.helpRequested()) {
+      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
+      PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
+      if (cohesion == "constant") cohesion_ = std::make_unique<Cohesion>(Cohesion{*a});
+    }
+    if (cohesion == "vdw") {
       std::optional<VanDerWaals> w = VanDerWaals::create(hamaker, h_min, range, *factor, &message);
       PetscCheck(w, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion vdw: %s", message.c_str());
-      if (cohesion == "vdw") cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
+      cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
     }
     if (cohesion_) cohesion_range_ = cohesion_->range();
   }

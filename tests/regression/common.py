@@ -136,6 +136,14 @@ def field_files(run_dir, kind="fields"):
     return files
 
 
+def last_particles(run_dir, keys=("position", "velocity", "radius", "id")):
+    """The fields `keys` of a run's last particle output, in id order (the same on any
+    number of ranks)."""
+    with h5py.File(field_files(run_dir, "particles")[-1], "r") as f:
+        order = np.argsort(np.array(f["id"]))
+        return {k: np.array(f[k])[order] for k in keys}
+
+
 def load_fields(path):
     """velocity (..., 3) at cell centres, pressure and time of one output file, with the
     array axes ordered (z,) y, x as tsunagi writes them (natural ordering)."""

@@ -39,13 +39,6 @@ def write_particles(path, rows):
             f.write(",".join(repr(float(v)) for v in r) + "\n")
 
 
-def last_particles(run_dir):
-    files = sorted(f for f in os.listdir(run_dir) if f.startswith("particles_") and f.endswith(".h5"))
-    with h5py.File(os.path.join(run_dir, files[-1]), "r") as f:
-        order = np.argsort(np.array(f["id"]))
-        return {k: np.array(f[k])[order] for k in ("position", "velocity", "radius", "id")}
-
-
 def main():
     args = common.parse_arguments(__doc__.splitlines()[0])
     started = time.monotonic()
@@ -59,7 +52,7 @@ def main():
             ("-dem_domain", "0,0,0,0.2,0.2,0.2"), ("-gravity", "0,0,0"),
             ("-dem_restitution", repr(e)), ("-dem_dt_fraction", "0.01"), ("-dem_impact_speed", "20"),
             ("-end_time", "1e-3")] + GLASS)
-        p = last_particles(run)
+        p = common.last_particles(run)
         v = p["velocity"][:, 0]
         checks.less("pair e=%g: |measured e - e| / e" % e, abs((v[1] - v[0]) / 20.0 - e) / e, 0.01)
         checks.less("pair e=%g: total momentum / initial |p| of one" % e, abs(v[0] + v[1]) / 10.0, 1e-12)
@@ -70,7 +63,7 @@ def main():
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,0.2,0.2,0.2"), ("-gravity", "0,0,0"), ("-dem_restitution", "0.7"),
         ("-dem_dt_fraction", "0.01"), ("-dem_impact_speed", "2"), ("-end_time", "0.02")] + GLASS)
-    v = last_particles(run)["velocity"][0]
+    v = common.last_particles(run)["velocity"][0]
     checks.less("wall e=0.7: |v_out/v_in - e| / e", abs(v[0] / 2.0 - 0.7) / 0.7, 0.01)
 
     # Chung & Ooi (2011) test 3: an alumina sphere (E = 380 GPa, nu = 0.23, rho = 4000,
@@ -88,7 +81,7 @@ def main():
             # Tsuji's δ^(1/4) damping is not smooth at first touch: at e = 0.2 the rebound is
             # 1.4 % high with a step of 1/100 of the contact time, so use 1/200.
             ("-dem_dt_fraction", "0.005"), ("-dem_impact_speed", "3.9"), ("-end_time", "0.004")])
-        v = last_particles(run)["velocity"][0]
+        v = common.last_particles(run)["velocity"][0]
         checks.less("Chung-Ooi test 3, e=%g: |e_out - e| / e" % e, abs(v[1] / 3.9 - e) / e, 0.01)
         restitution.append((e, v[1] / 3.9))
     checks.figure("restitution", "Chung & Ooi test 3: alumina sphere on a plane at 3.9 m/s, Hertz + Tsuji damping",
@@ -127,10 +120,10 @@ def main():
           % (monitor["step"][-1], len(total), monitor["contacts"].min(), monitor["contacts"].max()))
     checks.at_least("periodic gas: steps", int(monitor["step"][-1]), 100000)
     checks.less("periodic gas: max |total energy / E0 - 1| over the outputs", float(drift.max()), 1e-4)
-    momentum = mass * last_particles(run)["velocity"].sum(axis=0)
+    momentum = mass * common.last_particles(run)["velocity"].sum(axis=0)
     checks.less("periodic gas: |momentum change| / (N m v)", float(np.abs(momentum - momentum0).max()) /
                 (count * mass), 1e-12)
-    p = last_particles(run)
+    p = common.last_particles(run)
     inside = bool(np.all((p["position"] >= 0) & (p["position"] < length)))
     checks.less("periodic gas: particles outside the periodic box (0 = none)", 0 if inside else 1, 0.5)
     checks.less("periodic gas: particle count lost", count - len(p["id"]), 0.5)
@@ -154,7 +147,7 @@ def main():
         run = common.run_tsunagi(args.tsunagi, args.work, "soft_gas_" + label, soft + extra)
         with open(os.path.join(run, "summary.json")) as f:
             summary = json.load(f)["particles"]
-        runs[label] = (last_particles(run), 3000.0 / summary["neighbor_list_builds"], summary["mean_skin_m"])
+        runs[label] = (common.last_particles(run), 3000.0 / summary["neighbor_list_builds"], summary["mean_skin_m"])
         print("  soft gas, %s skin: %.1f steps per list build, mean skin %.3g m (%.2f d)"
               % (label, runs[label][1], runs[label][2], runs[label][2] / (2 * radius)))
     checks.at_least("soft gas: steps per build, adaptive / fixed smallest skin", runs["adaptive"][1] / runs["fixed"][1], 1.5)
@@ -168,7 +161,7 @@ def main():
     run = common.run_tsunagi(args.tsunagi, args.work, "fall", [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,0.2,0.2,0.2"), ("-end_time", "0.1")] + GLASS)
-    y = last_particles(run)["position"][0][1]
+    y = common.last_particles(run)["position"][0][1]
     problems = common.xdmf_problems(run, "particles.xmf")
     for p in problems:
         print("  " + p)
@@ -182,10 +175,8 @@ def main():
         ("-dem_domain", "0,0,0,0.2,0.2,0.2"), ("-gravity", "0,0,0"), ("-dem_restitution", repr(e)),
         ("-dem_friction", repr(mu)), ("-dem_dt_fraction", "0.01"), ("-dem_impact_speed", "1"),
         ("-end_time", "0.002")] + GLASS)
-    p = last_particles(run)
-    files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
-    with h5py.File(os.path.join(run, files[-1]), "r") as f:
-        spin = np.array(f["angular_velocity"])[0]
+    p = common.last_particles(run, ("velocity", "angular_velocity"))
+    spin = p["angular_velocity"][0]
     v = p["velocity"][0]
     impulse = mu * (1 + e) * vn
     checks.less("oblique: rebound v_n / (e v_n) - 1", abs(v[1] / (e * vn) - 1), 0.01)

@@ -36,7 +36,6 @@ import math
 import os
 import time
 
-import h5py
 import numpy as np
 
 import common
@@ -76,11 +75,8 @@ def impact(args, label, options, v, contact_time, range_=0.0):
     if range_ > 0:
         # Past the contact the attraction still acts across the gap: escaped if the pair
         # ends beyond the cut-off.
-        files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
-        with h5py.File(os.path.join(run, files[-1]), "r") as f:
-            order = np.argsort(np.array(f["id"]))
-            x = np.array(f["position"])[order][:, 0]
-            u = np.array(f["velocity"])[order][:, 0]
+        p = common.last_particles(run, ("position", "velocity"))
+        x, u = p["position"][:, 0], p["velocity"][:, 0]
         escaped = x[1] - x[0] - 2 * R > range_ and u[1] > u[0]
         return ((u[1] - u[0]) / v if escaped else 0.0), not escaped
     monitor = common.read_csv(os.path.join(run, "monitor.csv"))
@@ -287,10 +283,7 @@ def main():
         run = common.run_tsunagi(args.tsunagi, args.work, "vdw_" + label, [
             ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
             ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX))] + vdw)
-        files = sorted(f for f in os.listdir(run) if f.startswith("particles_") and f.endswith(".h5"))
-        with h5py.File(os.path.join(run, files[-1]), "r") as f:
-            order = np.argsort(np.array(f["id"]))
-            u = np.array(f["velocity"])[order][:, 0]
+        u = common.last_particles(run, ("velocity",))["velocity"][:, 0]
         # Attraction: sphere 0 is pulled towards +x by its partner, towards -x by the wall.
         measured = MASS * u[0] / 1e-9 * (-1 if wall else 1)
         r_star = R if wall else R / 2
