@@ -173,6 +173,8 @@ public:
     std::vector<std::string> c = {"particles", "kinetic_energy", "elastic_energy", "contacts", "max_overlap",
                                   "wall_impulse_x", "wall_impulse_y", "wall_impulse_z"};
     if (dem_.hasHeat()) c.insert(c.end(), {"particle_enthalpy", "particle_mean_temperature", "wall_heat_to_particles"});
+    if (dem_.hasBridges()) c.insert(c.end(), {"liquid_bridges", "bridge_liquid"});
+    if (dem_.hasLiquid()) c.push_back("particle_liquid");
     return c;
   }
   PetscErrorCode monitorValues(std::vector<double> *values) override {
@@ -186,6 +188,8 @@ public:
       PetscCall(dem_.thermalDiagnostics(&enthalpy, &mean, &wall_heat));
       values->insert(values->end(), {enthalpy, mean, wall_heat});
     }
+    if (dem_.hasBridges()) values->insert(values->end(), {(double)d.bridges, d.bridge_liquid});
+    if (dem_.hasLiquid()) values->push_back(d.particle_liquid);
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {

@@ -6,7 +6,8 @@ set(TSUNAGI_TEST_ENV
 add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp
                           unit/test_limiters.cpp unit/test_contact.cpp unit/test_sources.cpp
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
-                          unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp)
+                          unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
+                          unit/test_liquid_bridge.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
@@ -60,6 +61,8 @@ tsunagi_regression(dem_mpi dem_mpi.py 600)
 set_tests_properties(dem_mpi PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_walls dem_walls.py 600)
 tsunagi_regression(dem_cohesion dem_cohesion.py 600)
+tsunagi_regression(dem_bridges dem_bridges.py 300)
+set_tests_properties(dem_bridges PROPERTIES PROCESSORS 2)
 tsunagi_regression(gas_heat gas_heat.py 300)
 set_tests_properties(gas_heat PROPERTIES PROCESSORS 2)
 tsunagi_regression(coupled_heat coupled_heat.py 300)

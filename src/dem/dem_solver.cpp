@@ -144,9 +144,10 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   }
 
   std::string cohesion;
-  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant", "vdw"},
+  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant", "vdw", "liquid_bridge"},
                               "cohesion (constant: a constant adhesion force, the setting of the dynamic adhesion "
-                              "force model; vdw: van der Waals, Hamaker A R*/(6 h^2))",
+                              "force model; vdw: van der Waals, Hamaker A R*/(6 h^2); liquid_bridge: pendular "
+                              "bridges, capillary and viscous, formed on contact)",
                               &cohesion));
   if (cohesion != "none" || options.helpRequested()) {
     std::string scaling;
@@ -170,8 +171,10 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                 "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
                                 Bound::positive()));
     }
+    if (cohesion == "liquid_bridge" || options.helpRequested()) PetscCall(readLiquidBridge(options, *factor));
     PetscReal range = cohesion == "vdw" ? 100 * h_min : 0;
-    PetscCall(options.getReal("-dem_adhesion_range", range, "m",
+    if (cohesion != "liquid_bridge") // a bridge's reach is its rupture distance
+      PetscCall(options.getReal("-dem_adhesion_range", range, "m",
                               "surface gap up to which the attraction acts (constant: default 0, in contact only; "
                               "vdw: the cut-off, default 100 h_min)",
                               &range, Bound::nonNegative()));
@@ -185,7 +188,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
       PetscCheck(w, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion vdw: %s", message.c_str());
       cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
     }
-    if (cohesion_) cohesion_range_ = cohesion_->range();
+    if (cohesion_) cohesion_range_ = wall_cohesion_range_ = cohesion_->range();
   }
 
   std::string rolling;
@@ -211,12 +214,16 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
       if (rolling == "epsd") epsd_rolling_ = std::make_unique<ElasticPlasticRolling>(*r);
     }
   }
-  // Per-contact state: the tangential spring (3 reals), then the rolling spring (3).
+  // Per-contact state: the tangential spring (3 reals), then the rolling spring (3), then
+  // the liquid bridge's volume (1; kept while the bridge spans a gap).
   history_width_ = (tangential_ ? 3 : 0) + (epsd_rolling_ ? 3 : 0);
   rolling_offset_ = tangential_ ? 3 : 0;
+  bridge_offset_ = history_width_;
+  if (bridge_) history_width_ += 1;
   if (history_width_ > 0 || options.helpRequested())
     PetscCall(options.getInt("-dem_history_slots", history_slots_,
-                             "contacts with history (friction, rolling spring) one particle can remember at once",
+                             "contacts with history (friction, rolling spring, liquid bridge) one particle can "
+                             "remember at once",
                              &history_slots_, Bound::closed(1, 64)));
 
   PetscBool hold = PETSC_FALSE;
@@ -317,7 +324,9 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
   // A particle may straddle a periodic face (its centre must be inside). Overlaps through
   // periodic images are not checked here: they start as contacts.
   double r_max = 0;
-  for (const ParticleSeed &s : seeds) r_max = std::max(r_max, s.radius);
+  double r_min = INFINITY;
+  for (const ParticleSeed &s : seeds) r_max = std::max(r_max, s.radius), r_min = std::min(r_min, s.radius);
+  if (bridge_ && !seeds.empty()) PetscCall(setBridgeLimits(r_min, r_max));
   Region box_region;
   box_region.dim = dim_;
   for (int a = 0; a < 3; ++a) {
@@ -548,6 +557,12 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
     scalar_fields_.push_back("moisture");
   }
   if (embedding.heat) PetscCall(readThermalParameters(options, &particles));
+  if (bridge_ && bridge_volume_.fromParticles()) { // the particles carry the bridges' liquid
+    liquid_field_ = (int)scalar_fields_.size();
+    scalar_fields_.push_back("liquid_volume");
+    for (NewParticle &p : particles)
+      p.scalars[(size_t)liquid_field_] = liquid_content_ * 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius;
+  }
   PetscCall(store_.create(comm, dim_, history_width_ > 0 ? history_slots_ : 0, history_width_,
                           embedding.external_force, scalar_fields_));
   PetscCall(store_.add(particles, *decomposition_));
@@ -670,7 +685,7 @@ PetscErrorCode DemSolver::conductHeat(double dt) {
               conductance_sum_[(size_t)i] += h;
               conductance_sum_[(size_t)j] += h;
             },
-            [](int) {});
+            [](auto...) {});
         if (!wall_conduction_) return;
         // A wall at a fixed temperature is a reservoir: its heat is counted (thermalDiagnostics).
         auto wall = [&](size_t, PetscInt p, const double *, double overlap) {
@@ -871,7 +886,7 @@ void DemSolver::findWallCandidates() {
     for (size_t w = 0; w < walls.size(); ++w)
       for (PetscInt p = 0; p < set_.local; ++p) {
         double overlap, n[3];
-        if (walls[w].contact(&set_.position[(size_t)(3 * p)], set_.radius[(size_t)p] + cohesion_range_ + skin_,
+        if (walls[w].contact(&set_.position[(size_t)(3 * p)], set_.radius[(size_t)p] + wall_cohesion_range_ + skin_,
                              &overlap, n))
           candidates->push_back({p, (PetscInt)w});
       }
@@ -1055,7 +1070,7 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
       const double distance2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
       const double touch = hot[kHot * i + kHotR] + hot[kHot * j + kHotR], reach = touch + range;
       if (distance2 >= reach * reach) {
-        miss(q);
+        miss(i, j, q);
         continue;
       }
       const double distance = std::sqrt(distance2), inverse = 1.0 / distance;
@@ -1093,6 +1108,10 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
+    if (!(overlap > 0) && bridge_) { // a gap: the liquid bridge's forces, if it has one
+      if (!bridgeAcrossGap(i, j, (size_t)q, normal, overlap)) pair_history_.release((size_t)q, W);
+      return;
+    }
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
       const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
       ContactPair gap_pair;
@@ -1120,7 +1139,8 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     const double f = law.force(pair, overlap, approach);
     // The attraction acts along the normal only: friction and rolling resistance below see
     // the repulsive force f (no adhesion-enhanced Coulomb limit).
-    const double f_net = cohesion ? f - cohesion->force(pair, overlap) : f;
+    double f_net = cohesion ? f - cohesion->force(pair, overlap) : f;
+    if (bridge_) f_net += bridgeInContact(i, j, (size_t)q, normal, overlap, approach);
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
       acc[kAcc * j + kAccF + c] += f_net * normal[c];
@@ -1142,7 +1162,11 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
   };
-  forEachPairContact(visit, [&](int q) { pair_history_.release((size_t)q, W); }, cohesion_range_);
+  auto miss = [&](PetscInt i, PetscInt j, int q) {
+    if (bridge_) ruptureBridge(i, j, (size_t)q);
+    pair_history_.release((size_t)q, W);
+  };
+  forEachPairContact(visit, miss, cohesion_range_);
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
 }
@@ -1190,7 +1214,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
-  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); }, cohesion_range_);
+  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); }, wall_cohesion_range_);
 }
 
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {
@@ -1199,7 +1223,7 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
   std::visit(
       [&](const auto &normal) {
         ContactPair pair;
-        auto ignore = [](auto) {};
+        auto ignore = [](auto...) {};
         forEachPairContact(
             [&](PetscInt i, PetscInt j, int, const double *, double overlap) {
               pair.young = moduli_.young_pp[(size_t)(set_.species[i] * moduli_.species + set_.species[j])];
@@ -1240,6 +1264,12 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   }
   contacts_ = 0;
   max_overlap_ = 0;
+  if (liquid_field_ >= 0) { // new bridges take their liquid from both partners, ghosts too
+    ghosted_liquid_.resize(total);
+    std::copy(a.scalars[(size_t)liquid_field_].begin(), a.scalars[(size_t)liquid_field_].end(),
+              ghosted_liquid_.begin());
+    PetscCall(halo_.updateGhostValues(set_, ghosted_liquid_.data()));
+  }
   // The normal law is resolved once here, not per contact.
   contact_->visit([&](const auto &law) {
     pairForces(law, dt);
@@ -1251,6 +1281,20 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   for (PetscInt p = 0; p < a.local; ++p)
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += a.mass[p] * gravity_[c];
   PetscCall(halo_.returnGhostRecords(a, (PetscInt)kAcc, acc_.data()));
+  if (liquid_field_ >= 0) {
+    // What the particles gave to new bridges and got back from broken ones. A bridge takes
+    // φ of each partner's liquid at the start of the evaluation, so a particle runs dry only
+    // if it forms more than 1/φ bridges at once.
+    PetscReal *liquid = a.scalars[(size_t)liquid_field_].data();
+    for (PetscInt p = 0; p < a.local; ++p) {
+      liquid[p] += acc_[kAcc * p + kAccLiquid];
+      PetscCheck(liquid[p] >= -1e-12 * ghosted_liquid_[(size_t)p], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "Particle %lld gave more liquid to new bridges than it had (%g m^3 left): it formed more than "
+                 "1/phi bridges in one step; lower -dem_bridge_liquid_fraction",
+                 (long long)a.id[p], (double)liquid[p]);
+      liquid[p] = std::max(liquid[p], (PetscReal)0);
+    }
+  }
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
       a.force[3 * p + c] = acc_[kAcc * p + kAccF + c];
@@ -1267,7 +1311,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 std::size_t DemSolver::memoryBytes() const {
   return store_.bytes(set_.local) + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
          bytesOf(box_candidates_) + pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() +
-         bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) +
+         bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) + bytesOf(ghosted_liquid_) +
          bytesOf(heat_rate_) + bytesOf(conductance_sum_);
 }
 
@@ -1358,6 +1402,30 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
                 "-dem_dt_fraction)",
                 dt_fraction_, contact_time, speed);
   *limit = text;
+  if (lubrication_) {
+    // The bridge's viscous force F_N = C_N v_n relaxes the approach speed in m*/C_N, shortest
+    // at the floor gap s_min of the smallest pair; the explicit step resolves it as it
+    // resolves a contact (π/ω there, π m*/C_N here, times -dem_dt_fraction).
+    double relaxation = INFINITY;
+    for (PetscInt a = 0; a < S; ++a)
+      for (PetscInt b = a; b < S; ++b) {
+        const double r_a = global[(size_t)(2 * a)], m_a = global[(size_t)(2 * a + 1)];
+        const double r_b = global[(size_t)(2 * b)], m_b = global[(size_t)(2 * b + 1)];
+        if (!std::isfinite(r_a) || !std::isfinite(r_b)) continue;
+        const double r_eff = r_a * r_b / (r_a + r_b), m_eff = m_a * m_b / (m_a + m_b);
+        const double c_n = lubrication_->normalCoefficient(r_eff, lubrication_->effectiveGap(r_eff, 0.0), speed);
+        relaxation = std::min(relaxation, m_eff / c_n);
+      }
+    const double lubrication_limit = dt_fraction_ * M_PI * relaxation;
+    if (lubrication_limit < *dt) {
+      *dt = lubrication_limit;
+      std::snprintf(text, sizeof text,
+                    "lubrication limit (%g x pi m*/C_N = %.4g s: the viscous force of a liquid bridge at the minimum "
+                    "gap %g R* of the smallest particles; -dem_dt_fraction, -dem_lubrication_min_gap_ratio)",
+                    dt_fraction_, lubrication_limit, lubrication_->minGapRatio());
+      *limit = text;
+    }
+  }
   conductionLimit();
   if (nan_anywhere) *dt = NAN;
   PetscFunctionReturn(0);
@@ -1445,6 +1513,7 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   d->contacts = (PetscInt)totals[1];
   d->particles = (PetscInt)totals[2];
   d->max_overlap = overlap;
+  if (bridge_) PetscCall(bridgeDiagnostics(d));
   PetscFunctionReturn(0);
 }
 

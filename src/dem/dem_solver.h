@@ -22,6 +22,7 @@
 #include "core/output.h"
 #include "dem/contact/cohesion.h"
 #include "dem/contact/conduction.h"
+#include "dem/contact/liquid_bridge.h"
 #include "dem/contact/registry.h"
 #include "dem/contact/rolling.h"
 #include "dem/contact/tangential.h"
@@ -67,6 +68,10 @@ struct DemDiagnostics {
   // Σ over the force evaluations of F_wall Δt (so ΔJ/Δt over a window is the mean wall force:
   // the load on a distributor plate or a hopper's walls).
   double wall_impulse[3] = {0, 0, 0};
+  // Liquid bridges (-dem_cohesion liquid_bridge): how many exist, the liquid they hold and
+  // the liquid left on the particles (m³; 0 when every bridge has a fixed volume).
+  PetscInt bridges = 0;
+  double bridge_liquid = 0, particle_liquid = 0;
 };
 
 // What a scene that embeds the DEM (the coupled one) sets before setUp.
@@ -139,6 +144,10 @@ public:
   // Neighbour-list builds in this run (the first at set-up or restart included) and the
   // mean skin they used, m.
   PetscInt listBuilds() const { return list_builds_; }
+  // Liquid bridges between the particles (-dem_cohesion liquid_bridge), and whether the
+  // particles carry the liquid (-dem_liquid_content) rather than each bridge a fixed volume.
+  bool hasBridges() const { return bridge_ != nullptr; }
+  bool hasLiquid() const { return liquid_field_ >= 0; }
   double meanSkin() const { return list_builds_ > 0 ? skin_sum_ / (double)list_builds_ : skin_; }
   // Bytes the particle data hold on this rank (core/memory.h): the store's swarm, the
   // working set with its ghosts, the neighbour list, contact candidates and histories, the
@@ -214,7 +223,7 @@ private:
   PetscErrorCode computeForces(double dt);
   // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact or, with
   // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
-  // the neighbour list; and miss(q) for each listed pair beyond.
+  // the neighbour list; and miss(i, j, q) for each listed pair beyond.
   template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss, double range = 0);
   // Calls visit(c, p, normal from the wall to p, overlap) for each candidate c of `walls`
   // (particle p near wall w) in contact or within range of it (overlap <= 0), miss(c) for
@@ -223,6 +232,24 @@ private:
   void forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
                           Visit &&visit, Miss &&miss, double range = 0);
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
+  // Liquid bridges (dem_bridges.cpp). -dem_cohesion liquid_bridge's options; `attraction_scale`
+  // the -dem_cohesion_scaling factor on the capillary force.
+  PetscErrorCode readLiquidBridge(OptionRegistry &options, double attraction_scale);
+  // Once the particles' radii are known: refuses bridges beyond the pendular state, sets
+  // the largest bridge and the reach of the lists (cohesion_range_).
+  PetscErrorCode setBridgeLimits(double r_min, double r_max);
+  // Pair q (i, j; unit normal from i to j) in contact: forms its bridge if it has none and
+  // there is liquid, applies the bridge's tangential and rotational lubrication, and returns
+  // its normal force (lubrication - capillary; repulsive positive) for the caller to apply.
+  double bridgeInContact(PetscInt i, PetscInt j, size_t q, const double normal[3], double overlap, double approach);
+  // Pair q at a gap (overlap <= 0) within the lists' reach: applies the forces of its bridge
+  // and returns true, or ruptures a bridge stretched past s_c (or none) and returns false.
+  bool bridgeAcrossGap(PetscInt i, PetscInt j, size_t q, const double normal[3], double overlap);
+  // Pair q's bridge, if any, breaks: its liquid back to i and j. The caller releases the history.
+  void ruptureBridge(PetscInt i, PetscInt j, size_t q);
+  // The bridge's tangential and rotational lubrication on i and j at lubrication gap s.
+  void lubricateShear(PetscInt i, PetscInt j, const double normal[3], double overlap, double r_eff, double s);
+  PetscErrorCode bridgeDiagnostics(DemDiagnostics *d);
   template <class NormalLaw, class Shape>
   void wallForces(const NormalLaw &law, const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
                   CandidateHistory *history, double dt);
@@ -266,7 +293,15 @@ private:
   std::unique_ptr<MindlinCoulombDamped> tangential_;           // null: frictionless
   std::unique_ptr<Cohesion> cohesion_;                          // null: no cohesion
   double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
-  double cohesion_range_ = 0; // m: the largest gap a cohesion model acts across (0: contacts only)
+  double cohesion_range_ = 0; // m: the largest gap a cohesion model or a liquid bridge acts across (0: contacts only)
+  double wall_cohesion_range_ = 0; // m: the same for walls (liquid bridges do not wet the walls)
+  std::unique_ptr<LiquidBridge> bridge_;       // null: no liquid bridges
+  std::unique_ptr<Lubrication> lubrication_;   // null: bridges without viscous forces
+  BridgeVolumeRule bridge_volume_{};
+  double liquid_content_ = 0; // -dem_liquid_content: initial liquid per solid volume
+  PetscInt bridge_offset_ = 0; // where a contact's bridge volume (1 real) sits in its history
+  int liquid_field_ = -1;      // index into set_.scalars of the particles' liquid (m³), -1: none
+  std::vector<double> ghosted_liquid_; // owned then ghosts, at the start of a force evaluation
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model
   PetscInt history_slots_ = 12;
@@ -298,7 +333,9 @@ private:
   // acc_ also counts each particle's contacts in force (kAccContacts: both partners of a
   // pair, and walls), returned from ghosts to owners with the forces; after computeForces()
   // the owned records hold the totals (the coordination number in the output).
-  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccContacts = 6;
+  // kAccLiquid: the liquid (m³) a particle gives to new bridges (negative) and gets back
+  // from broken ones, returned from ghosts to owners with the forces.
+  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccContacts = 6, kAccLiquid = 7;
   std::vector<double> hot_, acc_;
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
   PetscInt particle_count_ = 0;                 // all ranks' particles at the last build

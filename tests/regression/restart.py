@@ -204,6 +204,15 @@ def main():
                 ("-dem_contact_rolling", "epsd"), ("-dem_rolling_friction", "0.1"), ("-dem_seed", "3"),
                 ("-end_time", "1"), ("-output_every", "0.01")]
     restart_case(args, checks, "granular", granular, 400)
+    # Wet: the liquid bridges (their volume in the contact history, kept across gaps) and the
+    # particles' liquid continue too, on 2 ranks.
+    # A touching lattice: bridges from the start.
+    wet = [o for o in granular if o[0] not in ("-dem_solid_fraction", "-dem_source", "-dem_size_parameters")] + [
+        ("-dem_source", "lattice"), ("-dem_lattice_gap", "0"), ("-dem_cohesion", "liquid_bridge"),
+        ("-dem_liquid_content", "0.02"), ("-dem_liquid_viscosity", "0.01")]
+    _, wet_run = restart_case(args, checks, "wet_granular", wet, 400, ranks=2, datasets=11)
+    monitor = common.read_csv(os.path.join(wet_run, "monitor.csv"))
+    checks.at_least("wet_granular: fewest liquid bridges on a monitor row", float(monitor["liquid_bridges"].min()), 10)
 
     refusals(args, checks, jet, first)
     return checks.finish("Checkpoint/restart", started)

@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""Liquid bridges (issue 8): capillary force, rupture, lubrication, liquid conservation.
+
+Two equal spheres (R = 1 mm, rho = 2500 kg/m3) meet head-on at relative speed v, no gravity,
+a linear spring k = 1e4 N/m without damping (e = 1), no friction. A bridge of volume V forms
+when they touch and breaks at the Lian distance s_c = (1 + theta/2) V^(1/3).
+
+1. Capillary force and rupture, no lubrication. The bridge's force is conservative and the
+   contact elastic, so the pair leaves with v_out^2 = v^2 - (2/m*) W, W = integral of F(s)
+   from 0 to s_c (the bridge's work; in contact F is constant and gives back what it took).
+   F is written here on its own: Rabinovich et al. 2005 through the wetted-edge gap
+   H = s sqrt(1 + 2V/(pi R s^2)) (d_sp = (H - s)/2, alpha = sqrt((H - s)/R)), Lambert et al.
+   2008 its first term; W by Simpson's rule. Checks: |v^2 - v_out^2| against (2/m*) W within
+   0.2 % at 1.3 and 2 v_c (theta = 0 and 30 degrees, Rabinovich and Lambert); the pair stays
+   bound at 0.97 v_c and escapes at 1.03 v_c. A rupture at another distance, or R* in place
+   of 2R*, changes W by far more.
+2. Lubrication: the same impact with the bridge's viscous force F_N = 6 pi mu R*^2 v_n / s
+   (s floored at 0.01 R*, its value in contact too), Newtonian and power-law (n = 0.6, the
+   prefactor C(n) = pi 2^(3(n+1)/2) ((2n+1)/(2n))^n B((n+3)/2, (3n-1)/2) written here on its
+   own): v_out of the runs against an RK4 solution of m* s'' = f(s, s') through approach,
+   contact and separation, within 0.5 %.
+3. Liquid: 216 wet particles (-dem_liquid_content) in a periodic box with random velocities
+   form and break bridges; liquid on the particles + in the bridges stays at its initial
+   total within 1e-12 relative at every monitor row, on 1 and 2 ranks, and the two runs'
+   bridge counts and kinetic energies agree to 1e-9 over the first 6 ms (later the gas's
+   chaos has grown their round-off difference past that).
+"""
+import math
+import os
+import time
+
+import numpy as np
+
+import common
+
+R, RHO = 1e-3, 2500.0
+MASS = 4.0 / 3.0 * math.pi * R ** 3 * RHO
+M_STAR = MASS / 2
+R_STAR = R / 2
+K_SPRING = 1e4
+GAMMA = 0.072
+VOLUME = 1e-12  # m3: 1e-3 R^3
+GAP = 1e-7  # initial surface gap (m)
+BOX = 0.04
+
+
+def capillary(s, theta, law):
+    """The capillary force (N) at gap s >= 0 between equal spheres of radius R (= 2 R*)."""
+    if s <= 0:
+        # The limit s -> 0: H -> sqrt(2V/(pi R)), d_sp = H/2, alpha = sqrt(H/R).
+        h, s = math.sqrt(2 * VOLUME / (math.pi * R)), 0.0
+    else:
+        h = s * math.sqrt(1 + 2 * VOLUME / (math.pi * R * s * s))
+    d_sp = 0.5 * (h - s)
+    first = 2 * math.pi * R * GAMMA * math.cos(theta) / (1 + s / (2 * d_sp))
+    if law == "lambert":
+        return first
+    alpha = math.sqrt((h - s) / R)
+    return first + 2 * math.pi * R * GAMMA * math.sin(alpha) * math.sin(theta + alpha)
+
+
+def rupture(theta):
+    return (1 + theta / 2) * VOLUME ** (1.0 / 3.0)
+
+
+def bridge_work(theta, law, n=20000):
+    """Simpson's rule for the integral of F over [0, s_c]."""
+    s_c = rupture(theta)
+    s = np.linspace(0, s_c, 2 * n + 1)
+    f = np.array([capillary(x, theta, law) for x in s])
+    return s_c / (6 * n) * (f[0] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum() + f[-1])
+
+
+def write_pair(path, v):
+    x0, x1 = 0.5 * BOX - R - GAP / 2, 0.5 * BOX + R + GAP / 2
+    with open(path, "w") as f:
+        f.write("x,y,z,r,vx,vy,vz\n")
+        f.write("%r,%r,%r,%r,%r,0,0\n" % (x0, 0.5 * BOX, 0.5 * BOX, R, 0.5 * v))
+        f.write("%r,%r,%r,%r,%r,0,0\n" % (x1, 0.5 * BOX, 0.5 * BOX, R, -0.5 * v))
+
+
+def impact(args, label, v, bridge_options, end):
+    """(v_out = u1 - u0 at the end, bridges at the end) of one impact at relative speed v."""
+    path = os.path.join(args.work, "pair_%s.csv" % label)
+    write_pair(path, v)
+    run = common.run_tsunagi(args.tsunagi, args.work, "bridge_" + label, [
+        ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+        ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX)), ("-gravity", "0,0,0"), ("-dem_density", repr(RHO)),
+        ("-dem_contact_normal", "linear"), ("-dem_stiffness", repr(K_SPRING)), ("-dem_restitution", "1"),
+        ("-dem_cohesion", "liquid_bridge"), ("-dem_bridge_volume", repr(VOLUME)), ("-dem_dt_fraction", "0.002"),
+        ("-end_time", repr(end)), ("-output_every", repr(end)), ("-monitor_every", repr(end / 50)),
+        ("-quiet", None)] + bridge_options)
+    u = common.last_particles(run, ("velocity",))["velocity"][:, 0]
+    monitor = common.read_csv(os.path.join(run, "monitor.csv"))
+    return u[1] - u[0], int(monitor["liquid_bridges"][-1])
+
+
+def relative_motion(v, f_gap, f_contact, s_c, dt):
+    """RK4 of m* s'' = f(s, s') for the gap s between the pair, from s = GAP at s' = -v, until the
+    bridge breaks (s > s_c after a contact): returns s' then. f_gap(s, s') acts on a bridged gap,
+    f_contact(s, s') in contact (s < 0); no force before the first contact."""
+    s, u, bridged = GAP, -v, False
+
+    def force(s, u):
+        if s < 0:
+            return f_contact(s, u)
+        return f_gap(s, u) if bridged else 0.0
+
+    for _ in range(10 ** 7):
+        if s < 0:
+            bridged = True
+        if bridged and s > s_c:
+            return u
+        k1s, k1u = u, force(s, u) / M_STAR
+        k2s, k2u = u + 0.5 * dt * k1u, force(s + 0.5 * dt * k1s, u + 0.5 * dt * k1u) / M_STAR
+        k3s, k3u = u + 0.5 * dt * k2u, force(s + 0.5 * dt * k2s, u + 0.5 * dt * k2u) / M_STAR
+        k4s, k4u = u + dt * k3u, force(s + dt * k3s, u + dt * k3u) / M_STAR
+        s += dt / 6 * (k1s + 2 * k2s + 2 * k3s + k4s)
+        u += dt / 6 * (k1u + 2 * k2u + 2 * k3u + k4u)
+    raise RuntimeError("the pair did not separate")
+
+
+def power_law_prefactor(n):
+    beta = math.gamma((n + 3) / 2) * math.gamma((3 * n - 1) / 2) / math.gamma(2 * n + 1)
+    return math.pi * 2 ** (1.5 * (n + 1)) * ((2 * n + 1) / (2 * n)) ** n * beta
+
+
+def lubrication_case(args, checks, label, v, options, lubrication):
+    """lubrication(s_eff, approach) the viscous force, repulsive positive."""
+    s_min = 0.01 * R_STAR
+    f_cap0 = capillary(0.0, 0.0, "rabinovich")
+
+    def f_gap(s, u):  # s'' = f/m*: attraction pulls s down, lubrication opposes s'
+        return -capillary(s, 0.0, "rabinovich") + lubrication(max(s, s_min), u)
+
+    def f_contact(s, u):
+        return K_SPRING * (-s) - f_cap0 + lubrication(s_min, u)
+
+    expected = relative_motion(v, f_gap, f_contact, rupture(0.0), 2e-8)
+    measured, bridges = impact(args, label, v, options, 0.006)
+    print("  %s: v = %.4g m/s, v_out %.6g m/s, RK4 %.6g m/s" % (label, v, measured, expected))
+    checks.less("%s: |v_out / RK4 - 1|" % label, abs(measured / expected - 1), 5e-3)
+    checks.less("%s: bridges left after the pair separated" % label, bridges, 0.5)
+
+
+def write_gas(path, count_per_side, length, speed, seed):
+    rng = np.random.default_rng(seed)
+    spacing = length / count_per_side
+    with open(path, "w") as f:
+        f.write("x,y,z,r,vx,vy,vz\n")
+        for i in range(count_per_side):
+            for j in range(count_per_side):
+                for k in range(count_per_side):
+                    v = rng.normal(0, speed, 3)
+                    f.write("%r,%r,%r,%r,%r,%r,%r\n" % ((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing,
+                                                         R, v[0], v[1], v[2]))
+
+
+def main():
+    args = common.parse_arguments(__doc__.splitlines()[0])
+    started = time.monotonic()
+    checks = common.Checks()
+    theta30 = math.radians(30)
+    # 1. Energy of the bridge.
+    for label, theta, law in [("rabinovich", 0.0, "rabinovich"), ("rabinovich30", theta30, "rabinovich"),
+                              ("lambert", 0.0, "lambert")]:
+        work = bridge_work(theta, law)
+        v_c = math.sqrt(2 * work / M_STAR)
+        options = [("-dem_lubrication", "none"), ("-dem_capillary", law),
+                   ("-dem_contact_angle", repr(math.degrees(theta)))]
+        print("  %s: W = %.6g J, s_c = %.6g m, v_c = %.5g m/s" % (label, work, rupture(theta), v_c))
+        for factor in (1.3, 2.0):
+            v = factor * v_c
+            v_out, bridges = impact(args, "%s_%g" % (label, factor), v, options, 0.006)
+            deficit = (v * v - v_out * v_out) * M_STAR / 2
+            print("    v = %.4g v_c: v_out %.6g m/s, bridge work %.6g J (closed form %.6g J)" %
+                  (factor, v_out, deficit, work))
+            checks.less("%s at %g v_c: |work of the bridge / closed form - 1|" % (label, factor),
+                        abs(deficit / work - 1), 2e-3)
+            checks.less("%s at %g v_c: bridges left" % (label, factor), bridges, 0.5)
+        if label == "rabinovich":
+            _, bound = impact(args, label + "_below", 0.97 * v_c, options, 0.006)
+            _, left = impact(args, label + "_above", 1.03 * v_c, options, 0.006)
+            checks.at_least("rabinovich at 0.97 v_c: the pair stays bound (bridges)", bound, 1)
+            checks.less("rabinovich at 1.03 v_c: the pair escapes (bridges)", left, 0.5)
+    # 2. Lubrication.
+    mu = 0.01
+    v = 2 * math.sqrt(2 * bridge_work(0.0, "rabinovich") / M_STAR)
+    lubrication_case(args, checks, "newtonian", v, [("-dem_liquid_viscosity", repr(mu))],
+                     lambda s, u: 6 * math.pi * mu * R_STAR ** 2 * (-u) / s)
+    n, consistency = 0.6, 0.003
+    c_n = power_law_prefactor(n)
+    print("  power law: C(%g) = %.6g (6 pi = %.6g at n = 1: %.6g)" % (n, c_n, 6 * math.pi, power_law_prefactor(1.0)))
+    lubrication_case(args, checks, "power_law", v,
+                     [("-dem_lubrication", "power_law"), ("-dem_liquid_consistency", repr(consistency)),
+                      ("-dem_liquid_flow_index", repr(n))],
+                     lambda s, u: math.copysign(c_n * consistency * abs(u) ** n * R_STAR ** ((n + 3) / 2) *
+                                                s ** ((1 - 3 * n) / 2), -u))
+    # 3. Liquid conservation in a wet periodic gas.
+    path = os.path.join(args.work, "wet_gas.csv")
+    length = 0.012
+    write_gas(path, 6, length, 0.3, 7)
+    gas = [("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+           ("-dem_domain", "0,0,0,%r,%r,%r" % (length, length, length)), ("-dem_periodic", "x,y,z"),
+           ("-gravity", "0,0,0"), ("-dem_density", repr(RHO)), ("-dem_contact_normal", "linear"),
+           ("-dem_stiffness", repr(K_SPRING)), ("-dem_restitution", "0.8"), ("-dem_cohesion", "liquid_bridge"),
+           ("-dem_liquid_content", "0.02"), ("-end_time", "0.03"), ("-monitor_every", "0.001"),
+           ("-output_every", "0.03"), ("-quiet", None)]
+    monitors = []
+    for ranks in (1, 2):
+        run = common.run_tsunagi(args.tsunagi, args.work, "wet_gas_%d" % ranks, gas, ranks=ranks)
+        m = common.read_csv(os.path.join(run, "monitor.csv"))
+        total = m["particle_liquid"] + m["bridge_liquid"]
+        drift = np.abs(total / total[0] - 1).max()
+        print("  wet gas, %d rank(s): bridges %d to %d, liquid on the particles %.4g to %.4g of the total, "
+              "drift %.2e" % (ranks, m["liquid_bridges"].min(), m["liquid_bridges"].max(),
+                              (m["particle_liquid"] / total).min(), (m["particle_liquid"] / total).max(), drift))
+        checks.less("wet gas, %d rank(s): max |liquid (particles + bridges) / initial - 1|" % ranks, drift, 1e-12)
+        checks.at_least("wet gas, %d rank(s): most bridges at once" % ranks, float(m["liquid_bridges"].max()), 5)
+        # Bridges broke too: the count fell from its peak somewhere.
+        falls = np.diff(m["liquid_bridges"]).min()
+        checks.less("wet gas, %d rank(s): largest drop of the bridge count between rows (< 0: ruptures)" % ranks,
+                    float(falls), 0)
+        monitors.append(m)
+    # The sums differ in their last bits between decompositions and the clustering gas is
+    # chaotic: the difference grows about tenfold per ms (5e-15 at 1 ms, 4e-11 at 6 ms, 1e-4
+    # by 12 ms), so the runs are compared over the first 6 ms.
+    early = monitors[0]["time"] <= 0.0061
+    checks.less("wet gas, t <= 6 ms: bridge counts, 1 against 2 ranks (max difference)",
+                float(np.abs(monitors[0]["liquid_bridges"] - monitors[1]["liquid_bridges"])[early].max()), 0.5)
+    checks.less("wet gas, t <= 6 ms: kinetic energy, 1 against 2 ranks (max relative difference)",
+                float(np.abs(monitors[1]["kinetic_energy"] / monitors[0]["kinetic_energy"] - 1)[early].max()), 1e-9)
+    return checks.finish("Liquid bridges: capillary force, rupture, lubrication, liquid", started)
+
+
+if __name__ == "__main__":
+    common.main_wrapper(main)
