@@ -175,6 +175,7 @@ public:
     if (dem_.hasHeat()) c.insert(c.end(), {"particle_enthalpy", "particle_mean_temperature", "wall_heat_to_particles"});
     if (dem_.hasBridges()) c.insert(c.end(), {"liquid_bridges", "bridge_liquid"});
     if (dem_.hasLiquid()) c.push_back("particle_liquid");
+    if (dem_.hasAgglomerates()) c.insert(c.end(), {"agglomerates", "largest_agglomerate_share"});
     return c;
   }
   PetscErrorCode monitorValues(std::vector<double> *values) override {
@@ -190,6 +191,7 @@ public:
     }
     if (dem_.hasBridges()) values->insert(values->end(), {(double)d.bridges, d.bridge_liquid});
     if (dem_.hasLiquid()) values->push_back(d.particle_liquid);
+    if (dem_.hasAgglomerates()) values->insert(values->end(), {(double)d.agglomerates, d.largest_agglomerate});
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {

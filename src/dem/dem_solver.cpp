@@ -226,6 +226,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                              "remember at once",
                              &history_slots_, Bound::closed(1, 64)));
 
+  PetscBool agglomerates = cohesion != "none" ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(options.getBool("-dem_agglomerates", agglomerates,
+                            "find the agglomerates (groups joined by contacts and liquid bridges) for the particle "
+                            "output and monitor.csv (default: with -dem_cohesion)",
+                            &agglomerates));
+  agglomerates_ = agglomerates == PETSC_TRUE;
   PetscBool hold = PETSC_FALSE;
   PetscCall(options.getBool("-dem_hold_particles", hold,
                             "the particles stay where they are with zero velocity (a fixed bed, e.g. for the "
@@ -1217,6 +1223,18 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
   forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); }, wall_cohesion_range_);
 }
 
+void DemSolver::contactGraphEdges(std::vector<PetscInt> *edges) {
+  edges->clear();
+  const PetscInt W = history_width_;
+  forEachPairContact(
+      [&](PetscInt i, PetscInt j, int q, const double *, double overlap) {
+        const bool bridged = bridge_ && pair_history_.touching[(size_t)q] &&
+                             pair_history_.state[(size_t)(W * q + bridge_offset_)] > 0;
+        if (overlap > 0 || bridged) edges->insert(edges->end(), {i, j});
+      },
+      [](auto...) {}, bridge_ ? cohesion_range_ : 0.0);
+}
+
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {
   PetscFunctionBeginUser;
   double sum = 0;
@@ -1514,6 +1532,12 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   d->particles = (PetscInt)totals[2];
   d->max_overlap = overlap;
   if (bridge_) PetscCall(bridgeDiagnostics(d));
+  if (agglomerates_) {
+    Agglomerates found;
+    PetscCall(findAgglomerates(&found));
+    d->agglomerates = found.count;
+    d->largest_agglomerate = found.largest_share;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -1566,6 +1590,12 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
       // The owning rank, to see the decomposition (the one dataset that depends on it).
       {"rank", 1, owner.data()}};
   if (external_forcing_) datasets.push_back({"fluid_force", 3, external_force.data()});
+  Agglomerates agglomerates;
+  if (agglomerates_) {
+    PetscCall(findAgglomerates(&agglomerates));
+    datasets.push_back({"agglomerate", 1, agglomerates.label.data()});
+    datasets.push_back({"agglomerate_share", 1, agglomerates.share.data()});
+  }
   for (size_t f = 0; f < scalar_fields_.size(); ++f)
     datasets.push_back({scalar_fields_[f].c_str(), 1, set_.scalars[f].data()});
   output_layout_.attributes.clear();

@@ -72,6 +72,20 @@ struct DemDiagnostics {
   // the liquid left on the particles (m³; 0 when every bridge has a fixed volume).
   PetscInt bridges = 0;
   double bridge_liquid = 0, particle_liquid = 0;
+  // Agglomerates (-dem_agglomerates): connected groups of two or more particles, and the
+  // largest one's share of the solid volume.
+  PetscInt agglomerates = 0;
+  double largest_agglomerate = 0;
+};
+
+// The agglomerate of each owned particle: the connected component of the graph whose edges
+// are the contacts in force and the liquid bridges, named by its smallest particle id, with
+// its share of all particles' solid volume.
+struct Agglomerates {
+  std::vector<PetscReal> label; // per owned particle: the smallest id in its agglomerate
+  std::vector<PetscReal> share; // per owned particle: the agglomerate's volume / all particles' volume
+  PetscInt count = 0;           // agglomerates of two or more particles
+  double largest_share = 0;     // the largest agglomerate's share (a single particle's if none)
 };
 
 // What a scene that embeds the DEM (the coupled one) sets before setUp.
@@ -148,6 +162,10 @@ public:
   // particles carry the liquid (-dem_liquid_content) rather than each bridge a fixed volume.
   bool hasBridges() const { return bridge_ != nullptr; }
   bool hasLiquid() const { return liquid_field_ >= 0; }
+  // Agglomerates in the output and monitor (-dem_agglomerates; on by default with cohesion).
+  bool hasAgglomerates() const { return agglomerates_; }
+  // The agglomerates at the last force evaluation (agglomerates.cpp); collective.
+  PetscErrorCode findAgglomerates(Agglomerates *result);
   double meanSkin() const { return list_builds_ > 0 ? skin_sum_ / (double)list_builds_ : skin_; }
   // Bytes the particle data hold on this rank (core/memory.h): the store's swarm, the
   // working set with its ghosts, the neighbour list, contact candidates and histories, the
@@ -250,6 +268,9 @@ private:
   // The bridge's tangential and rotational lubrication on i and j at lubrication gap s.
   void lubricateShear(PetscInt i, PetscInt j, const double normal[3], double overlap, double r_eff, double s);
   PetscErrorCode bridgeDiagnostics(DemDiagnostics *d);
+  // The edges of the contact graph at the last force evaluation, pairs of local indices
+  // (owned, then ghosts): the listed pairs in contact and those joined by a liquid bridge.
+  void contactGraphEdges(std::vector<PetscInt> *edges);
   template <class NormalLaw, class Shape>
   void wallForces(const NormalLaw &law, const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
                   CandidateHistory *history, double dt);
@@ -301,6 +322,7 @@ private:
   double liquid_content_ = 0; // -dem_liquid_content: initial liquid per solid volume
   PetscInt bridge_offset_ = 0; // where a contact's bridge volume (1 real) sits in its history
   int liquid_field_ = -1;      // index into set_.scalars of the particles' liquid (m³), -1: none
+  bool agglomerates_ = false;  // -dem_agglomerates
   std::vector<double> ghosted_liquid_; // owned then ghosts, at the start of a force evaluation
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model

@@ -308,6 +308,13 @@ PetscErrorCode GhostExchange::returnGhostValues(const ParticleSet &set, PetscRea
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode GhostExchange::returnGhostMinima(const ParticleSet &set, PetscReal *values) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscSFReduceBegin(sf_, MPIU_REAL, values + set.local, values, MPI_MIN));
+  PetscCall(PetscSFReduceEnd(sf_, MPIU_REAL, values + set.local, values, MPI_MIN));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode GhostExchange::returnGhostRecords(const ParticleSet &set, PetscInt width, PetscReal *records) {
   PetscFunctionBeginUser;
   if (width != record_width_) { // one width a run in practice: made once

@@ -67,6 +67,8 @@ public:
   // owners' values to their ghosts, and the ghosts' values added to their owners'.
   PetscErrorCode updateGhostValues(const ParticleSet &set, PetscReal *values);
   PetscErrorCode returnGhostValues(const ParticleSet &set, PetscReal *values);
+  // As returnGhostValues, but each owner keeps the smallest of its value and its ghosts'.
+  PetscErrorCode returnGhostMinima(const ParticleSet &set, PetscReal *values);
   // Bytes of the periodic shifts kept per ghost (the PetscSF's own tables are not counted).
   std::size_t bytes() const;
 
