@@ -176,6 +176,12 @@ public:
     if (dem_.hasBridges()) c.insert(c.end(), {"liquid_bridges", "bridge_liquid"});
     if (dem_.hasLiquid()) c.push_back("particle_liquid");
     if (dem_.hasAgglomerates()) c.insert(c.end(), {"agglomerates", "largest_agglomerate_share"});
+    if (dem_.hasStress()) {
+      if (dem_.dimension() == 3) c.insert(c.end(), {"stress_xx", "stress_yy", "stress_zz", "stress_xy", "stress_xz",
+                                                    "stress_yz"});
+      else c.insert(c.end(), {"stress_xx", "stress_yy", "stress_xy"});
+      c.insert(c.end(), {"shear_stress", "shear_stress_kinetic", "stress_asymmetry_xy"});
+    }
     return c;
   }
   PetscErrorCode monitorValues(std::vector<double> *values) override {
@@ -192,6 +198,16 @@ public:
     if (dem_.hasBridges()) values->insert(values->end(), {(double)d.bridges, d.bridge_liquid});
     if (dem_.hasLiquid()) values->push_back(d.particle_liquid);
     if (dem_.hasAgglomerates()) values->insert(values->end(), {(double)d.agglomerates, d.largest_agglomerate});
+    if (dem_.hasStress()) {
+      // Symmetrised (the contact part is not symmetric with friction: its xy asymmetry is
+      // reported); shear stress tau = -P_xy for u_x = rate y.
+      auto sym = [&](int a, int b) { return 0.5 * (d.stress[3 * a + b] + d.stress[3 * b + a]); };
+      if (dem_.dimension() == 3) values->insert(values->end(), {sym(0, 0), sym(1, 1), sym(2, 2), sym(0, 1), sym(0, 2),
+                                                                sym(1, 2)});
+      else values->insert(values->end(), {sym(0, 0), sym(1, 1), sym(0, 1)});
+      values->insert(values->end(), {-sym(0, 1), -0.5 * (d.kinetic_stress[1] + d.kinetic_stress[3]),
+                                     0.5 * (d.stress[1] - d.stress[3])});
+    }
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {

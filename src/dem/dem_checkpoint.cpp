@@ -39,6 +39,8 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
                                         (double)decomposition_->blocks(1), (double)decomposition_->blocks(2)}));
   PetscCall(file.writeValues("next_id", {(double)store_.nextId()}));
   PetscCall(file.writeValues("neighbor_skin", {skin_}));
+  // Lees-Edwards: how far the images have slid, now and at the last build.
+  PetscCall(file.writeValues("shear_offset", {shear_offset_, shear_offset_at_build_}));
   PetscCall(file.writeRankValues("position", asReals(set_.position, 3 * n)));
   PetscCall(file.writeRankValues("reference_position", asReals(reference_positions_, 3 * n)));
   PetscCall(file.writeRankValues("velocity", asReals(set_.velocity, 3 * n)));
@@ -70,8 +72,11 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     PetscCall(file.writeRankValues("history_key", keys));
     PetscCall(file.writeRankValues("history_state", state));
   }
+  // Per rank: its sums of the last evaluation (the stress's contact part, the virial, too).
   PetscCall(file.writeRankValues("rank_state", {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_,
-                                                conduction_rate_, (double)contacts_, max_overlap_}));
+                                                conduction_rate_, (double)contacts_, max_overlap_, virial_[0],
+                                                virial_[1], virial_[2], virial_[3], virial_[4], virial_[5], virial_[6],
+                                                virial_[7], virial_[8]}));
   PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(file.popGroup());
   PetscFunctionReturn(0);
@@ -98,6 +103,10 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   std::vector<double> skin;
   PetscCall(file.readValues("neighbor_skin", &skin, 1));
   skin_ = std::clamp(skin[0], skin_min_, skin_max_);
+  std::vector<double> shear;
+  PetscCall(file.readValues("shear_offset", &shear, 2));
+  const double shear_now = shear[0];
+  shear_offset_ = shear[1]; // the last build's, for the lists rebuilt below
   // The same blocks on the same ranks: each rank reads its own particles back in order.
   bool same_layout = file.sameRanks();
   for (int a = 0; a < 3; ++a) same_layout = same_layout && layout[(size_t)(5 + a)] == decomposition_->blocks(a);
@@ -171,28 +180,33 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     std::copy(reference.begin(), reference.end(), a.position.begin());
     PetscCall(buildLists());
     std::copy(position.begin(), position.end(), a.position.begin());
-    PetscCall(halo_.updateGhosts(&a));
+    shear_offset_ = shear_now;
+    PetscCall(halo_.updateGhosts(&a, shearDrift()));
     PetscCall(store_.globalCount(&particle_count_));
     std::copy(values.begin(), values.begin() + 3, wall_impulse_);
     wall_heat_ = values[3];
     conduction_rate_ = values[4];
     contacts_ = (PetscInt)values[5];
     max_overlap_ = values[6];
+    std::copy(values.begin() + 7, values.begin() + 16, virial_);
   } else {
     // Another decomposition: every particle to its new rank, new lists from where they are
     // now (the run then agrees with the original to round-off, not bit for bit). This rank
     // 0 holds every rank's sums, which diagnostics() adds up.
+    shear_offset_ = shear_now;
     PetscCall(migrateAndSort());
     PetscCall(buildLists());
     for (double &w : wall_impulse_) w = 0;
+    std::fill(std::begin(virial_), std::end(virial_), 0.0);
     wall_heat_ = conduction_rate_ = max_overlap_ = 0;
     contacts_ = 0;
-    for (size_t r = 0; r + 7 <= values.size(); r += 7) { // on rank 0 only
+    for (size_t r = 0; r + 16 <= values.size(); r += 16) { // on rank 0 only
       for (int c = 0; c < 3; ++c) wall_impulse_[c] += values[r + (size_t)c];
       wall_heat_ += values[r + 3];
       conduction_rate_ = std::max(conduction_rate_, values[r + 4]);
       contacts_ += (PetscInt)values[r + 5];
       max_overlap_ = std::max(max_overlap_, values[r + 6]);
+      for (int k = 0; k < 9; ++k) virial_[k] += values[r + 7 + (size_t)k];
     }
   }
   forces_current_ = true; // the forces of the checkpoint's last evaluation came with the particles

@@ -69,6 +69,15 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                "-dem_periodic: '%s' is not an axis (x, y%s)", axis.c_str(), dim_ == 3 ? ", z" : "");
     box_.periodic[axis[0] - 'x'] = true;
   }
+  PetscCall(options.getReal("-dem_shear_rate", 0.0, "1/s",
+                            "Lees-Edwards simple shear u_x = rate (y - y_middle) through the periodic y faces "
+                            "(0: none; needs -dem_periodic x,y)",
+                            &shear_rate_, Bound::any()));
+  PetscCheck(shear_rate_ == 0 || (box_.periodic[0] && box_.periodic[1]), comm_, PETSC_ERR_USER_INPUT,
+             "-dem_shear_rate %g: Lees-Edwards shear slides the images across the y faces along x; make both "
+             "periodic (-dem_periodic x,y%s)",
+             shear_rate_, dim_ == 3 ? " or x,y,z" : "");
+  PetscCheck(std::isfinite(shear_rate_), comm_, PETSC_ERR_USER_INPUT, "-dem_shear_rate must be finite");
   // Materials: each list has one value per species (a single value serves them all).
   std::vector<PetscReal> density, young, poisson;
   PetscCall(options.getRealArray("-dem_density", {2500}, "kg/m^3", "particle density, one per species", 1, 16,
@@ -232,6 +241,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             "output and monitor.csv (default: with -dem_cohesion)",
                             &agglomerates));
   agglomerates_ = agglomerates == PETSC_TRUE;
+  PetscBool stress = shear_rate_ != 0 ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(options.getBool("-dem_stress", stress,
+                            "the stress tensor of the particles (kinetic + contact, over the box) in monitor.csv "
+                            "(default: with -dem_shear_rate; a fully periodic box)",
+                            &stress));
+  stress_ = stress == PETSC_TRUE;
   PetscBool hold = PETSC_FALSE;
   PetscCall(options.getBool("-dem_hold_particles", hold,
                             "the particles stay where they are with zero velocity (a fixed bed, e.g. for the "
@@ -392,6 +407,8 @@ PetscErrorCode DemSolver::createDecomposition(OptionRegistry &options, const Dem
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm_, &size));
+  PetscCheck(shear_rate_ == 0 || (embedding.ranges[0].empty() && !embedding.external_force), comm_, PETSC_ERR_SUP,
+             "-dem_shear_rate: Lees-Edwards shear is for particle-only scenes; the gas has no sliding images");
   if (!embedding.ranges[0].empty()) {
     // The blocks of the gas grid: each must still be at least the ghost width wide.
     for (int a = 0; a < dim_; ++a) {
@@ -423,6 +440,7 @@ PetscErrorCode DemSolver::createDecomposition(OptionRegistry &options, const Dem
     if (requested.size() == 3) request.requested[a] = (int)requested[a];
   }
   request.ghost_width = ghost_width_;
+  request.uncut[0] = shear_rate_ != 0;
   std::array<int, 3> blocks;
   std::string message;
   PetscCheck(chooseBlocks(request, &blocks, &message), comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
@@ -550,6 +568,24 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
   PetscCall(readWalls(options));
   std::vector<NewParticle> particles;
   PetscCall(makeParticles(options, &particles));
+  if (stress_) { // the virial over the pairs is the whole contact stress only without walls
+    for (int a = 0; a < dim_; ++a)
+      PetscCheck(box_.periodic[a], comm_, PETSC_ERR_SUP,
+                 "-dem_stress needs a fully periodic box (-dem_periodic x,y%s): wall forces are not in the stress",
+                 dim_ == 3 ? ",z" : "");
+    PetscCheck(planes_.empty() && boxes_.empty(), comm_, PETSC_ERR_SUP,
+               "-dem_stress: wall planes and boxes (-dem_wall_planes, -dem_wall_boxes) are not in the stress; "
+               "leave them out");
+  }
+  if (shear_rate_ != 0) {
+    PetscBool profile = PETSC_TRUE;
+    PetscCall(options.getBool("-dem_shear_initial_profile", profile,
+                              "start the particles with the shear flow's velocity rate (y - y_middle) added to x",
+                              &profile));
+    const double y_middle = 0.5 * (box_.lo[1] + box_.hi[1]);
+    if (profile)
+      for (NewParticle &p : particles) p.velocity[0] += shear_rate_ * (p.position[1] - y_middle);
+  }
   PetscCall(createDecomposition(options, embedding));
   external_forcing_ = embedding.external_force;
   PetscCheck(!embedding.mass || embedding.heat, comm_, PETSC_ERR_USER_INPUT,
@@ -799,7 +835,23 @@ void DemSolver::sortByCell() {
   }
 }
 
-void DemSolver::wrapPeriodic(PetscReal *position, PetscInt n) const {
+void DemSolver::wrapPeriodic(PetscReal *position, PetscInt n, PetscReal *velocity) const {
+  if (shear_rate_ != 0) {
+    // Lees-Edwards: a particle leaving through the top comes back through the bottom slid
+    // back by the images' offset and slower by γ̇ L_y (the reverse through the bottom); x is
+    // wrapped below.
+    const double lo = box_.lo[1], length = box_.hi[1] - lo, offset = shearOffset(), jump = shearVelocity();
+    for (PetscInt p = 0; p < n; ++p) {
+      PetscReal &y = position[3 * p + 1];
+      if (y >= lo && y < box_.hi[1]) continue;
+      const double crossings = std::floor((y - lo) / length);
+      y -= crossings * length;
+      if (y >= box_.hi[1]) y -= length; // round-off at the face
+      if (y < lo) y += length;
+      position[3 * p] -= crossings * offset;
+      if (velocity) velocity[3 * p] -= crossings * jump;
+    }
+  }
   for (int axis = 0; axis < 3; ++axis) {
     if (!box_.periodic[axis]) continue;
     const double lo = box_.lo[axis], length = box_.hi[axis] - lo;
@@ -825,7 +877,7 @@ PetscErrorCode DemSolver::migrateAndSort() {
   PetscFunctionBeginUser;
   // Periodic positions are wrapped only here: between builds a ghost is its owner shifted
   // by a fixed vector, which a wrap would break.
-  wrapPeriodic(set_.position.data(), set_.local);
+  wrapPeriodic(set_.position.data(), set_.local, set_.velocity.data());
   PetscInt before, after;
   PetscCall(store_.globalCount(&before));
   set_.resizeGhosts(0);
@@ -842,7 +894,11 @@ PetscErrorCode DemSolver::migrateAndSort() {
 
 PetscErrorCode DemSolver::buildLists() {
   PetscFunctionBeginUser;
-  PetscCall(halo_.build(comm_, *decomposition_, box_.periodic, ghost_width_, &set_));
+  ShearImages shear;
+  shear_offset_at_build_ = shear_offset_;
+  shear.offset = shearOffset();
+  shear.velocity = shearVelocity();
+  PetscCall(halo_.build(comm_, *decomposition_, box_.periodic, ghost_width_, &set_, shear_rate_ != 0 ? &shear : nullptr));
 
   // The list covers the block and its ghosts; no periodic axes (images are ghosts).
   PetscMPIInt rank;
@@ -963,8 +1019,11 @@ void DemSolver::loadHistories() {
 
 PetscErrorCode DemSolver::rebuildNeeded(bool *needed) {
   PetscFunctionBeginUser;
-  const double limit2 = 0.25 * skin_ * skin_;
-  int mine = 0;
+  // The Lees-Edwards images have slid by the drift since the build: the rest of the skin is
+  // what the particles may move (half each, a pair closing from both sides).
+  const double allowed = 0.5 * (skin_ - std::fabs(shearDrift()));
+  const double limit2 = allowed > 0 ? allowed * allowed : -1.0;
+  int mine = limit2 < 0 ? 1 : 0;
   for (PetscInt p = 0; p < set_.local && !mine; ++p) {
     double d2 = 0;
     for (int c = 0; c < 3; ++c) {
@@ -1172,7 +1231,21 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     if (bridge_) ruptureBridge(i, j, (size_t)q);
     pair_history_.release((size_t)q, W);
   };
-  forEachPairContact(visit, miss, cohesion_range_);
+  if (stress_) {
+    // The pair's force on j is what this visit adds to j's record.
+    double virial[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    auto measured = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
+      const double before[3] = {acc[kAcc * j + kAccF], acc[kAcc * j + kAccF + 1], acc[kAcc * j + kAccF + 2]};
+      visit(i, j, q, normal, overlap);
+      const double d = hot[kHot * i + kHotR] + hot[kHot * j + kHotR] - overlap;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) virial[3 * a + b] += d * normal[a] * (acc[kAcc * j + kAccF + b] - before[b]);
+    };
+    forEachPairContact(measured, miss, cohesion_range_);
+    for (int k = 0; k < 9; ++k) virial_[k] += virial[k];
+  } else {
+    forEachPairContact(visit, miss, cohesion_range_);
+  }
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
 }
@@ -1282,6 +1355,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   }
   contacts_ = 0;
   max_overlap_ = 0;
+  std::fill(std::begin(virial_), std::end(virial_), 0.0);
   if (liquid_field_ >= 0) { // new bridges take their liquid from both partners, ghosts too
     ghosted_liquid_.resize(total);
     std::copy(a.scalars[(size_t)liquid_field_].begin(), a.scalars[(size_t)liquid_field_].end(),
@@ -1492,10 +1566,11 @@ PetscErrorCode DemSolver::step(PetscReal dt) {
   };
   kick();
   for (PetscInt q = 0; q < 3 * a.local; ++q) a.position[q] += dt * a.velocity[q];
+  shear_offset_ += dt * shearVelocity(); // the Lees-Edwards images slide with the drift
   bool rebuild_now;
   PetscCall(rebuildNeeded(&rebuild_now));
   if (rebuild_now) PetscCall(rebuild(dt));
-  else PetscCall(halo_.updateGhosts(&a));
+  else PetscCall(halo_.updateGhosts(&a, shearDrift()));
   // Conduction from the temperatures at the step's start, through the contacts at its end
   // (the contacts the force loop has just found).
   PetscCall(computeForces(dt));
@@ -1532,6 +1607,28 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   d->particles = (PetscInt)totals[2];
   d->max_overlap = overlap;
   if (bridge_) PetscCall(bridgeDiagnostics(d));
+  if (stress_) {
+    // Kinetic part from the peculiar velocities (the mean shear flow taken out).
+    double local[18];
+    std::copy(std::begin(virial_), std::end(virial_), local + 9);
+    std::fill(local, local + 9, 0.0);
+    const double y_middle = 0.5 * (box_.lo[1] + box_.hi[1]);
+    for (PetscInt p = 0; p < set_.local; ++p) {
+      double c[3];
+      for (int k = 0; k < 3; ++k) c[k] = set_.velocity[3 * p + k];
+      c[0] -= shear_rate_ * (set_.position[3 * p + 1] - y_middle);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) local[3 * a + b] += set_.mass[p] * c[a] * c[b];
+    }
+    double total[18];
+    PetscCallMPI(MPI_Allreduce(local, total, 18, MPI_DOUBLE, MPI_SUM, comm_));
+    double volume = 1;
+    for (int a = 0; a < dim_; ++a) volume *= box_.hi[a] - box_.lo[a];
+    for (int k = 0; k < 9; ++k) {
+      d->kinetic_stress[k] = total[k] / volume;
+      d->stress[k] = (total[k] + total[9 + k]) / volume;
+    }
+  }
   if (agglomerates_) {
     Agglomerates found;
     PetscCall(findAgglomerates(&found));
@@ -1554,7 +1651,8 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
   // Positions wrapped into the periodic box (between list builds they may lie up to half
   // the skin outside it).
   std::vector<PetscReal> position(set_.position.begin(), set_.position.begin() + 3 * n);
-  wrapPeriodic(position.data(), n);
+  std::vector<PetscReal> velocity(set_.velocity.begin(), set_.velocity.begin() + 3 * n);
+  wrapPeriodic(position.data(), n, velocity.data());
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   std::vector<PetscReal> id(un), owner(un, (PetscReal)rank), species(un), contacts(un);
@@ -1579,7 +1677,7 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
     const PetscReal *data;
   };
   std::vector<Dataset> datasets = {
-      {"velocity", 3, set_.velocity.data()},
+      {"velocity", 3, velocity.data()},
       {"angular_velocity", 3, set_.angular_velocity.data()},
       {"radius", 1, set_.radius.data()},
       {"mass", 1, set_.mass.data()},

@@ -33,6 +33,7 @@
 #include "dem/walls.h"
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -76,6 +77,12 @@ struct DemDiagnostics {
   // largest one's share of the solid volume.
   PetscInt agglomerates = 0;
   double largest_agglomerate = 0;
+  // The stress tensor (-dem_stress), compressive positive, row-major 3 x 3, Pa (N/m in 2D):
+  // P = (1/V) [Σ m c c + Σ_contacts r_ij f_ij] over the box, with the peculiar velocity
+  // c = v - γ̇ (y - y_middle) e_x and r_ij f_ij = d n f (the pair's distance d, unit normal n
+  // from i to j, f the pair's force on j). `stress` is the sum, `kinetic` its first part.
+  double stress[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double kinetic_stress[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
 };
 
 // The agglomerate of each owned particle: the connected component of the graph whose edges
@@ -164,6 +171,9 @@ public:
   bool hasLiquid() const { return liquid_field_ >= 0; }
   // Agglomerates in the output and monitor (-dem_agglomerates; on by default with cohesion).
   bool hasAgglomerates() const { return agglomerates_; }
+  bool hasStress() const { return stress_; }
+  int dimension() const { return dim_; }
+  double shearRate() const { return shear_rate_; }
   // The agglomerates at the last force evaluation (agglomerates.cpp); collective.
   PetscErrorCode findAgglomerates(Agglomerates *result);
   double meanSkin() const { return list_builds_ > 0 ? skin_sum_ / (double)list_builds_ : skin_; }
@@ -302,8 +312,17 @@ private:
   // the temperatures at its start (each pair's Q once, +Q to one partner and -Q to the other,
   // across ranks through the ghosts: the particles' enthalpy is conserved to round-off).
   PetscErrorCode conductHeat(double dt);
-  // Positions on periodic axes that left the box, back into it (n particles, 3 reals each).
-  void wrapPeriodic(PetscReal *position, PetscInt n) const;
+  // Positions on periodic axes that left the box, back into it (n particles, 3 reals each);
+  // with Lees-Edwards shear also their x and, if given, their velocity's x across the y faces.
+  void wrapPeriodic(PetscReal *position, PetscInt n, PetscReal *velocity = nullptr) const;
+  // Lees-Edwards: the images' velocity jump γ̇ L_y, their x offset now (wrapped into [0, L_x))
+  // and how far they have slid since the last build.
+  double shearVelocity() const { return shear_rate_ * (box_.hi[1] - box_.lo[1]); }
+  double shearOffset() const {
+    const double length = box_.hi[0] - box_.lo[0], x = std::fmod(shear_offset_, length);
+    return x < 0 ? x + length : x;
+  }
+  double shearDrift() const { return shear_offset_ - shear_offset_at_build_; }
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   int dim_ = 3;
@@ -323,6 +342,13 @@ private:
   PetscInt bridge_offset_ = 0; // where a contact's bridge volume (1 real) sits in its history
   int liquid_field_ = -1;      // index into set_.scalars of the particles' liquid (m³), -1: none
   bool agglomerates_ = false;  // -dem_agglomerates
+  double shear_rate_ = 0;      // -dem_shear_rate γ̇, 1/s (0: no Lees-Edwards shear)
+  double shear_offset_ = 0;    // m: Σ γ̇ L_y Δt, the upper images' x displacement (not wrapped)
+  double shear_offset_at_build_ = 0; // m: shear_offset_ at the last list build
+  bool stress_ = false;              // -dem_stress
+  // Σ over this rank's pairs of the last force evaluation of d n_α f_β (f on the partner
+  // along n; compressive positive), row-major 3 x 3, J.
+  double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   std::vector<double> ghosted_liquid_; // owned then ghosts, at the start of a force evaluation
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model

@@ -25,6 +25,8 @@ std::string layoutProblem(const BlockLayoutRequest &r, const std::array<int, 3> 
                     blocks[a], 'x' + a, width);
       return text;
     }
+    if (r.uncut[a] && blocks[a] > 1)
+      return std::string("Lees-Edwards shear keeps its flow direction ") + char('x' + a) + " in one block";
     if (r.periodic[a] && r.length[a] < 2 * r.ghost_width) {
       std::snprintf(text, sizeof text, "the periodic length along %c, %.4g m, is under twice the ghost width",
                     'x' + a, r.length[a]);
@@ -150,7 +152,8 @@ GhostExchange::~GhostExchange() {
 }
 
 PetscErrorCode GhostExchange::build(MPI_Comm comm, const Decomposition &decomposition,
-                                    const bool periodic[3], double width, ParticleSet *set) {
+                                    const bool periodic[3], double width, ParticleSet *set,
+                                    const ShearImages *shear) {
   PetscMPIInt rank;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -189,6 +192,9 @@ PetscErrorCode GhostExchange::build(MPI_Comm comm, const Decomposition &decompos
           }
         }
         if (!exists) continue;
+        // Lees-Edwards: the images above slide by +offset, those below by -offset (x is one
+        // block, so the three x offsets of each y image cover the slid copies of the box).
+        if (shear && n.shift[1] != 0) n.shift[0] += n.shift[1] > 0 ? shear->offset : -shear->offset;
         n.rank = decomposition.rankOf(block);
         decomposition.blockBounds(block, n.lo, n.hi);
         for (int a = 0; a < 3; ++a) {
@@ -277,11 +283,12 @@ PetscErrorCode GhostExchange::build(MPI_Comm comm, const Decomposition &decompos
   PetscCall(PetscSFSetGraph(sf_, set->local, (PetscInt)total, nullptr, PETSC_COPY_VALUES, remote.data(),
                             PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(sf_));
+  shear_velocity_ = shear ? shear->velocity : 0.0;
   PetscCall(updateGhosts(set));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode GhostExchange::updateGhosts(ParticleSet *set) {
+PetscErrorCode GhostExchange::updateGhosts(ParticleSet *set, double shear_drift) {
   PetscFunctionBeginUser;
   const size_t owned = 3 * (size_t)set->local;
   std::vector<PetscReal> *fields[] = {&set->position, &set->velocity, &set->angular_velocity};
@@ -291,6 +298,16 @@ PetscErrorCode GhostExchange::updateGhosts(ParticleSet *set) {
     PetscCall(PetscSFBcastEnd(sf_, triple_, f->data(), f->data() + owned, MPI_REPLACE));
   PetscReal *ghost_position = set->position.data() + owned;
   for (size_t q = 0; q < 3 * (size_t)set->ghost; ++q) ghost_position[q] += shift_[q];
+  if (shear_velocity_ != 0 || shear_drift != 0) {
+    PetscReal *ghost_velocity = set->velocity.data() + owned;
+    for (size_t g = 0; g < (size_t)set->ghost; ++g) {
+      const double y_shift = shift_[3 * g + 1];
+      if (y_shift == 0) continue;
+      const double sign = y_shift > 0 ? 1.0 : -1.0;
+      ghost_position[3 * g] += sign * shear_drift;
+      ghost_velocity[3 * g] += sign * shear_velocity_;
+    }
+  }
   PetscFunctionReturn(0);
 }
 

@@ -36,6 +36,16 @@ struct BlockLayoutRequest {
   double ghost_width = 0;                   // w = 2 r_max + skin, m
   std::array<double, 3> gravity = {};       // cuts across gravity are avoided on ties
   std::array<int, 3> requested = {};        // all > 0: use this layout (checked)
+  std::array<bool, 3> uncut = {};           // axes that must stay in one block (Lees-Edwards flow)
+};
+
+// Lees-Edwards images (Lees & Edwards 1972, J. Phys. C 5:1921) for simple shear
+// u_x = γ̇ y: across the periodic y faces the images of the box slide along x. An image one
+// box length above (y + L_y) is moved by +offset along x and moves faster by +velocity
+// (= γ̇ L_y), one below by -offset and -velocity. The flow axis x must be one block.
+struct ShearImages {
+  double offset = 0;   // m, the images' x displacement at the build, in [0, L_x)
+  double velocity = 0; // m/s, γ̇ L_y
 };
 
 // Blocks per axis with blocks(0) blocks(1) blocks(2) = ranks, each block at least
@@ -55,10 +65,12 @@ public:
   // within `width` of this rank's block (set.local owned particles must lie in the block,
   // i.e. the store was just migrated) and fills their position, velocity and spin. The
   // box's periodic axes are periodic[a]; `width` must obey the rules above.
+  // With `shear`, the images across the y faces are Lees-Edwards images.
   PetscErrorCode build(MPI_Comm comm, const Decomposition &decomposition, const bool periodic[3],
-                       double width, ParticleSet *set);
-  // Position (+ periodic shift), velocity and angular velocity of every ghost from its owner.
-  PetscErrorCode updateGhosts(ParticleSet *set);
+                       double width, ParticleSet *set, const ShearImages *shear = nullptr);
+  // Position (+ periodic shift), velocity and angular velocity of every ghost from its owner;
+  // `shear_drift` (m) how far the Lees-Edwards images have slid since the build.
+  PetscErrorCode updateGhosts(ParticleSet *set, double shear_drift = 0);
   // For `width` reals per particle laid out like the set (owned, then ghosts): each ghost's
   // record added to its owner's (ghost entries are left as they are). One message per
   // neighbour for the whole record (the force loop's accumulators: force, torque, contacts).
@@ -78,6 +90,7 @@ private:
   MPI_Datatype record_ = MPI_DATATYPE_NULL; // record_width_ reals (returnGhostRecords)
   PetscInt record_width_ = 0;
   std::vector<PetscReal> shift_;           // 3 per ghost, m
+  double shear_velocity_ = 0;              // ShearImages::velocity of the build (0: none)
 };
 
 } // namespace tsunagi::dem

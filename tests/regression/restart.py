@@ -214,6 +214,15 @@ def main():
     monitor = common.read_csv(os.path.join(wet_run, "monitor.csv"))
     checks.at_least("wet_granular: fewest liquid bridges on a monitor row", float(monitor["liquid_bridges"].min()), 10)
 
+    # Lees-Edwards shear with friction: the images' offset and the springs across the sliding
+    # faces continue too.
+    sheared = [("-particles", None), ("-dem_source", "random"), ("-dem_solid_fraction", "0.3"),
+               ("-dem_domain", "0,0,0,0.024,0.024,0.024"), ("-dem_periodic", "x,y,z"),
+               ("-dem_size_parameters", "0.002"), ("-dem_young", "5e7"), ("-dem_friction", "0.3"),
+               ("-dem_restitution", "0.7"), ("-gravity", "0,0,0"), ("-dem_shear_rate", "200"), ("-dem_seed", "5"),
+               ("-end_time", "1"), ("-output_every", "0.002")]
+    restart_case(args, checks, "sheared", sheared, 1000, ranks=2)
+
     refusals(args, checks, jet, first)
     return checks.finish("Checkpoint/restart", started)
 
