@@ -26,7 +26,7 @@ std::string layoutProblem(const BlockLayoutRequest &r, const std::array<int, 3> 
       return text;
     }
     if (r.uncut[a] && blocks[a] > 1)
-      return std::string("Lees-Edwards shear keeps its flow direction ") + char('x' + a) + " in one block";
+      return std::string("Lees-Edwards shear needs its flow direction ") + char('x' + a) + " in one block";
     if (r.periodic[a] && r.length[a] < 2 * r.ghost_width) {
       std::snprintf(text, sizeof text, "the periodic length along %c, %.4g m, is under twice the ghost width",
                     'x' + a, r.length[a]);
@@ -114,6 +114,15 @@ bool chooseBlocks(const BlockLayoutRequest &request, std::array<int, 3> *blocks,
       *message = text;
       return false;
     }
+    for (int a = 0; a < 3; ++a)
+      if (request.uncut[a] && b[a] > 1) {
+        std::snprintf(text, sizeof text,
+                      "-dem_processors %d,%d,%d cuts %c, the flow direction of the Lees-Edwards shear, which must "
+                      "stay in one block: cut the other axes",
+                      b[0], b[1], b[2], 'x' + a);
+        *message = text;
+        return false;
+      }
     const std::string problem = layoutProblem(request, b);
     if (!problem.empty()) {
       std::snprintf(text, sizeof text,
