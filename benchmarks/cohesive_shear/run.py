@@ -10,9 +10,13 @@ each, placed at random on a hexagonal lattice of 2.351 mm; rho 2500 kg/m3), peri
 and y and sheared through Lees-Edwards boundaries at rate gamma' for --strains strains from
 the linear profile. Contacts: linear spring k = 1e5 N/m (the original stiffness), linear
 dashpot e = 0.5, frictionless (the code has no tangential law for linear springs yet), and a
-constant adhesion F_ad = 2e-4 N while the discs touch (the DAFM setting). The cohesion
-against inertia is the Bond number Bo = F_ad / (m gamma'^2 d): about 100 at 10 1/s (the
-discs clump) to 0.1 at 300 1/s (nearly dry, Bagnold).
+constant adhesion F_ad (--adhesion, default 0.01 N) while the discs touch (the DAFM setting).
+What decides whether two discs stick is their critical sticking velocity v_c, of order
+F_ad / sqrt(m* k) (dem_cohesion.py has its closed form): about 0.016 m/s here, against the
+collision speeds gamma' d of 0.02 m/s at 10 1/s (the discs stick and clump) to 0.6 m/s at
+300 1/s (they bounce: nearly dry, Bagnold). With 2e-4 N (v_c 3e-4 m/s) nothing sticks at
+these rates and the flow is dry. A softer spring raises v_c as s^(-1/2) unless DAFM rescales
+F_ad.
 
 Variants: the original stiffness; then each --scales s = k_R/k_O without a rescaling of the
 adhesion (F_R = F_O) and with DAFM (F_R = F_O sqrt(s), which keeps the critical sticking
@@ -45,7 +49,7 @@ import plotlib  # noqa: E402
 RADII = (0.9e-3, 1.15e-3)
 SPACING = 2.351e-3
 COLUMNS, ROWS = 28, 32
-RHO, K, E, F_AD = 2500.0, 1e5, 0.5, 2e-4
+RHO, K, E = 2500.0, 1e5, 0.5
 
 
 def write_discs(path, seed=11):
@@ -99,6 +103,7 @@ def main():
     parser.add_argument("--rates", default="10,30,100,300")
     parser.add_argument("--strains", type=float, default=20.0)
     parser.add_argument("--scales", default="0.1,0.01")
+    parser.add_argument("--adhesion", type=float, default=0.01, help="F_ad (N) at the original stiffness")
     parser.add_argument("--jobs", type=int, default=1, help="runs side by side (each timed by its own CPU time)")
     args = parser.parse_args()
     tsunagi = os.path.abspath(args.tsunagi)
@@ -123,7 +128,7 @@ def main():
                        "-dem_domain", "0,0,0,%r,%r,0.0023" % (length_x, length_y), "-dem_periodic", "x,y",
                        "-dem_density", repr(RHO), "-dem_contact_normal", "linear", "-dem_stiffness", repr(K),
                        "-dem_restitution", repr(E), "-dem_contact_tangential", "none", "-gravity", "0,0,0",
-                       "-dem_cohesion", "constant", "-dem_adhesion_force", repr(F_AD),
+                       "-dem_cohesion", "constant", "-dem_adhesion_force", repr(args.adhesion),
                        "-dem_shear_rate", repr(rate), "-end_time", repr(args.strains / rate),
                        "-monitor_every", repr(0.05 / rate), "-output_every", repr(args.strains / rate)]
             if scale != 1.0:
@@ -183,7 +188,8 @@ def main():
     for (label, _, _), style in zip(variants, styles):
         series.append((label, rates, [results[(label, r)]["tau"] for r in rates], style))
     print("plot: %s" % plotlib.draw_figure({
-        "title": "Cohesive 2D shear (F_ad = 2e-4 N): shear stress against rate", "xlabel": "shear rate (1/s)",
+        "title": "Cohesive 2D shear (F_ad = %g N): shear stress against rate" % args.adhesion,
+        "xlabel": "shear rate (1/s)",
         "ylabel": "shear stress tau (N/m)", "xscale": "log", "yscale": "log",
         "series": [{"label": l, "x": x, "y": y, "style": s} for l, x, y, s in series]},
         os.path.join(out, "cohesive_shear_stress.png")))

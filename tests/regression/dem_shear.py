@@ -33,10 +33,10 @@ import common
 STRAINS = 20.0
 
 
-def shear_options(rate, dim=2, end_strain=STRAINS, extra=(), stiffness=1e5, restitution=0.9):
+def shear_options(rate, dim=2, end_strain=STRAINS, extra=(), stiffness=1e5, restitution=0.9, fraction=0.5):
     if dim == 2:
         base = [("-dem_dim", "2"), ("-dem_domain", "0,0,0,0.06,0.06,0.002"), ("-dem_periodic", "x,y"),
-                ("-dem_solid_fraction", "0.5"), ("-dem_contact_tangential", "none")]
+                ("-dem_solid_fraction", repr(fraction)), ("-dem_contact_tangential", "none")]
     else:
         base = [("-dem_domain", "0,0,0,0.024,0.024,0.024"), ("-dem_periodic", "x,y,z"),
                 ("-dem_solid_fraction", "0.3"), ("-dem_contact_tangential", "mindlin"), ("-dem_friction", "0.3"),
@@ -100,6 +100,7 @@ def main():
     def arguments(parser):
         parser.add_argument("--rates", default="50,500", help="shear rates (1/s), comma-separated")
         parser.add_argument("--stiffness", type=float, default=1e5, help="spring constant of the Bagnold runs (N/m)")
+        parser.add_argument("--fraction", type=float, default=0.5, help="area fraction of the Bagnold runs")
     args = common.parse_arguments(__doc__.splitlines()[0], arguments)
     started = time.monotonic()
     checks = common.Checks()
@@ -110,7 +111,7 @@ def main():
     results = []
     for rate in rates:
         run = common.run_tsunagi(args.tsunagi, args.work, "bagnold_%g" % rate,
-                                 shear_options(rate, stiffness=args.stiffness), timeout=7200)
+                                 shear_options(rate, stiffness=args.stiffness, fraction=args.fraction), timeout=7200)
         m = common.read_csv(os.path.join(run, "monitor.csv"))
         steady = m["time"] * rate >= 5
         tau, tau_error = block_mean(m["shear_stress"][steady] / rate ** 2)
