@@ -149,6 +149,9 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   // The cell DMDA's ghosts are 2 wide; one cell is kept for the particles' drift between
   // migrations (half a skin, less than a cell when the cells are larger than a diameter).
   std::optional<ProjectionKernel> kernel = ProjectionKernel::create(name, sigma, cells_, r_max, 1, &message);
+  if (!kernel && dem_.coarseGrained()) // coarse grains are l times their originals: name the factor
+    message += " (the largest particle, radius " + std::to_string(r_max) +
+               " m, is a coarse grain of -dem_coarse_grain l times its original's: a smaller l, or larger cells)";
   PetscCheck(kernel, comm_, PETSC_ERR_USER_INPUT, "-coupling_projection: %s", message.c_str());
   kernel_ = *kernel;
   PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
@@ -343,8 +346,12 @@ PetscErrorCode CoupledSolver::computeDrag() {
             const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return u[d](i, j, k); });
             slip2 += (gas - v[d]) * (gas - v[d]);
           }
-          // Model B: the particle takes the drag law's force divided by ε.
-          const double b = law.beta(void_fraction, 2.0 * set.radius[(size_t)p], std::sqrt(slip2), rho, mu) /
+          // Model B: the particle takes the drag law's force divided by ε. A coarse particle
+          // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε,
+          // each evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
+          const double grain = dem_.coarseGrain(p);
+          const double b = grain * grain * grain *
+                           law.beta(void_fraction, 2.0 * set.radius[(size_t)p] / grain, std::sqrt(slip2), rho, mu) /
                            (model_b_ ? void_fraction : 1.0);
           particle_beta_[(size_t)p] = b;
           if (heat_) {
@@ -505,8 +512,8 @@ PetscErrorCode CoupledSolver::particleFilm(ParticleFilm *film) {
   }
   film->reynolds.resize(n);
   for (size_t p = 0; p < n; ++p)
-    film->reynolds[p] =
-        reynolds(particle_void_fraction_[p], 2.0 * set.radius[p], particle_slip_[p], rho, film->viscosity[p]);
+    film->reynolds[p] = reynolds(particle_void_fraction_[p], 2.0 * set.radius[p] / dem_.coarseGrain((PetscInt)p),
+                                 particle_slip_[p], rho, film->viscosity[p]);
   PetscFunctionReturn(0);
 }
 
@@ -524,11 +531,14 @@ PetscErrorCode CoupledSolver::exchangeHeat(double dt) {
       [&](const auto &law) {
         for (PetscInt p = 0; p < set.local; ++p) {
           const size_t P = (size_t)p;
-          const double d = 2.0 * set.radius[P], k_gas = film.conductivity[P];
+          // A coarse particle exchanges as its l³ original particles: h and the area π d²
+          // at the original diameter d = 2 r / l, times l³ (its heat capacity is l³ theirs,
+          // so it heats at the original's rate).
+          const double grain = dem_.coarseGrain(p), d = 2.0 * set.radius[P] / grain, k_gas = film.conductivity[P];
           const double pr = prandtl(c_p, film.viscosity[P], k_gas);
           const double h =
               heatTransferCoefficient(law.nusselt(particle_void_fraction_[P], film.reynolds[P], pr), k_gas, d);
-          const double film = dt * h * pi * d * d;
+          const double film = dt * h * pi * d * d * grain * grain * grain;
           conductance[P] = film / (1.0 + film / dem_.heatCapacity(p));
         }
       },
@@ -559,10 +569,11 @@ PetscErrorCode CoupledSolver::exchangeMass(double dt) {
       [&](const auto &law) {
         for (PetscInt p = 0; p < set.local; ++p) {
           const size_t P = (size_t)p;
-          const double d = 2.0 * set.radius[P];
+          const double grain = dem_.coarseGrain(p), d = 2.0 * set.radius[P] / grain; // as the heat's
           const double sc = film.viscosity[P] / (rho * diffusivity);
           const double k_m = law.sherwood(particle_void_fraction_[P], film.reynolds[P], sc) * diffusivity / d;
-          conductance[P] = dt * k_m * pi * d * d * rho * drying_.rateFraction(moisture[P]);
+          conductance[P] =
+              dt * k_m * pi * d * d * grain * grain * grain * rho * drying_.rateFraction(moisture[P]);
           surface[P] = WaterVapour::saturationMassFraction(temperature[P], drying_.ambient_pressure);
         }
       },

@@ -44,8 +44,12 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
   PetscCall(options.getReal("-dem_contact_angle", theta, "degrees", "contact angle of the liquid on the particles",
                             &theta, {0.0, 180.0, false, true}));
   std::string message;
+  // Coarse grains: the capillary force is of degree 1 in length, so γ l gives l² F_O (and a
+  // bridge holds l³ the original's liquid, the rupture distance then l times it).
+  const double l = coarse_grain_;
   std::optional<LiquidBridge> bridge = LiquidBridge::create(
-      law == "lambert" ? CapillaryLaw::lambert : CapillaryLaw::rabinovich, gamma, theta, attraction_scale, &message);
+      law == "lambert" ? CapillaryLaw::lambert : CapillaryLaw::rabinovich, gamma * l, theta, attraction_scale,
+      &message);
   PetscCheck(bridge, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion liquid_bridge: %s", message.c_str());
 
   // One of the two is given (the defaults only satisfy the options' bounds).
@@ -65,7 +69,7 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
     PetscCall(options.getReal("-dem_bridge_liquid_fraction", fraction, "",
                               "fraction of each partner's liquid a new bridge takes (LIGGGHTS-PFM: 0.05)", &fraction,
                               Bound::leftOpen(0, 0.5)));
-  bridge_volume_.fixed_volume = volume_given ? volume : 0.0;
+  bridge_volume_.fixed_volume = volume_given ? volume * l * l * l : 0.0;
   bridge_volume_.fraction = fraction;
   liquid_content_ = content;
 
@@ -95,9 +99,11 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
                               &ratio, {0.0, 1.0, true, true}));
     PetscCall(options.getBool("-dem_lubrication_shear", shear,
                               "tangential and rotational lubrication too (Newtonian liquids only)", &shear));
+    // Coarse grains: F_N ∝ K R*^((n+3)/2) s^((1-3n)/2) is of degree 2 - n in length: K l^n.
     std::optional<Lubrication> lubrication =
-        Lubrication::create(newtonian ? LubricationLiquid::newtonian : LubricationLiquid::power_law, viscosity,
-                            flow_index, ratio, shear == PETSC_TRUE, &message);
+        Lubrication::create(newtonian ? LubricationLiquid::newtonian : LubricationLiquid::power_law,
+                            viscosity * std::pow(l, newtonian ? 1.0 : flow_index), flow_index, ratio,
+                            shear == PETSC_TRUE, &message);
     PetscCheck(lubrication || options.helpRequested(), comm_, PETSC_ERR_USER_INPUT, "-dem_lubrication %s: %s",
                liquid.c_str(), message.c_str());
     if (lubrication && liquid != "none") lubrication_ = std::make_unique<Lubrication>(*lubrication);

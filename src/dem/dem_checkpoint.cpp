@@ -73,10 +73,12 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     PetscCall(file.writeRankValues("history_state", state));
   }
   // Per rank: its sums of the last evaluation (the stress's contact part, the virial, too).
-  PetscCall(file.writeRankValues("rank_state", {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_,
-                                                conduction_rate_, (double)contacts_, max_overlap_, virial_[0],
-                                                virial_[1], virial_[2], virial_[3], virial_[4], virial_[5], virial_[6],
-                                                virial_[7], virial_[8]}));
+  std::vector<double> state = {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_, conduction_rate_,
+                               (double)contacts_, max_overlap_};
+  state.insert(state.end(), std::begin(virial_), std::end(virial_));
+  state.insert(state.end(), std::begin(stress_sum_), std::end(stress_sum_));
+  state.push_back(stress_time_);
+  PetscCall(file.writeRankValues("rank_state", state));
   PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(file.popGroup());
   PetscFunctionReturn(0);
@@ -189,6 +191,8 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     contacts_ = (PetscInt)values[5];
     max_overlap_ = values[6];
     std::copy(values.begin() + 7, values.begin() + 16, virial_);
+    std::copy(values.begin() + 16, values.begin() + 34, stress_sum_);
+    stress_time_ = values[34];
   } else {
     // Another decomposition: every particle to its new rank, new lists from where they are
     // now (the run then agrees with the original to round-off, not bit for bit). This rank
@@ -198,16 +202,23 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     PetscCall(buildLists());
     for (double &w : wall_impulse_) w = 0;
     std::fill(std::begin(virial_), std::end(virial_), 0.0);
+    std::fill(std::begin(stress_sum_), std::end(stress_sum_), 0.0);
+    stress_time_ = 0;
     wall_heat_ = conduction_rate_ = max_overlap_ = 0;
     contacts_ = 0;
-    for (size_t r = 0; r + 16 <= values.size(); r += 16) { // on rank 0 only
+    constexpr size_t kRecord = 35; // the rank_state of one rank
+    for (size_t r = 0; r + kRecord <= values.size(); r += kRecord) { // on rank 0 only
       for (int c = 0; c < 3; ++c) wall_impulse_[c] += values[r + (size_t)c];
       wall_heat_ += values[r + 3];
       conduction_rate_ = std::max(conduction_rate_, values[r + 4]);
       contacts_ += (PetscInt)values[r + 5];
       max_overlap_ = std::max(max_overlap_, values[r + 6]);
       for (int k = 0; k < 9; ++k) virial_[k] += values[r + 7 + (size_t)k];
+      for (int k = 0; k < 18; ++k) stress_sum_[k] += values[r + 16 + (size_t)k];
+      if (r == 0) stress_time_ = values[r + 34]; // the same on every rank
     }
+    // Rank 0 holds every rank's sums; every rank needs the time they span.
+    PetscCallMPI(MPI_Bcast(&stress_time_, 1, MPI_DOUBLE, 0, comm_));
   }
   forces_current_ = true; // the forces of the checkpoint's last evaluation came with the particles
   PetscFunctionReturn(0);

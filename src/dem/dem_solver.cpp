@@ -86,9 +86,25 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                  16, &young, Bound::positive()));
   PetscCall(options.getRealArray("-dem_poisson", {0.45}, "", "Poisson's ratio of the particles, one per species", 1,
                                  16, &poisson, {-1.0, 0.5, true, true}));
-  const size_t species = std::max({density.size(), young.size(), poisson.size()});
+  // Coarse graining (the scaled-up particle model of Chan & Washino 2018, Washino et al. 2021):
+  // a simulated particle of radius R stands for l³ original ones of radius R/l, at the same
+  // velocity. Evaluated with the simulated geometry, Hertz-Mindlin with Tsuji damping (E, ν,
+  // e, μ unchanged) already gives the inter-particle force l² F_O and the contact torque
+  // l³ M_O of the similarity rules (second-wave-physics.md §3); the laws that are not
+  // homogeneous of degree 2 in length get their factor here: the linear spring k l, the
+  // constant adhesion F_ad l² (range l s_c), van der Waals A l³ (h_min and cut-off times l),
+  // the capillary force γ l, the lubrication μ l (K l^n). Body forces (gravity, and drag and
+  // heat exchange with the gas, evaluated by the coupling at the original diameter) go as
+  // l³ with the mass.
+  std::vector<PetscReal> grain;
+  PetscCall(options.getRealArray("-dem_coarse_grain", {1}, "",
+                                 "coarse-graining factor l, one per species: each particle stands for l^3 original "
+                                 "particles of 1/l its radius (the radii given are the simulated ones)",
+                                 1, 16, &grain, {1.0, INFINITY, false, false}));
+  const size_t species = std::max({density.size(), young.size(), poisson.size(), grain.size()});
   for (const auto &[name, list] : {std::pair<const char *, const std::vector<PetscReal> *>{"-dem_density", &density},
-                                   {"-dem_young", &young}, {"-dem_poisson", &poisson}})
+                                   {"-dem_young", &young}, {"-dem_poisson", &poisson},
+                                   {"-dem_coarse_grain", &grain}})
     PetscCheck(list->size() == 1 || list->size() == species, comm_, PETSC_ERR_USER_INPUT,
                "%s has %d values but another material list has %d: give one value per species, or one for all",
                name, (int)list->size(), (int)species);
@@ -97,7 +113,23 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
     materials_[s].density = density[density.size() == 1 ? 0 : s];
     materials_[s].young = young[young.size() == 1 ? 0 : s];
     materials_[s].poisson = poisson[poisson.size() == 1 ? 0 : s];
+    materials_[s].coarse_grain = grain[grain.size() == 1 ? 0 : s];
   }
+  coarse_grain_ = materials_[0].coarse_grain;
+  bool uniform_grain = true;
+  for (const Material &m : materials_) {
+    uniform_grain = uniform_grain && m.coarse_grain == coarse_grain_;
+    coarse_grained_ = coarse_grained_ || m.coarse_grain != 1.0;
+  }
+  if (coarse_grained_ || options.helpRequested()) {
+    // Similarity gives l³ for contact torques (lever l R times force l² F); the review of
+    // the model prints l²: the exponent is an option so that the test can tell which one
+    // keeps the original's rotation (dem_coarse_grain.py: 3 does).
+    PetscCall(options.getReal("-dem_coarse_grain_torque_exponent", torque_exponent_, "",
+                              "contact torques on a coarse particle go as l^p of the original's", &torque_exponent_,
+                              Bound::closed(0, 5)));
+  }
+  for (const Material &m : materials_) torque_factor_.push_back(std::pow(m.coarse_grain, torque_exponent_ - 3.0));
   NormalContactInput input;
   PetscCall(options.getChoice("-dem_contact_normal", "hertz", normalModelNames(), "normal contact law",
                               &input.normal));
@@ -116,6 +148,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
     PetscCall(options.getReal("-dem_stiffness", 1e4, "N/m", "spring constant of the linear contact law",
                               &input.normal_params.stiffness, Bound::positive()));
   input.normal_params.stiffness *= stiffness_scale_;
+  if (coarse_grained_) {
+    PetscCheck(uniform_grain || input.normal != "linear", comm_, PETSC_ERR_SUP,
+               "-dem_coarse_grain: species with different factors l need Hertz contacts (-dem_contact_normal hertz); "
+               "a linear spring between them has no similarity rule (give one l for all)");
+    input.normal_params.stiffness *= coarse_grain_; // k_S = l k_O: F = k δ goes as l²
+  }
   PetscCall(options.getReal("-dem_restitution", 0.9, "", "normal coefficient of restitution",
                             &input.restitution, Bound::leftOpen(0, 1)));
   std::string message;
@@ -158,6 +196,9 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                               "force model; vdw: van der Waals, Hamaker A R*/(6 h^2); liquid_bridge: pendular "
                               "bridges, capillary and viscous, formed on contact)",
                               &cohesion));
+  PetscCheck(cohesion == "none" || uniform_grain, comm_, PETSC_ERR_SUP,
+             "-dem_cohesion with species of different -dem_coarse_grain factors: the cohesion's similarity rule "
+             "needs one l for all species");
   if (cohesion != "none" || options.helpRequested()) {
     std::string scaling;
     PetscCall(options.getChoice("-dem_cohesion_scaling", "none", cohesionScalingNames(),
@@ -180,6 +221,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                 "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
                                 Bound::positive()));
     }
+    const double l = coarse_grain_;
     if (cohesion == "liquid_bridge" || options.helpRequested()) PetscCall(readLiquidBridge(options, *factor));
     PetscReal range = cohesion == "vdw" ? 100 * h_min : 0;
     if (cohesion != "liquid_bridge") // a bridge's reach is its rupture distance
@@ -188,12 +230,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                               "vdw: the cut-off, default 100 h_min)",
                               &range, Bound::nonNegative()));
     if (cohesion == "constant" || options.helpRequested()) {
-      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor, range, &message);
+      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor * l * l, range * l, &message);
       PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
       if (cohesion == "constant") cohesion_ = std::make_unique<Cohesion>(Cohesion{*a});
     }
     if (cohesion == "vdw") {
-      std::optional<VanDerWaals> w = VanDerWaals::create(hamaker, h_min, range, *factor, &message);
+      std::optional<VanDerWaals> w = VanDerWaals::create(hamaker * l * l * l, h_min * l, range * l, *factor, &message);
       PetscCheck(w, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion vdw: %s", message.c_str());
       cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
     }
@@ -1390,7 +1432,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   for (size_t p = 0; p < total; ++p)
     for (int c = 0; c < 3; ++c) {
       a.force[3 * p + c] = acc_[kAcc * p + kAccF + c];
-      a.torque[3 * p + c] = acc_[kAcc * p + kAccT + c];
+      a.torque[3 * p + c] = acc_[kAcc * p + kAccT + c] * torque_factor_[(size_t)a.species[p]];
     }
   if (dim_ == 2)
     for (PetscInt p = 0; p < a.local; ++p) {
@@ -1577,7 +1619,27 @@ PetscErrorCode DemSolver::step(PetscReal dt) {
   PetscCall(conductHeat(dt));
   kick();
   forces_current_ = true;
+  if (stress_) {
+    double now[18];
+    stressSums(now);
+    for (int k = 0; k < 18; ++k) stress_sum_[k] += dt * now[k];
+    stress_time_ += dt;
+  }
   PetscFunctionReturn(0);
+}
+
+void DemSolver::stressSums(double sums[18]) const {
+  // Kinetic part from the peculiar velocities (the mean shear flow taken out).
+  std::fill(sums, sums + 9, 0.0);
+  std::copy(std::begin(virial_), std::end(virial_), sums + 9);
+  const double y_middle = 0.5 * (box_.lo[1] + box_.hi[1]);
+  for (PetscInt p = 0; p < set_.local; ++p) {
+    double c[3];
+    for (int k = 0; k < 3; ++k) c[k] = set_.velocity[3 * p + k];
+    c[0] -= shear_rate_ * (set_.position[3 * p + 1] - y_middle);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) sums[3 * a + b] += set_.mass[p] * c[a] * c[b];
+  }
 }
 
 PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
@@ -1596,8 +1658,11 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
     // Solid sphere: I = (2/5) m R².
     energy += 0.5 * set_.mass[p] * v2 + 0.5 * 0.4 * set_.mass[p] * set_.radius[p] * set_.radius[p] * w2;
   }
-  double sums[3] = {energy, (double)contacts_, (double)set_.local}, totals[3];
-  PetscCallMPI(MPI_Allreduce(sums, totals, 3, MPI_DOUBLE, MPI_SUM, comm_));
+  double originals = 0;
+  for (PetscInt p = 0; p < set_.local; ++p) originals += std::pow(coarseGrain(p), 3);
+  double sums[4] = {energy, (double)contacts_, (double)set_.local, originals}, totals[4];
+  PetscCallMPI(MPI_Allreduce(sums, totals, 4, MPI_DOUBLE, MPI_SUM, comm_));
+  d->original_particles = totals[3];
   double overlap = max_overlap_;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overlap, 1, MPI_DOUBLE, MPI_MAX, comm_));
   PetscCall(elasticEnergy(&d->elastic_energy));
@@ -1608,18 +1673,16 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   d->max_overlap = overlap;
   if (bridge_) PetscCall(bridgeDiagnostics(d));
   if (stress_) {
-    // Kinetic part from the peculiar velocities (the mean shear flow taken out).
+    // The mean over the steps since the last report (a collision lasts a small part of a
+    // monitor interval: sampling one instant would catch few of them), else this instant.
     double local[18];
-    std::copy(std::begin(virial_), std::end(virial_), local + 9);
-    std::fill(local, local + 9, 0.0);
-    const double y_middle = 0.5 * (box_.lo[1] + box_.hi[1]);
-    for (PetscInt p = 0; p < set_.local; ++p) {
-      double c[3];
-      for (int k = 0; k < 3; ++k) c[k] = set_.velocity[3 * p + k];
-      c[0] -= shear_rate_ * (set_.position[3 * p + 1] - y_middle);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) local[3 * a + b] += set_.mass[p] * c[a] * c[b];
+    if (stress_time_ > 0) {
+      for (int k = 0; k < 18; ++k) local[k] = stress_sum_[k] / stress_time_;
+    } else {
+      stressSums(local);
     }
+    std::fill(std::begin(stress_sum_), std::end(stress_sum_), 0.0);
+    stress_time_ = 0;
     double total[18];
     PetscCallMPI(MPI_Allreduce(local, total, 18, MPI_DOUBLE, MPI_SUM, comm_));
     double volume = 1;

@@ -47,6 +47,7 @@ struct Material {
   double heat_capacity = 0; // J/(kg K), with heat transfer only
   double conductivity = 0;  // W/(m K), with contact conduction only
   double real_young = 0;    // Pa: the real material's modulus, for the conduction's contact radius
+  double coarse_grain = 1;  // l: a particle stands for l³ original ones (-dem_coarse_grain)
 };
 
 // Effective moduli E*, G* (contact_pair.h) of every pair of species and of each species
@@ -65,6 +66,8 @@ struct DemDiagnostics {
   PetscInt contacts = 0;     // particle-particle and particle-wall contacts in force
   double max_overlap = 0;    // largest overlap / smaller radius of the pair
   PetscInt particles = 0;
+  // The original particles the particles stand for: Σ l³ (-dem_coarse_grain; = particles without).
+  double original_particles = 0;
   // N s: the impulse the walls (planes and boxes) have given the particles since the start,
   // Σ over the force evaluations of F_wall Δt (so ΔJ/Δt over a window is the mean wall force:
   // the load on a distributor plate or a hopper's walls).
@@ -77,7 +80,9 @@ struct DemDiagnostics {
   // largest one's share of the solid volume.
   PetscInt agglomerates = 0;
   double largest_agglomerate = 0;
-  // The stress tensor (-dem_stress), compressive positive, row-major 3 x 3, Pa (N/m in 2D):
+  // The stress tensor (-dem_stress), compressive positive, row-major 3 x 3, Pa (N/m in 2D),
+  // averaged over the steps since the last diagnostics (each weighted by its dt; this
+  // instant's if none):
   // P = (1/V) [Σ m c c + Σ_contacts r_ij f_ij] over the box, with the peculiar velocity
   // c = v - γ̇ (y - y_middle) e_x and r_ij f_ij = d n f (the pair's distance d, unit normal n
   // from i to j, f the pair's force on j). `stress` is the sum, `kinetic` its first part.
@@ -172,6 +177,10 @@ public:
   // Agglomerates in the output and monitor (-dem_agglomerates; on by default with cohesion).
   bool hasAgglomerates() const { return agglomerates_; }
   bool hasStress() const { return stress_; }
+  // The coarse-graining factor l of particle p (owned or ghost): it stands for l³ original
+  // particles of diameter 2 r_p / l (-dem_coarse_grain); 1 without.
+  double coarseGrain(PetscInt p) const { return materials_[(size_t)set_.species[(size_t)p]].coarse_grain; }
+  bool coarseGrained() const { return coarse_grained_; }
   int dimension() const { return dim_; }
   double shearRate() const { return shear_rate_; }
   // The agglomerates at the last force evaluation (agglomerates.cpp); collective.
@@ -278,6 +287,8 @@ private:
   // The bridge's tangential and rotational lubrication on i and j at lubrication gap s.
   void lubricateShear(PetscInt i, PetscInt j, const double normal[3], double overlap, double r_eff, double s);
   PetscErrorCode bridgeDiagnostics(DemDiagnostics *d);
+  // This rank's Σ m c c (9, the kinetic part) then the virial (9), at the current state.
+  void stressSums(double sums[18]) const;
   // The edges of the contact graph at the last force evaluation, pairs of local indices
   // (owned, then ghosts): the listed pairs in contact and those joined by a liquid bridge.
   void contactGraphEdges(std::vector<PetscInt> *edges);
@@ -342,6 +353,10 @@ private:
   PetscInt bridge_offset_ = 0; // where a contact's bridge volume (1 real) sits in its history
   int liquid_field_ = -1;      // index into set_.scalars of the particles' liquid (m³), -1: none
   bool agglomerates_ = false;  // -dem_agglomerates
+  bool coarse_grained_ = false; // some species has l != 1
+  double coarse_grain_ = 1;     // l of the first species (of all, where the models need one l)
+  double torque_exponent_ = 3;  // -dem_coarse_grain_torque_exponent p
+  std::vector<double> torque_factor_; // per species l^(p - 3): on the contact torques
   double shear_rate_ = 0;      // -dem_shear_rate γ̇, 1/s (0: no Lees-Edwards shear)
   double shear_offset_ = 0;    // m: Σ γ̇ L_y Δt, the upper images' x displacement (not wrapped)
   double shear_offset_at_build_ = 0; // m: shear_offset_ at the last list build
@@ -349,6 +364,9 @@ private:
   // Σ over this rank's pairs of the last force evaluation of d n_α f_β (f on the partner
   // along n; compressive positive), row-major 3 x 3, J.
   double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  // Σ dt (Σ m c c, virial) over the steps since the last report, and Σ dt (this rank's).
+  double stress_sum_[18] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double stress_time_ = 0;
   std::vector<double> ghosted_liquid_; // owned then ghosts, at the start of a force evaluation
   std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
   std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model
