@@ -7,7 +7,7 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_limiters.cpp unit/test_contact.cpp unit/test_sources.cpp
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
-                          unit/test_liquid_bridge.cpp)
+                          unit/test_liquid_bridge.cpp unit/test_walls.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
@@ -64,6 +64,8 @@ tsunagi_regression(dem_cohesion dem_cohesion.py 600)
 tsunagi_regression(dem_bridges dem_bridges.py 300)
 tsunagi_regression(dem_agglomerates dem_agglomerates.py 120)
 tsunagi_regression(dem_coarse_grain dem_coarse_grain.py 300)
+tsunagi_regression(dem_cylinder dem_cylinder.py 400)
+set_tests_properties(dem_cylinder PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_coarse_grain PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_shear dem_shear.py 600)
 set_tests_properties(dem_shear PROPERTIES PROCESSORS 2)

@@ -423,6 +423,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
     };
     PetscCall(check(user_planes, "plane wall (-dem_wall_planes)"));
     PetscCall(check(boxes_, "box wall (-dem_wall_boxes)"));
+    PetscCall(check(cylinders_, "cylinder wall (-dem_wall_cylinders)"));
   }
   // Every rank made the same seeds; rank 0 adds them and migration distributes them.
   particles->clear();
@@ -599,6 +600,48 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     if (dim_ == 2) b.lo[2] = -INFINITY, b.hi[2] = INFINITY; // a 2D box is a prism across the plane
     boxes_.push_back(b);
   }
+  PetscCall(options.getRealArray("-dem_wall_cylinders", {}, "",
+                                 "cylinder walls, 10 numbers each: a point on the axis (where it starts) px,py,pz "
+                                 "(m), the axis ax,ay,az, radius R (m), length L (m) along the axis, 1 for particles "
+                                 "inside (a drum, ends open) or 0 outside (a rod, ends closed), and its rotation rate "
+                                 "about the axis (rad/s, right-handed)",
+                                 0, 10 * 64, &values));
+  PetscCheck(values.size() % 10 == 0, comm_, PETSC_ERR_USER_INPUT,
+             "-dem_wall_cylinders takes 10 numbers per cylinder (px,py,pz,ax,ay,az,R,L,inside,omega); %d given",
+             (int)values.size());
+  for (size_t q = 0; q < values.size(); q += 10) {
+    const int number = (int)(q / 10) + 1;
+    CylinderWall w;
+    double length = 0;
+    for (int c = 0; c < 3; ++c) {
+      w.point[c] = values[q + c];
+      w.axis[c] = values[q + 3 + c];
+      length += w.axis[c] * w.axis[c];
+    }
+    length = std::sqrt(length);
+    PetscCheck(length > 0 && std::isfinite(length), comm_, PETSC_ERR_USER_INPUT,
+               "-dem_wall_cylinders: cylinder %d has no axis direction", number);
+    for (double &a : w.axis) a /= length;
+    w.radius = values[q + 6];
+    w.length = values[q + 7];
+    w.omega = values[q + 9];
+    PetscCheck(w.radius > 0 && w.length > 0 && std::isfinite(w.radius) && std::isfinite(w.length), comm_,
+               PETSC_ERR_USER_INPUT, "-dem_wall_cylinders: cylinder %d needs a radius and a length > 0 (m)", number);
+    PetscCheck(values[q + 8] == 0 || values[q + 8] == 1, comm_, PETSC_ERR_USER_INPUT,
+               "-dem_wall_cylinders: cylinder %d: the 9th number is 1 (particles inside) or 0 (outside), not %g",
+               number, values[q + 8]);
+    PetscCheck(std::isfinite(w.omega), comm_, PETSC_ERR_USER_INPUT,
+               "-dem_wall_cylinders: cylinder %d: the rotation rate must be finite", number);
+    w.inside = values[q + 8] == 1;
+    if (dim_ == 2) { // a circle in the x-y plane: the axis is z, the length spans the slab
+      PetscCheck(std::fabs(w.axis[2]) == 1, comm_, PETSC_ERR_USER_INPUT,
+                 "-dem_wall_cylinders: cylinder %d: in 2D the axis is z (0,0,1)", number);
+      if (w.axis[2] < 0) w.axis[2] = 1, w.omega = -w.omega; // the same turning, about +z
+      w.point[2] = box_.lo[2] - 1.0;
+      w.length = box_.hi[2] - box_.lo[2] + 2.0;
+    }
+    cylinders_.push_back(w);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -615,8 +658,8 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
       PetscCheck(box_.periodic[a], comm_, PETSC_ERR_SUP,
                  "-dem_stress needs a fully periodic box (-dem_periodic x,y%s): wall forces are not in the stress",
                  dim_ == 3 ? ",z" : "");
-    PetscCheck(planes_.empty() && boxes_.empty(), comm_, PETSC_ERR_SUP,
-               "-dem_stress: wall planes and boxes (-dem_wall_planes, -dem_wall_boxes) are not in the stress; "
+    PetscCheck(planes_.empty() && boxes_.empty() && cylinders_.empty(), comm_, PETSC_ERR_SUP,
+               "-dem_stress: walls (-dem_wall_planes, -dem_wall_boxes, -dem_wall_cylinders) are not in the stress; "
                "leave them out");
   }
   if (shear_rate_ != 0) {
@@ -787,6 +830,7 @@ PetscErrorCode DemSolver::conductHeat(double dt) {
         };
         forEachWallContact(planes_, plane_candidates_, wall, [](size_t) {});
         forEachWallContact(boxes_, box_candidates_, wall, [](size_t) {});
+        forEachWallContact(cylinders_, cylinder_candidates_, wall, [](size_t) {});
       },
       contact_->normal);
   PetscCall(halo_.returnGhostValues(set_, heat_rate_.data()));
@@ -997,6 +1041,7 @@ void DemSolver::findWallCandidates() {
   };
   find(planes_, &plane_candidates_);
   find(boxes_, &box_candidates_);
+  find(cylinders_, &cylinder_candidates_);
 }
 
 template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
@@ -1017,6 +1062,10 @@ template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
   for (size_t c = 0; c < box_candidates_.size(); ++c)
     f(box_candidates_[c].particle, -(planes + (PetscInt64)box_candidates_[c].wall + 1),
       &box_history_.state[(size_t)W * c], &box_history_.touching[c]);
+  const PetscInt64 boxes = (PetscInt64)boxes_.size();
+  for (size_t c = 0; c < cylinder_candidates_.size(); ++c)
+    f(cylinder_candidates_[c].particle, -(planes + boxes + (PetscInt64)cylinder_candidates_[c].wall + 1),
+      &cylinder_history_.state[(size_t)W * c], &cylinder_history_.touching[c]);
 }
 
 PetscErrorCode DemSolver::storeHistories() {
@@ -1046,6 +1095,7 @@ void DemSolver::loadHistories() {
   pair_history_.reset(neighbors_.partners.size(), W);
   plane_history_.reset(plane_candidates_.size(), W);
   box_history_.reset(box_candidates_.size(), W);
+  cylinder_history_.reset(cylinder_candidates_.size(), W);
   if (W == 0) return;
   // Every contact in force at the build is a candidate now (it is within reach).
   forEachCandidateHistory([&](PetscInt p, PetscInt64 key, PetscReal *state, char *touching) {
@@ -1101,7 +1151,7 @@ template <class NormalLaw>
 [[gnu::always_inline]] inline void DemSolver::frictionForces(const NormalLaw &law, const ContactPair &pair,
                                                              PetscInt p, PetscInt o, double *state, const double n[3],
                                                              double overlap, double rp, double ro, double f_n,
-                                                             double dt) {
+                                                             double dt, const double *wall_motion) {
   ParticleSet &a = set_;
   const double *hot = hot_.data();
   double *acc = acc_.data();
@@ -1114,7 +1164,7 @@ template <class NormalLaw>
     cross(&hot[kHot * p + kHotW], n, wp_x_n);
     if (!wall) cross(&hot[kHot * o + kHotW], n, wo_x_n);
     for (int c = 0; c < 3; ++c) {
-      const double v_o = wall ? 0.0 : v(o, c) - ro * wo_x_n[c];
+      const double v_o = wall ? (wall_motion ? wall_motion[c] : 0.0) : v(o, c) - ro * wo_x_n[c];
       v_rel[c] = v_o - (v(p, c) + rp * wp_x_n[c]);
       along += v_rel[c] * n[c];
     }
@@ -1134,7 +1184,8 @@ template <class NormalLaw>
   if (constant_rolling_ || epsd_rolling_) {
     double omega_rel[3], m_p[3];
     for (int c = 0; c < 3; ++c)
-      omega_rel[c] = hot[kHot * p + kHotW + c] - (wall ? 0.0 : hot[kHot * o + kHotW + c]);
+      omega_rel[c] = hot[kHot * p + kHotW + c] -
+                     (wall ? (wall_motion ? wall_motion[3 + c] : 0.0) : hot[kHot * o + kHotW + c]);
     if (constant_rolling_) {
       // Effective moment of inertia about the centres, I* = I_p I_o / (I_p + I_o).
       const double i_p = 0.4 * a.mass[p] * a.radius[p] * a.radius[p];
@@ -1317,8 +1368,18 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     }
     pair.young = moduli_.young_pw[(size_t)a.species[p]];
     pair.shear = moduli_.shear_pw[(size_t)a.species[p]];
-    double approach = 0; // the wall is at rest
-    for (int c = 0; c < 3; ++c) approach -= hot_[kHot * p + kHotV + c] * n[c];
+    // A turning wall (a cylinder) moves at the contact point c = x - (r - δ/2) n. Its
+    // curvature is not in the contact law: the contact is a plane's (R* = r).
+    double motion[6] = {0, 0, 0, 0, 0, 0};
+    if constexpr (Shape::moves) {
+      const Shape &wall = walls[(size_t)candidates[c].wall];
+      double point[3];
+      for (int k = 0; k < 3; ++k) point[k] = hot_[kHot * p + kHotX + k] - (a.radius[p] - 0.5 * overlap) * n[k];
+      wall.velocityAt(point, motion);
+      wall.angularVelocity(motion + 3);
+    }
+    double approach = 0;
+    for (int k = 0; k < 3; ++k) approach -= (hot_[kHot * p + kHotV + k] - motion[k]) * n[k];
     pair.radius = a.radius[p];
     pair.mass = a.mass[p];
     const double f = law.force(pair, overlap, approach);
@@ -1329,7 +1390,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
       frictionForces(law, pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f,
-                     dt);
+                     dt, Shape::moves ? motion : nullptr);
     }
     for (int k = 0; k < 3; ++k) wall_impulse_[k] += (force[k] - before[k]) * dt;
     ++contacts_;
@@ -1371,6 +1432,7 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
         };
         forEachWallContact(planes_, plane_candidates_, wall, ignore);
         forEachWallContact(boxes_, box_candidates_, wall, ignore);
+        forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
       },
       contact_->normal);
   PetscCallMPI(MPI_Allreduce(&sum, energy, 1, MPI_DOUBLE, MPI_SUM, comm_));
@@ -1409,6 +1471,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
     pairForces(law, dt);
     wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
     wallForces(law, boxes_, box_candidates_, &box_history_, dt);
+    wallForces(law, cylinders_, cylinder_candidates_, &cylinder_history_, dt);
   });
   // Gravity before the ghosts' share is added: the owner's force is then summed in the
   // order it always was, (m g + own contacts) + each ghost's.
@@ -1444,7 +1507,8 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 
 std::size_t DemSolver::memoryBytes() const {
   return store_.bytes(set_.local) + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
-         bytesOf(box_candidates_) + pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() +
+         bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + pair_history_.bytes() + plane_history_.bytes() +
+         box_history_.bytes() + cylinder_history_.bytes() +
          bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) + bytesOf(ghosted_liquid_) +
          bytesOf(heat_rate_) + bytesOf(conductance_sum_);
 }
@@ -1475,7 +1539,7 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   // wall's contact is the shorter one at equal speeds: m*²/(R* E*²) is half that of a pair.
   const double speed = std::max(impact_speed_, 2.0 * v_max);
   const double wall_speed = std::max(impact_speed_, v_max);
-  const bool has_walls = !planes_.empty() || !boxes_.empty();
+  const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty();
   const bool linear = std::holds_alternative<LinearNormal>(contact_->normal);
   auto duration = [&](const ContactPair &pair, double v) {
     return linear ? linearContactTime(pair, contact_->stiffness(pair, 0.0), 0.0) : hertzContactTime(pair, v);

@@ -201,7 +201,7 @@ public:
   const std::array<double, 3> &gravity() const { return gravity_; }
 
 private:
-  // Particle p may touch wall w (an index into planes_ or boxes_) before the next build.
+  // Particle p may touch wall w (an index into planes_, boxes_ or cylinders_) before the next build.
   struct WallCandidate {
     PetscInt particle, wall;
   };
@@ -299,9 +299,12 @@ private:
   // (a particle index, or -1 for a wall), unit normal n from p to o, lever arms rp and ro to
   // the contact point, normal force f_n, `state` the contact's history (null without).
   // Adds the forces and torques to both bodies.
+  // `wall_motion` (o = -1 only): the wall's velocity at the contact point (3) and its angular
+  // velocity (3); null for a wall at rest.
   template <class NormalLaw>
   void frictionForces(const NormalLaw &law, const ContactPair &pair, PetscInt p, PetscInt o, double *state,
-                      const double n[3], double overlap, double rp, double ro, double f_n, double dt);
+                      const double n[3], double overlap, double rp, double ro, double f_n, double dt,
+                      const double *wall_motion = nullptr);
   // The particles near each wall (within the skin), for the wall loops between builds.
   void findWallCandidates();
   PetscErrorCode readWalls(OptionRegistry &options);
@@ -383,6 +386,7 @@ private:
   bool hold_ = false; // -dem_hold_particles: a fixed bed, nothing moves
   std::vector<PlaneWall> planes_; // box faces, then -dem_wall_planes
   std::vector<BoxWall> boxes_;
+  std::vector<CylinderWall> cylinders_;
   size_t box_faces_ = 0; // planes_ that are faces of the box
   ParticleStore store_;
   ParticleSet set_; // owned particles, then ghosts
@@ -390,8 +394,8 @@ private:
   GhostExchange halo_;
   double ghost_width_ = 0;
   NeighborList neighbors_;
-  std::vector<WallCandidate> plane_candidates_, box_candidates_;
-  CandidateHistory pair_history_, plane_history_, box_history_;
+  std::vector<WallCandidate> plane_candidates_, box_candidates_, cylinder_candidates_;
+  CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
   static constexpr size_t kHot = 16, kHotX = 0, kHotV = 3, kHotW = 6, kHotR = 9, kHotM = 10, kHotId = 11,

@@ -15,6 +15,17 @@
 //     and corners alike);
 //     centre inside (d = 0, a deep overlap): pushed out through the nearest face a,
 //     δ = r + depth_a, n = ±e_a.
+//   Cylinder with axis point p, unit axis â, radius R and length L along â from p, turning
+//   at ω (rad/s) about â (right-handed). With s = (x - p)·â and the radial part ρ = (x - p) - s â:
+//     inside (a drum: the particles move inside it, its ends open: add planes as lids):
+//       for 0 <= s <= L, contact when |ρ| + r > R: δ = |ρ| + r - R, n = -ρ/|ρ| (inwards);
+//     outside (a solid rod or pipe, ends closed by flat discs): q the nearest point of the
+//       solid (s clamped to [0, L], ρ shortened to R), then as the box: δ = r - |x - q|,
+//       n = (x - q)/|x - q|; a centre inside the solid goes out through the nearer of the
+//       mantle and an end.
+//     The wall moves at ω â × (c - p) at the contact point c (0 when ω = 0).
+// In 2D (particles in the x-y plane) a cylinder's axis is z: a circle, of any length.
+// Planes and boxes are at rest (velocityAt gives 0).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,6 +33,9 @@
 namespace tsunagi::dem {
 
 struct PlaneWall {
+  static constexpr bool moves = false;
+  void velocityAt(const double *, double v[3]) const { v[0] = v[1] = v[2] = 0; }
+  void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
   std::array<double, 3> point, normal; // a point of the plane; unit normal into the domain
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
@@ -36,6 +50,9 @@ struct PlaneWall {
 
 struct BoxWall {
   std::array<double, 3> lo, hi; // corners, m
+  static constexpr bool moves = false;
+  void velocityAt(const double *, double v[3]) const { v[0] = v[1] = v[2] = 0; }
+  void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
     double d[3], d2 = 0;
@@ -61,6 +78,65 @@ struct BoxWall {
     n[0] = n[1] = n[2] = 0;
     n[axis] = side;
     return true;
+  }
+};
+
+struct CylinderWall {
+  std::array<double, 3> point, axis; // a point on the axis (the start), unit axis direction
+  double radius = 0, length = 0;     // m
+  bool inside = true;                // the particles are inside (a drum) or outside (a rod)
+  double omega = 0;                  // rad/s about the axis
+  static constexpr bool moves = true;
+
+  bool contact(const double x[3], double r, double *overlap, double n[3]) const {
+    double d[3], s = 0;
+    for (int c = 0; c < 3; ++c) d[c] = x[c] - point[c], s += d[c] * axis[c];
+    double rho[3], rho2 = 0;
+    for (int c = 0; c < 3; ++c) rho[c] = d[c] - s * axis[c], rho2 += rho[c] * rho[c];
+    const double rho_len = std::sqrt(rho2);
+    if (inside) {
+      if (s < 0 || s > length || !(rho_len + r > radius) || !(rho_len > 0)) return false;
+      *overlap = rho_len + r - radius;
+      for (int c = 0; c < 3; ++c) n[c] = -rho[c] / rho_len;
+      return true;
+    }
+    // Outside: the nearest point of the solid cylinder.
+    const double s_q = std::clamp(s, 0.0, length), rho_q = std::min(rho_len, radius);
+    double q[3], e[3], e2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      q[c] = point[c] + s_q * axis[c] + (rho_len > 0 ? rho_q / rho_len : 0.0) * rho[c];
+      e[c] = x[c] - q[c];
+      e2 += e[c] * e[c];
+    }
+    if (e2 > 0) {
+      if (!(e2 < r * r)) return false;
+      const double distance = std::sqrt(e2);
+      *overlap = r - distance;
+      for (int c = 0; c < 3; ++c) n[c] = e[c] / distance;
+      return true;
+    }
+    // Centre inside the solid: out through the mantle or the nearer end.
+    const double to_mantle = radius - rho_len, to_start = s, to_end = length - s;
+    if (to_mantle <= std::min(to_start, to_end) && rho_len > 0) {
+      *overlap = r + to_mantle;
+      for (int c = 0; c < 3; ++c) n[c] = rho[c] / rho_len;
+    } else {
+      const double side = to_start < to_end ? -1.0 : 1.0;
+      *overlap = r + std::min(to_start, to_end);
+      for (int c = 0; c < 3; ++c) n[c] = side * axis[c];
+    }
+    return true;
+  }
+  // The wall's velocity at point c, ω â × (c - p), m/s.
+  void velocityAt(const double c[3], double v[3]) const {
+    const double w[3] = {omega * axis[0], omega * axis[1], omega * axis[2]};
+    const double r[3] = {c[0] - point[0], c[1] - point[1], c[2] - point[2]};
+    v[0] = w[1] * r[2] - w[2] * r[1];
+    v[1] = w[2] * r[0] - w[0] * r[2];
+    v[2] = w[0] * r[1] - w[1] * r[0];
+  }
+  void angularVelocity(double w[3]) const {
+    for (int c = 0; c < 3; ++c) w[c] = omega * axis[c];
   }
 };
 
