@@ -24,6 +24,9 @@ below). Each knob value is one run that differs from the reference in that knob 
   seed=n          -dem_seed n: another random initial packing and nothing else. Not a speed
                   knob: its errors are the noise floor, what a chaotic bed's statistics over
                   the window differ by between two equally valid runs;
+  coarse_grain=l  scaled-up particles (-dem_coarse_grain l): the source's sizes times l, each
+                  particle standing for l^3 of the reference's (the same solid mass with l^-3
+                  as many particles; the contact time and so the DEM step grow as l);
   -OPTION=v       any option of the case, set to v.
 --combine "NAME=v NAME=v" makes one run with several knobs at once (knob "combined").
 --jobs N runs N cases at a time (the reference beside the others).
@@ -73,7 +76,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib  # noqa: E402
 
 ROOT = plotlib.ROOT
-KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction", "cfl", "seed")
+KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction", "cfl", "seed", "coarse_grain")
 
 
 def parse_knob(text):
@@ -112,6 +115,12 @@ def knob_options(name, value, resolved):
         return [("-fluid_cfl", value)]
     if name == "seed":
         return [("-dem_seed", value)]
+    if name == "coarse_grain":
+        # Scaled-up particles: l times the source's sizes (every size parameter is a length),
+        # each standing for l^3 of the reference's (the same solid mass: l^-3 as many).
+        f = float(value)
+        sizes = [float(x) for x in resolved.get("-dem_size_parameters", "0.002").split(",")]
+        return [("-dem_coarse_grain", repr(f)), ("-dem_size_parameters", ",".join(repr(f * x) for x in sizes))]
     raise AssertionError(name)
 
 
