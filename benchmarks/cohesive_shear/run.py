@@ -33,17 +33,16 @@ their speed-up. Writes cohesive_shear.csv, cohesive_shear.md, cohesive_shear_str
 at the lowest rate), and states which variants keep tau within 10 % of the original at every
 rate.
 """
-import argparse
 import csv
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+import benchlib  # noqa: E402
 import plotlib  # noqa: E402
 
 RADII = (0.9e-3, 1.15e-3)
@@ -73,14 +72,7 @@ def write_discs(path, seed=11):
 def run_case(tsunagi, work, name, options):
     """Runs tsunagi in work/name; returns (folder, CPU seconds)."""
     folder = os.path.join(work, name)
-    os.makedirs(folder, exist_ok=True)
-    command = [tsunagi] + options + ["-output_dir", folder, "-quiet"]
-    with open(os.path.join(folder, "log.txt"), "w") as log:
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
-        _, status, usage = os.wait4(process.pid, 0)
-    if status != 0:
-        raise RuntimeError("%s failed (see %s/log.txt): %s" % (name, folder, " ".join(command)))
-    return folder, usage.ru_utime + usage.ru_stime
+    return folder, benchlib.timed_run([tsunagi] + options, folder)
 
 
 def read_monitor(folder):
@@ -96,10 +88,7 @@ def block_mean(values, blocks=5):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tsunagi", required=True)
-    parser.add_argument("--work", required=True)
-    parser.add_argument("--out", default=None)
+    parser = benchlib.argument_parser(__doc__.splitlines()[0])
     parser.add_argument("--rates", default="10,30,100,300")
     parser.add_argument("--strains", type=float, default=20.0)
     parser.add_argument("--scales", default="0.1,0.01")
@@ -173,16 +162,10 @@ def main():
                          "%.2f" % r["coordination"], "%d" % r["steps"], "%.1f" % r["cpu"], "%.2f" % speedup])
     header = ["variant", "k_R/k_O", "scaling", "rate_1_per_s", "tau_N_per_m", "tau_std_error", "tau_error_pct",
               "P_N_per_m", "largest_agglomerate", "agglomerates", "coordination", "steps", "cpu_s", "speedup"]
-    with open(os.path.join(out, "cohesive_shear.csv"), "w") as f:
-        csv.writer(f).writerows([header] + rows)
-    with open(os.path.join(out, "cohesive_shear.md"), "w") as f:
-        f.write("| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n")
-        for row in rows:
-            f.write("| " + " | ".join(row) + " |\n")
-        f.write("\nWithin 10 %% of the original's shear stress at every rate: %s.\n" %
-                (", ".join(k for k, v in keeps.items() if v and k != "original") or "none"))
-        f.write("Not within 10 %% at some rate: %s.\n" %
-                (", ".join(k for k, v in keeps.items() if not v) or "none"))
+    benchlib.write_tables(out, "cohesive_shear", header, rows, notes=(
+        "\nWithin 10 %% of the original's shear stress at every rate: %s.\n" %
+        (", ".join(k for k, v in keeps.items() if v and k != "original") or "none") +
+        "Not within 10 %% at some rate: %s.\n" % (", ".join(k for k, v in keeps.items() if not v) or "none")))
     styles = ["k-o", "r--s", "r-s", "b--^", "b-^", "g--v", "g-v"]
     series = []
     for (label, _, _), style in zip(variants, styles):

@@ -1,0 +1,119 @@
+#!/usr/bin/python3
+"""Coarse graining in a rotating drum (issue 9): dynamic angle of repose and surface speed
+against the coarse-graining factor l, and what each l saves.
+
+  . tools/mpi_env.sh; /usr/bin/python3 benchmarks/coarse_grain/drum.py --tsunagi build/app/tsunagi \\
+      --work /tmp/cg_drum [--out DIR] [--factors 1,2,3,4] [--end-time 3] [--average-from 1] [--ranks 2]
+
+The drum of examples/rotating_drum.opts (R = 48 mm, 3 rad/s, beads of 1.6-2.4 mm, rho 2500,
+E 5 MPa, e 0.5, mu 0.5, rolling resistance 0.05), made 40 mm long and periodic along its axis
+(no lids, so that coarse particles of l = 4, 8 mm across, do not feel the ends), filled at
+random to a solid fraction of 0.3 in the 65 mm square inscribed in it (about 29 % of the drum
+once settled). For each l the beads are l times larger (-dem_coarse_grain l, the same mass of
+solid in l^-3 as many); l = 1 is the reference. Per run, from --average-from to the end (an output every 0.05 s):
+- the dynamic angle of repose: the tilt of the bed's principal axis in the x-y plane;
+- the surface speed: the mean speed of the top 10 % of the bed's solid volume, by height
+  above the principal axis through the bed's centroid (a layer of fixed volume, whatever the
+  beads' size);
+- the CPU time (user + system of the run and its ranks, os.wait4).
+Writes drum.csv, drum.md (error against l = 1 and speed-up) and drum.png.
+"""
+import json
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import benchlib  # noqa: E402
+import plotlib  # noqa: E402
+
+
+def run(args, name, options):
+    folder = os.path.join(args.work, name)
+    command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + options
+    return folder, benchlib.timed_run(command, folder)
+
+
+def measures(folder, average_from):
+    angles, speeds = [], []
+    for path in sorted(f for f in os.listdir(folder) if f.startswith("particles_") and f.endswith(".h5")):
+        with h5py.File(os.path.join(folder, path), "r") as h:
+            if float(np.ravel(h.attrs["time"])[0]) < average_from:
+                continue
+            x = np.array(h["position"])[:, :2]
+            v = np.array(h["velocity"])
+            r = np.array(h["radius"]).ravel()
+        volume = r ** 3
+        centre = (x * volume[:, None]).sum(axis=0) / volume.sum()
+        d = x - centre
+        values, vectors = np.linalg.eigh((d * volume[:, None]).T @ d)
+        axis = vectors[:, np.argmax(values)]
+        if axis[0] < 0:
+            axis = -axis
+        angles.append(math.degrees(math.atan2(axis[1], axis[0])))
+        height = d @ np.array([-axis[1], axis[0]])  # above the principal axis
+        order = np.argsort(-height)
+        top = order[np.cumsum(volume[order]) <= 0.1 * volume.sum()]
+        speeds.append(float((np.linalg.norm(v[top], axis=1) * volume[top]).sum() / volume[top].sum()))
+    return float(np.mean(angles)), float(np.std(angles)), float(np.mean(speeds)), float(np.std(speeds)), len(angles)
+
+
+def main():
+    parser = benchlib.argument_parser(__doc__.splitlines()[0])
+    parser.add_argument("--factors", default="1,2,3,4")
+    parser.add_argument("--end-time", type=float, default=3.0)
+    parser.add_argument("--average-from", type=float, default=1.0)
+    parser.add_argument("--ranks", type=int, default=2)
+    args = parser.parse_args()
+    args.tsunagi = os.path.abspath(args.tsunagi)
+    args.work = os.path.abspath(args.work)
+    out = os.path.abspath(args.out or args.work)
+    os.makedirs(out, exist_ok=True)
+    factors = [float(f) for f in args.factors.split(",")]
+    rows = []
+    for l in factors:
+        options = ["-options_file", os.path.join(ROOT, "examples", "rotating_drum.opts"),
+                   "-dem_domain", "0,0,0,0.1,0.1,0.04", "-dem_periodic", "z",
+                   "-dem_wall_cylinders", "0.05,0.05,0,0,0,1,0.048,0.04,1,3",
+                   # Random packing at a solid fraction in the square inscribed in the drum:
+                   # the same mass of solid for every l (a lattice's count is rounded per axis).
+                   "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", "1",
+                   "-dem_source_region", "0.0175,0.0175,0,0.0825,0.0825,0.04",
+                   "-dem_size_parameters", "%r,%r" % (0.0016 * l, 0.0024 * l), "-dem_coarse_grain", repr(l),
+                   "-end_time", repr(args.end_time), "-output_every", "0.05"]
+        folder, cpu = run(args, "l_%g" % l, options)
+        angle, angle_sd, speed, speed_sd, samples = measures(folder, args.average_from)
+        with open(os.path.join(folder, "summary.json")) as f:
+            summary = json.load(f)["particles"]
+        rows.append(dict(l=l, particles=summary["count"], originals=summary["original_particles"], angle=angle,
+                         angle_sd=angle_sd, speed=speed, speed_sd=speed_sd, cpu=cpu, samples=samples))
+        print("  l = %g: %d particles (%.0f originals), angle %.2f +- %.2f deg, surface speed %.4f +- %.4f m/s, "
+              "%.1f s CPU" % (l, summary["count"], summary["original_particles"], angle, angle_sd, speed, speed_sd,
+                              cpu))
+    reference = rows[0]
+    header = ["l", "particles", "angle_deg", "angle_sd", "angle_error_pct", "surface_speed_m_per_s", "speed_sd",
+              "speed_error_pct", "cpu_s", "speedup"]
+    table = []
+    for r in rows:
+        table.append(["%g" % r["l"], "%d" % r["particles"], "%.2f" % r["angle"], "%.2f" % r["angle_sd"],
+                      "%+.1f" % (100 * (r["angle"] / reference["angle"] - 1)), "%.4f" % r["speed"],
+                      "%.4f" % r["speed_sd"], "%+.1f" % (100 * (r["speed"] / reference["speed"] - 1)),
+                      "%.1f" % r["cpu"], "%.1f" % (reference["cpu"] / r["cpu"])])
+    benchlib.write_tables(out, "drum", header, table)
+    spec = {"title": "Rotating drum, coarse-grained: error against l = 1 and speed-up", "xlabel": "speed-up (CPU)",
+            "ylabel": "error against l = 1 (%)", "xscale": "log", "yscale": "linear",
+            "series": [{"label": "angle of repose", "x": [reference["cpu"] / r["cpu"] for r in rows],
+                        "y": [100 * (r["angle"] / reference["angle"] - 1) for r in rows], "style": "o-"},
+                       {"label": "surface speed", "x": [reference["cpu"] / r["cpu"] for r in rows],
+                        "y": [100 * (r["speed"] / reference["speed"] - 1) for r in rows], "style": "s-"}]}
+    print("plot: %s" % plotlib.draw_figure(spec, os.path.join(out, "drum.png")))
+    print("table: %s" % os.path.join(out, "drum.md"))
+
+
+if __name__ == "__main__":
+    main()

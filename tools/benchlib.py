@@ -1,0 +1,41 @@
+"""What the benchmark scripts share: a timed run of tsunagi and the table files."""
+import csv
+import os
+import subprocess
+
+
+def timed_run(command, folder):
+    """Runs `command` (a list; tsunagi's -output_dir and -quiet appended) with its output in
+    folder/log.txt; returns the CPU time (user + system of the run and the processes it
+    waited for, os.wait4: other work on the machine changes it far less than the wall time).
+    Raises SystemExit naming the log if the run fails."""
+    os.makedirs(folder, exist_ok=True)
+    command = list(command) + ["-output_dir", folder, "-quiet"]
+    with open(os.path.join(folder, "log.txt"), "w") as log:
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(process.pid, 0)
+    if status != 0:
+        raise SystemExit("run failed (see %s/log.txt): %s" % (folder, " ".join(command)))
+    return usage.ru_utime + usage.ru_stime
+
+
+def write_tables(out, stem, header, rows, notes=""):
+    """out/stem.csv and out/stem.md (a Markdown table, then `notes`) from rows of strings."""
+    with open(os.path.join(out, stem + ".csv"), "w") as f:
+        csv.writer(f).writerows([header] + rows)
+    with open(os.path.join(out, stem + ".md"), "w") as f:
+        f.write("| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n")
+        for row in rows:
+            f.write("| " + " | ".join(row) + " |\n")
+        f.write(notes)
+    return os.path.join(out, stem + ".md")
+
+
+def argument_parser(description):
+    """The arguments every benchmark takes: --tsunagi, --work, --out (default: --work)."""
+    import argparse
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--tsunagi", required=True, help="the tsunagi executable")
+    parser.add_argument("--work", required=True, help="scratch folder, a subfolder per run")
+    parser.add_argument("--out", default=None, help="where the tables and plots go (default: --work)")
+    return parser
