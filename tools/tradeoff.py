@@ -153,9 +153,17 @@ def _run_case(args, label, extra, started):
     text = " ".join(shlex.quote(c) for c in command)
     if os.path.isfile(summary_path) and os.path.isfile(command_path):
         with open(command_path) as f, open(summary_path) as g:
-            if f.read().strip() == text and json.load(g).get("status") == "completed":
-                print("  %-28s (done before)" % label, flush=True)
-                return out, None
+            previous = f.read().strip()
+            completed = json.load(g).get("status") == "completed"
+        if previous == text and completed:
+            print("  %-28s (done before)" % label, flush=True)
+            return out, None
+        if completed:
+            # A completed run of another command (another binary path, option or end time):
+            # kept aside, not overwritten (an hour of CPU may be in it).
+            kept = next(out + ".%d" % k for k in range(1, 1000) if not os.path.exists(out + ".%d" % k))
+            os.rename(out, kept)
+            print("  %-28s a completed run of another command is kept in %s" % (label, kept), flush=True)
     os.makedirs(out, exist_ok=True)
     for path in (os.path.join(out, "case.opts"), summary_path, command_path):  # of a run that did not finish
         if os.path.isfile(path):

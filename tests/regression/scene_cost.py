@@ -127,6 +127,13 @@ def main():
     checks.less("tradeoff.png and tradeoff.md written",
                 0.0 if all(os.path.isfile(os.path.join(work, n)) for n in ("tradeoff.png", "tradeoff.md")) else 1.0,
                 0.5)
+    # Again with the reference's end time changed: the completed runs of the first command
+    # are kept aside (reference.1, ...), not overwritten.
+    if result.returncode == 0:
+        again = [c if c != "0.04" else "0.03" for c in command]
+        subprocess.run(again, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        checks.less("tradeoff.py, another command: the first reference kept as reference.1 (0 = kept)",
+                    0.0 if os.path.isfile(os.path.join(work, "reference.1", "summary.json")) else 1.0, 0.5)
     return checks.finish("Scene cost and trade-off tool", started)
 
 
