@@ -209,6 +209,22 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                                        contact_->normal);
     std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
     PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
+    // Friction and rolling resistance under a rescaled attraction F_R = λ F_O. In a resting
+    // adhesive contact the repulsive force f balances the attraction (plus any load W), so a
+    // Coulomb limit or rolling torque on f is λ times the original's: a softened cohesive
+    // particle would slide and roll λ^-1 times more easily. "original" gives them
+    // f + (F_O - F_R) = f + (1/λ - 1) F_R, which at rest is the original's W + F_O (the
+    // rolling arrest of dem_cohesion.py: within 2 % of the original at E x 1e-2, where
+    // "scaled", f alone, rolls 6 times as far). The RPS paper's own rule for rolling
+    // resistance is not confirmed (second-wave-physics.md §2): the test decides here.
+    if (*factor != 1.0 || options.helpRequested()) {
+      std::string rule;
+      PetscCall(options.getChoice("-dem_cohesion_friction", "original", {"original", "scaled"},
+                                  "what friction and rolling resistance see of a rescaled attraction: the original "
+                                  "contact's normal force (original) or the repulsive force alone (scaled)",
+                                  &rule));
+      if (rule == "original") friction_restore_ = 1.0 / *factor - 1.0;
+    }
     PetscReal adhesion = 0, hamaker = 0, h_min = 4e-10;
     if (cohesion == "constant" || options.helpRequested())
       PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
@@ -1296,8 +1312,11 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     pair.shear = shear[s_ij];
     const double f = law.force(pair, overlap, approach);
     // The attraction acts along the normal only: friction and rolling resistance below see
-    // the repulsive force f (no adhesion-enhanced Coulomb limit).
-    double f_net = cohesion ? f - cohesion->force(pair, overlap) : f;
+    // the repulsive force f (no adhesion-enhanced Coulomb limit), with a rescaled attraction
+    // the one the original contact would carry (-dem_cohesion_friction).
+    const double attraction = cohesion ? cohesion->force(pair, overlap) : 0.0;
+    double f_net = f - attraction;
+    const double f_friction = f + friction_restore_ * attraction;
     if (bridge_) f_net += bridgeInContact(i, j, (size_t)q, normal, overlap, approach);
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
@@ -1315,7 +1334,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       // Lever arms to the middle of the overlap.
       const double r_p = i_keeps ? r_i : r_j, r_o = i_keeps ? r_j : r_i;
       frictionForces(law, pair, p, o, pair_history_.touch((size_t)q, W), n_po, overlap, r_p - 0.5 * overlap,
-                     r_o - 0.5 * overlap, f, dt);
+                     r_o - 0.5 * overlap, f_friction, dt);
     }
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
@@ -1383,14 +1402,15 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     pair.radius = a.radius[p];
     pair.mass = a.mass[p];
     const double f = law.force(pair, overlap, approach);
-    const double f_net = cohesion_ ? f - cohesion_->force(pair, overlap) : f;
+    const double attraction = cohesion_ ? cohesion_->force(pair, overlap) : 0.0;
+    const double f_net = f - attraction, f_friction = f + friction_restore_ * attraction;
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f_net * n[c];
     acc_[kAcc * p + kAccContacts] += 1.0;
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
-      frictionForces(law, pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0, f,
-                     dt, Shape::moves ? motion : nullptr);
+      frictionForces(law, pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0,
+                     f_friction, dt, Shape::moves ? motion : nullptr);
     }
     for (int k = 0; k < 3; ++k) wall_impulse_[k] += (force[k] - before[k]) * dt;
     ++contacts_;

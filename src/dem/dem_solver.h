@@ -349,6 +349,9 @@ private:
   double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
   double cohesion_range_ = 0; // m: the largest gap a cohesion model or a liquid bridge acts across (0: contacts only)
   double wall_cohesion_range_ = 0; // m: the same for walls (liquid bridges do not wet the walls)
+  // 1/λ - 1 for a rescaled attraction (-dem_cohesion_friction original), 0 otherwise: the
+  // friction and rolling resistance of a contact see f + friction_restore_ F_R.
+  double friction_restore_ = 0;
   std::unique_ptr<LiquidBridge> bridge_;       // null: no liquid bridges
   std::unique_ptr<Lubrication> lubrication_;   // null: bridges without viscous forces
   BridgeVolumeRule bridge_volume_{};

@@ -30,6 +30,11 @@ e = 0.5 and is printed for comparison only.
 5. Van der Waals (-dem_cohesion vdw, A = 1e-19 J, h_min = 0.4 nm, cut-off 40 nm): the force
    on a resting pair and on a sphere near a wall against A R*/(6 max(h, h_min)^2) within
    1e-7 (one step of 1e-9 s), equal and opposite, none beyond the cut-off.
+6. Rolling arrest of a sphere held to the floor by the adhesion alone (Hertz, constant rolling
+   resistance mu_r = 0.001): its distance against (7/10) m v0^2 / (mu_r F_ad) within 3 %; at
+   E x 1e-2 with rps the same distance within 3 % when friction and rolling see the original
+   contact's normal force (-dem_cohesion_friction original, the default), and 1/0.158 times
+   it when they see the rescaled one (scaled): the test that chose the default.
 Writes cohesion_restitution.png: e_out against v for every case, with the closed form.
 """
 import math
@@ -300,6 +305,37 @@ def main():
                 1e-7)
     checks.less("vdw: force beyond the cut-off (N)", beyond, 1e-30)
 
+    # 6. Rolling arrest under a rescaled adhesion: a sphere held to the floor by the adhesion
+    # alone (no gravity), rolling at v0 = 0.2 m/s with a constant rolling resistance
+    # mu_r = 0.001 (and mu = 1, so that it does not slide), stops after
+    # d = (7/10) m v0^2 R / M, M = mu_r R F_n, F_n = F_ad: the rolling torque of the original.
+    # At E x 1e-2 with rps, F_R = 0.158 F_O; friction and rolling that see the original's
+    # normal force (-dem_cohesion_friction original, the default) stop it where the original
+    # stops; on the repulsive force alone (scaled) it rolls 1/0.158 = 6.3 times as far.
+    def roll(label, options):
+        path = os.path.join(args.work, "roll_%s.csv" % label)
+        with open(path, "w") as f:
+            # 1e-4 R into the floor: the adhesion acts in contact only.
+            f.write("x,y,z,r,vx,vy,vz,wx,wy,wz\n0.01,%r,0.02,%r,0.2,0,0,0,0,%r\n" % (R * (1 - 1e-4), R, -0.2 / R))
+        run = common.run_tsunagi(args.tsunagi, args.work, "roll_" + label, [
+            ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path), ("-dem_source_overlap", "0.001"),
+            ("-dem_domain", "0,0,0,0.2,0.04,0.04"), ("-dem_periodic", "x,z"), ("-gravity", "0,0,0"),
+            ("-dem_density", repr(RHO)), ("-dem_cohesion", "constant"), ("-dem_contact_rolling", "constant"),
+            ("-dem_rolling_friction", "0.001"), ("-dem_friction", "1.0"), ("-end_time", "1.2"),
+            ("-output_every", "1.2"), ("-quiet", None)] + hertz + options)
+        p = common.last_particles(run, ("position", "velocity"))
+        return p["position"][0][0] - 0.01, abs(p["velocity"][0][0])
+    closed = 0.7 * MASS * 0.2 ** 2 * R / (0.001 * R * 0.02)
+    d_original, v_left = roll("original", [])
+    print("  rolling arrest, original: %.5g m (closed form %.5g m), speed left %.2g m/s" % (d_original, closed, v_left))
+    checks.less("rolling arrest, original: speed left (m/s)", v_left, 1e-6)
+    checks.less("rolling arrest, original: |d / (7/10) m v0^2 / (mu_r F_ad) - 1|", abs(d_original / closed - 1), 0.03)
+    for rule, expected in (("original", 1.0), ("scaled", 1.0 / 1e-2 ** 0.4)):
+        d, _ = roll(rule, [("-dem_stiffness_scale", "0.01"), ("-dem_cohesion_scaling", "rps"),
+                           ("-dem_cohesion_friction", rule)])
+        print("  rolling arrest, E x 1e-2 rps, friction %s: %.5g m = %.3f of the original's" % (rule, d, d / d_original))
+        checks.less("rolling arrest, E x 1e-2 rps, -dem_cohesion_friction %s: |d / (%.3g d_original) - 1|" %
+                    (rule, expected), abs(d / (expected * d_original) - 1), 0.03)
     checks.figure("cohesion_restitution", "Two spheres with a constant adhesion: rebound against impact speed",
                   "impact speed / closed-form v_c of the linear pair at its original stiffness", "e_out",
                   series, xscale="log", png=os.path.join(args.work, "cohesion_restitution.png"))
