@@ -16,7 +16,8 @@ while the silo empties from the start. For each l the beads are l times larger
 
 Measured from an output every 0.02 s: the mass below the floor against time; the discharge
 rate W is the slope of a straight line through it between 25 % and 60 % of the solid
-discharged (the steady part: the head is still several D). Against Beverloo et al. (1961)
+discharged (the steady part: the head is still several D). A run that clogs (an arch forms
+over the slot and the flow stops short of 60 %) is measured while it flowed, and marked. Against Beverloo et al. (1961)
 for a slot (the 2D form; Nedderman 1992, ch. 10):
     W = C rho_b L sqrt(g) (D - k d)^(3/2),
 with rho_b = 0.6 rho the bulk density, L the slot's length (the depth), d the mean
@@ -61,6 +62,8 @@ def main():
     parser.add_argument("--factors", default="1,2,3,4")
     parser.add_argument("--end-time", type=float, default=1.0)
     parser.add_argument("--ranks", type=int, default=2)
+    parser.add_argument("--reuse", action="store_true",
+                        help="keep the runs already complete in --work (their CPU time from cpu_s.txt)")
     args = parser.parse_args()
     args.tsunagi = os.path.abspath(args.tsunagi)
     work = os.path.abspath(args.work)
@@ -80,30 +83,46 @@ def main():
                    "-gravity", "0,-9.81,0", "-end_time", repr(args.end_time), "-output_every", "0.02"]
         folder = os.path.join(work, "l_%g" % l)
         command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + options
-        cpu = benchlib.timed_run(command, folder)
+        cpu_path = os.path.join(folder, "cpu_s.txt")
+        if args.reuse and os.path.isfile(cpu_path) and os.path.isfile(os.path.join(folder, "summary.json")):
+            with open(cpu_path) as f:
+                cpu = float(f.read())
+        else:
+            cpu = benchlib.timed_run(command, folder)
+            with open(cpu_path, "w") as f:
+                f.write("%r\n" % cpu)
         t, fraction, total_mass = discharge(folder)
         with open(os.path.join(folder, "summary.json")) as f:
             summary = json.load(f)["particles"]
-        steady = (fraction >= 0.25) & (fraction <= 0.60)
+        # A run that clogs (an arch over the slot: the flow stops before 60 % is out) is
+        # measured while it still flowed, up to 5 % below where it stopped.
+        clogged = fraction[-1] < 0.60
+        upper = min(0.60, fraction[-1] - 0.05)
+        steady = (fraction >= 0.25) & (fraction <= upper)
+        if clogged and steady.sum() < 3:  # it stopped early: from 10 %
+            steady = (fraction >= 0.10) & (fraction <= upper)
         rate = float(np.polyfit(t[steady], fraction[steady], 1)[0]) * total_mass if steady.sum() >= 3 else float("nan")
-        rows.append(dict(l=l, particles=summary["count"], rate=rate, cpu=cpu, points=int(steady.sum())))
+        rows.append(dict(l=l, particles=summary["count"], rate=rate, cpu=cpu, points=int(steady.sum()),
+                         clogged=clogged, final=float(fraction[-1]), slot_diameters=SLOT / (l * D_MEAN)))
         curves.append((l, t, fraction))
-        print("  l = %g: %d particles, discharge %.4g kg/s from %d outputs, %.1f s CPU" %
-              (l, summary["count"], rate, steady.sum(), cpu))
+        print("  l = %g: %d particles, discharge %.4g kg/s from %d outputs, %.1f s CPU%s" %
+              (l, summary["count"], rate, steady.sum(), cpu,
+               ", clogged at %.0f %% discharged" % (100 * fraction[-1]) if clogged else ""))
     reference = rows[0]
     bulk = 0.6 * RHO
 
     def beverloo(d):
         return bulk * DEPTH * math.sqrt(9.81) * (SLOT - 1.5 * d) ** 1.5
     c_fit = reference["rate"] / beverloo(D_MEAN)
-    header = ["l", "particles", "W_kg_per_s", "W_error_pct", "beverloo_at_l_d_kg_per_s", "beverloo_error_pct",
-              "cpu_s", "speedup"]
+    header = ["l", "particles", "slot_in_diameters", "W_kg_per_s", "W_error_pct", "beverloo_at_l_d_kg_per_s",
+              "beverloo_error_pct", "clogged_at", "cpu_s", "speedup"]
     table = []
     for r in rows:
         predicted = c_fit * beverloo(r["l"] * D_MEAN)
-        table.append(["%g" % r["l"], "%d" % r["particles"], "%.4g" % r["rate"],
+        table.append(["%g" % r["l"], "%d" % r["particles"], "%.1f" % r["slot_diameters"], "%.4g" % r["rate"],
                       "%+.1f" % (100 * (r["rate"] / reference["rate"] - 1)), "%.4g" % predicted,
-                      "%+.1f" % (100 * (r["rate"] / predicted - 1)), "%.1f" % r["cpu"],
+                      "%+.1f" % (100 * (r["rate"] / predicted - 1)),
+                      "%.0f %%" % (100 * r["final"]) if r["clogged"] else "no", "%.1f" % r["cpu"],
                       "%.1f" % (reference["cpu"] / r["cpu"])])
     path = benchlib.write_tables(out, "silo", header, table, notes=(
         "\nBeverloo's constant fitted to l = 1: C = %.3f (k = 1.5, rho_b = 0.6 rho, slot %g mm, length %g mm).\n"
