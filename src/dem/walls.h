@@ -32,6 +32,26 @@
 
 namespace tsunagi::dem {
 
+namespace detail {
+// A sphere (centre x, radius r) against a solid whose nearest point to x is q, x outside it
+// (x != q): contact when |x - q| < r, δ = r - |x - q|, n = (x - q)/|x - q|. False when the
+// centre is inside (x == q: the caller pushes it out) or clear of the solid; `inside` says which.
+inline bool contactWithNearestPoint(const double x[3], const double q[3], double r, double *overlap, double n[3],
+                                    bool *inside) {
+  double e[3], e2 = 0;
+  for (int c = 0; c < 3; ++c) {
+    e[c] = x[c] - q[c];
+    e2 += e[c] * e[c];
+  }
+  *inside = !(e2 > 0);
+  if (*inside || !(e2 < r * r)) return false;
+  const double distance = std::sqrt(e2);
+  *overlap = r - distance;
+  for (int c = 0; c < 3; ++c) n[c] = e[c] / distance;
+  return true;
+}
+} // namespace detail
+
 struct PlaneWall {
   static constexpr bool moves = false;
   void velocityAt(const double *, double v[3]) const { v[0] = v[1] = v[2] = 0; }
@@ -55,18 +75,11 @@ struct BoxWall {
   void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
-    double d[3], d2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      d[c] = x[c] - std::clamp(x[c], lo[c], hi[c]);
-      d2 += d[c] * d[c];
-    }
-    if (d2 > 0) {
-      if (!(d2 < r * r)) return false;
-      const double distance = std::sqrt(d2);
-      *overlap = r - distance;
-      for (int c = 0; c < 3; ++c) n[c] = d[c] / distance;
-      return true;
-    }
+    double q[3];
+    for (int c = 0; c < 3; ++c) q[c] = std::clamp(x[c], lo[c], hi[c]);
+    bool inside;
+    if (detail::contactWithNearestPoint(x, q, r, overlap, n, &inside)) return true;
+    if (!inside) return false;
     // Centre inside: out through the nearest face.
     int axis = 0;
     double depth = INFINITY, side = 1;
@@ -102,19 +115,11 @@ struct CylinderWall {
     }
     // Outside: the nearest point of the solid cylinder.
     const double s_q = std::clamp(s, 0.0, length), rho_q = std::min(rho_len, radius);
-    double q[3], e[3], e2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      q[c] = point[c] + s_q * axis[c] + (rho_len > 0 ? rho_q / rho_len : 0.0) * rho[c];
-      e[c] = x[c] - q[c];
-      e2 += e[c] * e[c];
-    }
-    if (e2 > 0) {
-      if (!(e2 < r * r)) return false;
-      const double distance = std::sqrt(e2);
-      *overlap = r - distance;
-      for (int c = 0; c < 3; ++c) n[c] = e[c] / distance;
-      return true;
-    }
+    double q[3];
+    for (int c = 0; c < 3; ++c) q[c] = point[c] + s_q * axis[c] + (rho_len > 0 ? rho_q / rho_len : 0.0) * rho[c];
+    bool in_solid;
+    if (detail::contactWithNearestPoint(x, q, r, overlap, n, &in_solid)) return true;
+    if (!in_solid) return false;
     // Centre inside the solid: out through the mantle or the nearer end.
     const double to_mantle = radius - rho_len, to_start = s, to_end = length - s;
     if (to_mantle <= std::min(to_start, to_end) && rho_len > 0) {
