@@ -52,6 +52,24 @@ def csv_list(values):
     return ",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in values)
 
 
+def write_particle_file(path, rows, columns="x,y,z,r"):
+    """A particle file for -dem_source file: the header `columns`, then one line per row of
+    numbers (written to full precision). Returns the path."""
+    with open(path, "w") as f:
+        f.write(columns + "\n")
+        for row in rows:
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    return path
+
+
+def write_head_on_pair(path, radius, box, gap, v):
+    """Two equal spheres in the middle of a cubic box of side `box`, a surface gap `gap`
+    apart along x, closing at relative speed v (each at v/2)."""
+    x0, x1 = 0.5 * box - radius - gap / 2, 0.5 * box + radius + gap / 2
+    return write_particle_file(path, [(x0, 0.5 * box, 0.5 * box, radius, 0.5 * v, 0, 0),
+                                      (x1, 0.5 * box, 0.5 * box, radius, -0.5 * v, 0, 0)], "x,y,z,r,vx,vy,vz")
+
+
 # PETSc takes any command-line word that starts with '-' followed by a letter for the name
 # of the next option, so an expression such as "-cos(x)" would be silently lost and the
 # option left without a value. Numbers like -1.5 are fine.

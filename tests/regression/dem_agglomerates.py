@@ -52,10 +52,7 @@ def main():
     checks = common.Checks()
     rows = layout()
     path = os.path.join(args.work, "groups.csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r\n")
-        for x, y, z, r, _ in rows:
-            f.write("%r,%r,%r,%r\n" % (x, y, z, r))
+    common.write_particle_file(path, [row[:4] for row in rows])
     groups = {}
     for i, row in enumerate(rows):
         groups.setdefault(row[4], []).append(i)

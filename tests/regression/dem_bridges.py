@@ -71,18 +71,10 @@ def bridge_work(theta, law, n=20000):
     return s_c / (6 * n) * (f[0] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum() + f[-1])
 
 
-def write_pair(path, v):
-    x0, x1 = 0.5 * BOX - R - GAP / 2, 0.5 * BOX + R + GAP / 2
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz\n")
-        f.write("%r,%r,%r,%r,%r,0,0\n" % (x0, 0.5 * BOX, 0.5 * BOX, R, 0.5 * v))
-        f.write("%r,%r,%r,%r,%r,0,0\n" % (x1, 0.5 * BOX, 0.5 * BOX, R, -0.5 * v))
-
-
 def impact(args, label, v, bridge_options, end):
     """(v_out = u1 - u0 at the end, bridges at the end) of one impact at relative speed v."""
     path = os.path.join(args.work, "pair_%s.csv" % label)
-    write_pair(path, v)
+    common.write_head_on_pair(path, R, BOX, GAP, v)
     run = common.run_tsunagi(args.tsunagi, args.work, "bridge_" + label, [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX)), ("-gravity", "0,0,0"), ("-dem_density", repr(RHO)),
@@ -146,14 +138,13 @@ def lubrication_case(args, checks, label, v, options, lubrication):
 def write_gas(path, count_per_side, length, speed, seed):
     rng = np.random.default_rng(seed)
     spacing = length / count_per_side
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz\n")
-        for i in range(count_per_side):
-            for j in range(count_per_side):
-                for k in range(count_per_side):
-                    v = rng.normal(0, speed, 3)
-                    f.write("%r,%r,%r,%r,%r,%r,%r\n" % ((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing,
-                                                         R, v[0], v[1], v[2]))
+    rows = []
+    for i in range(count_per_side):
+        for j in range(count_per_side):
+            for k in range(count_per_side):
+                v = rng.normal(0, speed, 3)
+                rows.append(((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing, R, v[0], v[1], v[2]))
+    common.write_particle_file(path, rows, "x,y,z,r,vx,vy,vz")
 
 
 def main():

@@ -35,8 +35,7 @@ MATERIAL = [("-dem_density", repr(RHO)), ("-dem_young", "1e7"), ("-dem_poisson",
 
 def single(args, name, l, x, gravity, end, extra=(), domain=None):
     path = os.path.join(args.work, name + ".csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r\n%r,%r,%r,%r\n" % (x[0], x[1], x[2], l * R))
+    common.write_particle_file(path, [(x[0], x[1], x[2], l * R)])
     box = domain or (0, 0, 0, 1.0, 0.2, 0.1)
     run = common.run_tsunagi(args.tsunagi, args.work, name, [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
@@ -107,8 +106,7 @@ def main():
         h = 10.0 * l * d
         length = 4.0 * h
         path = os.path.join(args.work, "settle_%d.csv" % l)
-        with open(path, "w") as f:
-            f.write("x,y,z,r\n%r,%r,%r,%r\n" % (0.5 * length, 0.5 * length, 0.5 * length, 0.5 * l * d))
+        common.write_particle_file(path, [(0.5 * length, 0.5 * length, 0.5 * length, 0.5 * l * d)])
         # DEM steps per gas step under the contact-time limit (as coupled_settling.py), for
         # the coarse particle's own (l times longer) contact.
         m_star, r_star, e_star = 0.5 * RHO * math.pi / 6.0 * (l * d) ** 3, 0.25 * l * d, 100.0 / (2.0 * (1 - 0.45 ** 2))
@@ -140,8 +138,7 @@ def main():
     tau = rho_p * c_p * d / (6.0 * h)
     l, cell = 2, 2 * 0.0216
     path = os.path.join(args.work, "hot.csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r\n%r,%r,%r,%r\n" % (1.5 * cell, 2.5 * cell, 1.5 * cell, 0.5 * l * d))
+    common.write_particle_file(path, [(1.5 * cell, 2.5 * cell, 1.5 * cell, 0.5 * l * d)])
     run = common.run_tsunagi(args.tsunagi, args.work, "hot_%d" % l, [
         ("-particles", None), ("-fluid", None), ("-heat", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_coarse_grain", repr(float(l))), ("-dem_density", repr(rho_p)), ("-dem_heat_capacity", repr(c_p)),

@@ -54,21 +54,13 @@ GAP = 1e-7  # initial surface gap (m)
 BOX = 0.04  # m: the pair in its middle
 
 
-def write_pair(path, v):
-    x0, x1 = 0.5 * BOX - R - GAP / 2, 0.5 * BOX + R + GAP / 2
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz\n")
-        f.write("%r,%r,%r,%r,%r,0,0\n" % (x0, 0.5 * BOX, 0.5 * BOX, R, 0.5 * v))
-        f.write("%r,%r,%r,%r,%r,0,0\n" % (x1, 0.5 * BOX, 0.5 * BOX, R, -0.5 * v))
-
-
 def impact(args, label, options, v, contact_time, range_=0.0):
     """(rebound e_out, stuck) of one impact at relative speed v. The rebound speed is read
     from the kinetic energy at the first monitor row after the pair's contact has ended
     (total momentum zero: KE = m v_rel^2 / 4); later the spheres may reach the box walls.
     A pair still in contact 10 contact times after the touch has stuck."""
     path = os.path.join(args.work, "pair_%s.csv" % label)
-    write_pair(path, v)
+    common.write_head_on_pair(path, R, BOX, GAP, v)
     end = GAP / v + 10 * contact_time
     run = common.run_tsunagi(args.tsunagi, args.work, "impact_" + label, [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
@@ -314,9 +306,9 @@ def main():
     # stops; on the repulsive force alone (scaled) it rolls 1/0.158 = 6.3 times as far.
     def roll(label, options):
         path = os.path.join(args.work, "roll_%s.csv" % label)
-        with open(path, "w") as f:
-            # 1e-4 R into the floor: the adhesion acts in contact only.
-            f.write("x,y,z,r,vx,vy,vz,wx,wy,wz\n0.01,%r,0.02,%r,0.2,0,0,0,0,%r\n" % (R * (1 - 1e-4), R, -0.2 / R))
+        # 1e-4 R into the floor: the adhesion acts in contact only.
+        common.write_particle_file(path, [(0.01, R * (1 - 1e-4), 0.02, R, 0.2, 0, 0, 0, 0, -0.2 / R)],
+                                   "x,y,z,r,vx,vy,vz,wx,wy,wz")
         run = common.run_tsunagi(args.tsunagi, args.work, "roll_" + label, [
             ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path), ("-dem_source_overlap", "0.001"),
             ("-dem_domain", "0,0,0,0.2,0.04,0.04"), ("-dem_periodic", "x,z"), ("-gravity", "0,0,0"),

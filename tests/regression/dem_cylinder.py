@@ -48,8 +48,8 @@ def elliptic_k(k):
 
 def ball_run(args, name, x, w, omega, end, monitor_every, outputs=1):
     path = os.path.join(args.work, name + ".csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz,wx,wy,wz\n%r,%r,0.005,%r,0,0,0,%r,%r,%r\n" % (x[0], x[1], R_BALL, w[0], w[1], w[2]))
+    common.write_particle_file(path, [(x[0], x[1], 0.005, R_BALL, 0, 0, 0, w[0], w[1], w[2])],
+                               "x,y,z,r,vx,vy,vz,wx,wy,wz")
     return common.run_tsunagi(args.tsunagi, args.work, name, [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,0.05,0.05,0.01"), ("-dem_periodic", "z"),
@@ -101,8 +101,7 @@ def main():
     # 3. A sphere rolling off a rod.
     path = os.path.join(args.work, "rod.csv")
     rod_r = 0.005
-    with open(path, "w") as f:
-        f.write("x,y,z,r\n%r,%r,0.005,%r\n" % (0.028, 0.025 + rod_r + R_BALL + 0.002, R_BALL))
+    common.write_particle_file(path, [(0.028, 0.025 + rod_r + R_BALL + 0.002, 0.005, R_BALL)])
     run = common.run_tsunagi(args.tsunagi, args.work, "rod", [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,0.05,0.05,0.01"), ("-dem_periodic", "z"),

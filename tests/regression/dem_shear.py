@@ -73,8 +73,8 @@ def sliding_face_collision(args, checks, e, ranks):
     4e-4 d) and the step 1/200 of the contact, so the soft contact is within 0.5 % of that
     (at 1/20 of the contact the dashpot's half-step velocities put e = 0.3 1.3 % off)."""
     path = os.path.join(args.work, "sliding_pair.csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz\n0.03,0.001,0.001,0.001,0,0,0\n0.0312,0.0591,0.001,0.001,0,0,0\n")
+    common.write_particle_file(path, [(0.03, 0.001, 0.001, 0.001, 0, 0, 0), (0.0312, 0.0591, 0.001, 0.001, 0, 0, 0)],
+                               "x,y,z,r,vx,vy,vz")
     rate, length, d, b = 10.0, 0.06, 0.002, 0.0019
     run = common.run_tsunagi(args.tsunagi, args.work, "sliding_pair_e%g_%d" % (e, ranks), [
         ("-particles", None), ("-dem_dim", "2"), ("-dem_source", "file"), ("-dem_source_file", path),

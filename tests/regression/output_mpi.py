@@ -112,10 +112,7 @@ def main():
 
     points = bed_particles()
     bed_file = os.path.join(args.work, "bed.csv")
-    with open(bed_file, "w") as f:
-        f.write("x,y,z,r\n")
-        for p in points:
-            f.write("%r,%r,%r,%r\n" % (float(p[0]), float(p[1]), float(p[2]), R))
+    common.write_particle_file(bed_file, [(p[0], p[1], p[2], R) for p in points])
     bed = [("-particles", None), ("-fluid", None), ("-dem_source", "file"), ("-dem_source_file", bed_file),
            ("-dem_hold_particles", "true"), ("-dem_source_overlap", "0.15"), ("-fluid_grid", "8,8,8"), ("-fluid_extent", common.csv_list([L, L, L])),
            ("-fluid_density", "1.2"), ("-fluid_viscosity", "1.8e-5"),
