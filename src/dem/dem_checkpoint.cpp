@@ -221,6 +221,9 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     PetscCallMPI(MPI_Bcast(&stress_time_, 1, MPI_DOUBLE, 0, comm_));
   }
   forces_current_ = true; // the forces of the checkpoint's last evaluation came with the particles
+  // The pair loops that diagnostics and output run before the next step (elastic energy,
+  // agglomerates) read the records of these particles, not of set-up's.
+  loadHotRecords();
   PetscFunctionReturn(0);
 }
 

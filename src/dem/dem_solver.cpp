@@ -1459,12 +1459,10 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode DemSolver::computeForces(double dt) {
-  PetscFunctionBeginUser;
-  ParticleSet &a = set_;
+void DemSolver::loadHotRecords() {
+  const ParticleSet &a = set_;
   const size_t total = (size_t)a.total();
   hot_.resize(kHot * total);
-  acc_.assign(kAcc * total, 0.0);
   for (size_t p = 0; p < total; ++p) {
     double *h = &hot_[kHot * p];
     for (int c = 0; c < 3; ++c) {
@@ -1477,6 +1475,14 @@ PetscErrorCode DemSolver::computeForces(double dt) {
     h[kHotId] = (double)a.id[p]; // exact below 2^53
     h[kHotSpecies] = (double)a.species[p];
   }
+}
+
+PetscErrorCode DemSolver::computeForces(double dt) {
+  PetscFunctionBeginUser;
+  ParticleSet &a = set_;
+  const size_t total = (size_t)a.total();
+  loadHotRecords();
+  acc_.assign(kAcc * total, 0.0);
   contacts_ = 0;
   max_overlap_ = 0;
   std::fill(std::begin(virial_), std::end(virial_), 0.0);

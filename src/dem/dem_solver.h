@@ -258,6 +258,8 @@ private:
   // Forces and torques at the current positions, ghost contributions returned to their
   // owners; `dt` advances the tangential springs (0 for a first evaluation).
   PetscErrorCode computeForces(double dt);
+  // hot_ from the particle set (owned and ghosts): what the pair loops read.
+  void loadHotRecords();
   // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact or, with
   // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
   // the neighbour list; and miss(i, j, q) for each listed pair beyond.
