@@ -21,6 +21,11 @@ constexpr double kFreeSlotReal = -9007199254740992.0;
 double keyToReal(PetscInt64 key) { return key == kFreeSlot ? kFreeSlotReal : (double)key; }
 PetscInt64 realToKey(double key) { return key == kFreeSlotReal ? kFreeSlot : (PetscInt64)key; }
 
+// One rank's "rank_state": wall impulse (3), wall heat, conduction rate, contacts, largest
+// overlap, then the virial (9), the stress sums (18) and the time they span.
+constexpr size_t kStateVirial = 7, kStateStress = kStateVirial + 9, kStateTime = kStateStress + 18,
+                 kStateRecord = kStateTime + 1;
+
 template <class T> std::vector<double> asReals(const std::vector<T> &v, size_t n) {
   return std::vector<double>(v.begin(), v.begin() + (std::ptrdiff_t)n);
 }
@@ -78,6 +83,8 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
   state.insert(state.end(), std::begin(virial_), std::end(virial_));
   state.insert(state.end(), std::begin(stress_sum_), std::end(stress_sum_));
   state.push_back(stress_time_);
+  PetscCheck(state.size() == kStateRecord, PETSC_COMM_SELF, PETSC_ERR_PLIB, "rank_state has %d values, not %d",
+             (int)state.size(), (int)kStateRecord);
   PetscCall(file.writeRankValues("rank_state", state));
   PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(file.popGroup());
@@ -190,9 +197,9 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     conduction_rate_ = values[4];
     contacts_ = (PetscInt)values[5];
     max_overlap_ = values[6];
-    std::copy(values.begin() + 7, values.begin() + 16, virial_);
-    std::copy(values.begin() + 16, values.begin() + 34, stress_sum_);
-    stress_time_ = values[34];
+    std::copy(values.begin() + kStateVirial, values.begin() + kStateStress, virial_);
+    std::copy(values.begin() + kStateStress, values.begin() + kStateTime, stress_sum_);
+    stress_time_ = values[kStateTime];
   } else {
     // Another decomposition: every particle to its new rank, new lists from where they are
     // now (the run then agrees with the original to round-off, not bit for bit). This rank
@@ -206,16 +213,15 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     stress_time_ = 0;
     wall_heat_ = conduction_rate_ = max_overlap_ = 0;
     contacts_ = 0;
-    constexpr size_t kRecord = 35; // the rank_state of one rank
-    for (size_t r = 0; r + kRecord <= values.size(); r += kRecord) { // on rank 0 only
+    for (size_t r = 0; r + kStateRecord <= values.size(); r += kStateRecord) { // on rank 0 only
       for (int c = 0; c < 3; ++c) wall_impulse_[c] += values[r + (size_t)c];
       wall_heat_ += values[r + 3];
       conduction_rate_ = std::max(conduction_rate_, values[r + 4]);
       contacts_ += (PetscInt)values[r + 5];
       max_overlap_ = std::max(max_overlap_, values[r + 6]);
-      for (int k = 0; k < 9; ++k) virial_[k] += values[r + 7 + (size_t)k];
-      for (int k = 0; k < 18; ++k) stress_sum_[k] += values[r + 16 + (size_t)k];
-      if (r == 0) stress_time_ = values[r + 34]; // the same on every rank
+      for (size_t k = 0; k < 9; ++k) virial_[k] += values[r + kStateVirial + k];
+      for (size_t k = 0; k < 18; ++k) stress_sum_[k] += values[r + kStateStress + k];
+      if (r == 0) stress_time_ = values[r + kStateTime]; // the same on every rank
     }
     // Rank 0 holds every rank's sums; every rank needs the time they span.
     PetscCallMPI(MPI_Bcast(&stress_time_, 1, MPI_DOUBLE, 0, comm_));
