@@ -18,7 +18,6 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import time
 
 import h5py
@@ -30,13 +29,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 EXAMPLE = os.path.join(HERE, "..", "..", "examples", "heated_bed.opts")
 SKIP = 77  # SKIP_RETURN_CODE in tests/CMakeLists.txt
 
-# Run by pvpython: argv = case.xmf, picture. Prints one line "RESULT <json>".
+# Run by pvpython: argv = case.xmf, picture, and "render" or "read" (the blocks only: Debian's
+# ParaView has no headless OpenGL, and without an X display it crashes in the first render).
+# Prints one line "RESULT <json>".
 PVPYTHON_SCRIPT = r'''
 import json, sys
 from paraview.simple import *
 from paraview import servermanager
 
-path, picture = sys.argv[1], sys.argv[2]
+path, picture, mode = sys.argv[1], sys.argv[2], sys.argv[3]
 reader = XDMFReader(FileNames=[path])
 reader.UpdatePipelineInformation()
 times = [float(t) for t in reader.TimestepValues]
@@ -54,6 +55,9 @@ while not iterator.IsDoneWithTraversal():
                    "point_arrays": [point_data.GetArrayName(i) for i in range(point_data.GetNumberOfArrays())],
                    "cell_arrays": [cell_data.GetArrayName(i) for i in range(cell_data.GetNumberOfArrays())]})
     iterator.GoToNextItem()
+if mode == "read":
+    print("RESULT " + json.dumps({"times": times, "blocks": blocks}))
+    sys.exit(0)
 
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [800, 600]
@@ -92,9 +96,11 @@ def main():
     with open(script, "w") as f:
         f.write(PVPYTHON_SCRIPT)
     picture = os.path.join(run, "case.png")
-    command = [pvpython, "--force-offscreen-rendering", script, os.path.join(run, "case.xmf"), picture]
-    if not os.environ.get("DISPLAY") and shutil.which("xvfb-run"):
-        command = ["xvfb-run", "-a", pvpython, script, os.path.join(run, "case.xmf"), picture]
+    render = bool(os.environ.get("DISPLAY")) or bool(shutil.which("xvfb-run"))
+    arguments = [script, os.path.join(run, "case.xmf"), picture, "render" if render else "read"]
+    command = [pvpython, "--force-offscreen-rendering"] + arguments
+    if not os.environ.get("DISPLAY") and render:
+        command = ["xvfb-run", "-a", pvpython] + arguments
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=240)
     lines = [l for l in result.stdout.splitlines() if l.startswith("RESULT ")]
     if result.returncode != 0 or not lines:
@@ -117,6 +123,13 @@ def main():
     checks.less("particle blocks of %d points with radius, contacts, temperature - 1" % particles,
                 abs(len([b for b in solid if {"radius", "contacts", "temperature"} <= set(b["point_arrays"])]) - 1),
                 0.5)
+    if not render:
+        status = checks.finish("ParaView reads case.xmf", started)
+        if status == 0:
+            print("SKIPPED (the rendering): no X display and no xvfb-run, and Debian's ParaView cannot render "
+                  "without one (apt-get install xvfb); ParaView read case.xmf as checked above")
+            return SKIP
+        return status
     if os.path.isfile(picture):
         import matplotlib.image
         image = matplotlib.image.imread(picture)
