@@ -39,7 +39,21 @@ def run(args, name, options):
     return folder, benchlib.timed_run(command, folder)
 
 
-def measures(folder, average_from):
+def options(l, end_time, seed=1):
+    """The drum scene at coarse-graining factor l (the same solid mass for every l)."""
+    return ["-options_file", os.path.join(ROOT, "examples", "rotating_drum.opts"),
+            "-dem_domain", "0,0,0,0.1,0.1,0.04", "-dem_periodic", "z",
+            "-dem_wall_cylinders", "0.05,0.05,0,0,0,1,0.048,0.04,1,3",
+            # Random packing at a solid fraction in the square inscribed in the drum:
+            # the same mass of solid for every l (a lattice's count is rounded per axis).
+            "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", str(seed),
+            "-dem_source_region", "0.0175,0.0175,0,0.0825,0.0825,0.04",
+            "-dem_size_parameters", "%r,%r" % (0.0016 * l, 0.0024 * l), "-dem_coarse_grain", repr(l),
+            "-end_time", repr(end_time), "-output_every", "0.05"]
+
+
+def series(folder, average_from):
+    """Per particle output from average_from on: (angle of repose in degrees, surface speed)."""
     angles, speeds = [], []
     for path in sorted(f for f in os.listdir(folder) if f.startswith("particles_") and f.endswith(".h5")):
         with h5py.File(os.path.join(folder, path), "r") as h:
@@ -60,6 +74,11 @@ def measures(folder, average_from):
         order = np.argsort(-height)
         top = order[np.cumsum(volume[order]) <= 0.1 * volume.sum()]
         speeds.append(float((np.linalg.norm(v[top], axis=1) * volume[top]).sum() / volume[top].sum()))
+    return np.array(angles), np.array(speeds)
+
+
+def measures(folder, average_from):
+    angles, speeds = series(folder, average_from)
     return float(np.mean(angles)), float(np.std(angles)), float(np.mean(speeds)), float(np.std(speeds)), len(angles)
 
 
@@ -77,16 +96,7 @@ def main():
     factors = [float(f) for f in args.factors.split(",")]
     rows = []
     for l in factors:
-        options = ["-options_file", os.path.join(ROOT, "examples", "rotating_drum.opts"),
-                   "-dem_domain", "0,0,0,0.1,0.1,0.04", "-dem_periodic", "z",
-                   "-dem_wall_cylinders", "0.05,0.05,0,0,0,1,0.048,0.04,1,3",
-                   # Random packing at a solid fraction in the square inscribed in the drum:
-                   # the same mass of solid for every l (a lattice's count is rounded per axis).
-                   "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", "1",
-                   "-dem_source_region", "0.0175,0.0175,0,0.0825,0.0825,0.04",
-                   "-dem_size_parameters", "%r,%r" % (0.0016 * l, 0.0024 * l), "-dem_coarse_grain", repr(l),
-                   "-end_time", repr(args.end_time), "-output_every", "0.05"]
-        folder, cpu = run(args, "l_%g" % l, options)
+        folder, cpu = run(args, "l_%g" % l, options(l, args.end_time))
         angle, angle_sd, speed, speed_sd, samples = measures(folder, args.average_from)
         with open(os.path.join(folder, "summary.json")) as f:
             summary = json.load(f)["particles"]

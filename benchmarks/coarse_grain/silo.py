@@ -57,6 +57,34 @@ def discharge(folder):
     return np.array(times), np.array(fractions), total
 
 
+def options(l, end_time, seed=1):
+    """The silo scene at coarse-graining factor l (the same solid mass for every l)."""
+    half = 0.5 * (WIDTH - SLOT)
+    floors = "0,%r,-1,%r,%r,1,%r,%r,-1,%r,%r,1" % (FLOOR, half, FLOOR + 0.005, half + SLOT, FLOOR, WIDTH,
+                                                    FLOOR + 0.005)
+    return ["-particles", "-dem_domain", "0,0,0,%r,0.32,%r" % (WIDTH, DEPTH), "-dem_periodic", "z",
+            "-dem_wall_boxes", floors, "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", str(seed),
+            "-dem_source_region", "0,0.16,0,%r,0.31,%r" % (WIDTH, DEPTH), "-dem_size_distribution", "uniform",
+            "-dem_size_parameters", "%r,%r" % (0.0018 * l, 0.0022 * l), "-dem_coarse_grain", repr(l),
+            "-dem_density", repr(RHO), "-dem_young", "5e6", "-dem_poisson", "0.45", "-dem_restitution", "0.5",
+            "-dem_friction", "0.5", "-dem_contact_rolling", "constant", "-dem_rolling_friction", "0.05",
+            "-gravity", "0,-9.81,0", "-end_time", repr(end_time), "-output_every", "0.02"]
+
+
+def discharge_rate(folder):
+    """(times, fraction discharged, W in kg/s, the outputs W is fitted to, clogged) of a run.
+    A run that clogs (an arch over the slot: the flow stops before 60 % is out) is measured
+    while it still flowed, up to 5 % below where it stopped."""
+    t, fraction, total_mass = discharge(folder)
+    clogged = bool(fraction[-1] < 0.60)
+    upper = min(0.60, fraction[-1] - 0.05)
+    steady = (fraction >= 0.25) & (fraction <= upper)
+    if clogged and steady.sum() < 3:  # it stopped early: from 10 %
+        steady = (fraction >= 0.10) & (fraction <= upper)
+    rate = float(np.polyfit(t[steady], fraction[steady], 1)[0]) * total_mass if steady.sum() >= 3 else float("nan")
+    return t, fraction, rate, steady, clogged
+
+
 def main():
     parser = benchlib.argument_parser(__doc__.splitlines()[0])
     parser.add_argument("--factors", default="1,2,3,4")
@@ -70,19 +98,9 @@ def main():
     out = os.path.abspath(args.out or work)
     os.makedirs(out, exist_ok=True)
     rows, curves = [], []
-    half = 0.5 * (WIDTH - SLOT)
-    floors = "0,%r,-1,%r,%r,1,%r,%r,-1,%r,%r,1" % (FLOOR, half, FLOOR + 0.005, half + SLOT, FLOOR, WIDTH,
-                                                    FLOOR + 0.005)
     for l in (float(f) for f in args.factors.split(",")):
-        options = ["-particles", "-dem_domain", "0,0,0,%r,0.32,%r" % (WIDTH, DEPTH), "-dem_periodic", "z",
-                   "-dem_wall_boxes", floors, "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", "1",
-                   "-dem_source_region", "0,0.16,0,%r,0.31,%r" % (WIDTH, DEPTH), "-dem_size_distribution", "uniform",
-                   "-dem_size_parameters", "%r,%r" % (0.0018 * l, 0.0022 * l), "-dem_coarse_grain", repr(l),
-                   "-dem_density", repr(RHO), "-dem_young", "5e6", "-dem_poisson", "0.45", "-dem_restitution", "0.5",
-                   "-dem_friction", "0.5", "-dem_contact_rolling", "constant", "-dem_rolling_friction", "0.05",
-                   "-gravity", "0,-9.81,0", "-end_time", repr(args.end_time), "-output_every", "0.02"]
         folder = os.path.join(work, "l_%g" % l)
-        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + options
+        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + options(l, args.end_time)
         cpu_path = os.path.join(folder, "cpu_s.txt")
         if args.reuse and os.path.isfile(cpu_path) and os.path.isfile(os.path.join(folder, "summary.json")):
             with open(cpu_path) as f:
@@ -91,17 +109,9 @@ def main():
             cpu = benchlib.timed_run(command, folder)
             with open(cpu_path, "w") as f:
                 f.write("%r\n" % cpu)
-        t, fraction, total_mass = discharge(folder)
+        t, fraction, rate, steady, clogged = discharge_rate(folder)
         with open(os.path.join(folder, "summary.json")) as f:
             summary = json.load(f)["particles"]
-        # A run that clogs (an arch over the slot: the flow stops before 60 % is out) is
-        # measured while it still flowed, up to 5 % below where it stopped.
-        clogged = fraction[-1] < 0.60
-        upper = min(0.60, fraction[-1] - 0.05)
-        steady = (fraction >= 0.25) & (fraction <= upper)
-        if clogged and steady.sum() < 3:  # it stopped early: from 10 %
-            steady = (fraction >= 0.10) & (fraction <= upper)
-        rate = float(np.polyfit(t[steady], fraction[steady], 1)[0]) * total_mass if steady.sum() >= 3 else float("nan")
         rows.append(dict(l=l, particles=summary["count"], rate=rate, cpu=cpu, points=int(steady.sum()),
                          clogged=clogged, final=float(fraction[-1]), slot_diameters=SLOT / (l * D_MEAN)))
         curves.append((l, t, fraction))
