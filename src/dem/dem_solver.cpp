@@ -1541,24 +1541,28 @@ std::size_t DemSolver::memoryBytes() const {
 
 PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   PetscFunctionBeginUser;
-  // Per species the smallest radius and mass, and the fastest particle (minima of r, m and
-  // -|v|; a NaN velocity is reported separately).
+  // Per species the smallest radius and mass, and the fastest particle, a NaN velocity and
+  // the fastest contact conduction: all as minima (of r, m, -|v|, -[NaN seen], -Σ H / C), so
+  // that one reduction serves them. It runs at every step, and on several ranks each
+  // reduction is a synchronisation.
   const PetscInt S = moduli_.species;
-  std::vector<double> local((size_t)(2 * S + 1), INFINITY), global(local.size());
-  local[(size_t)(2 * S)] = 0;
-  int nan_here = 0, nan_anywhere = 0;
+  const size_t fastest = (size_t)(2 * S), nan_seen = fastest + 1, conduction = fastest + 2;
+  std::vector<double> local(conduction + 1, INFINITY), global(local.size());
+  local[fastest] = 0;
+  local[nan_seen] = 0;
+  local[conduction] = -conduction_rate_;
   for (PetscInt p = 0; p < set_.local; ++p) {
     const size_t s = (size_t)set_.species[p];
     local[2 * s] = std::min(local[2 * s], (double)set_.radius[p]);
     local[2 * s + 1] = std::min(local[2 * s + 1], (double)set_.mass[p]);
     double v2 = 0;
     for (int c = 0; c < 3; ++c) v2 += set_.velocity[3 * p + c] * set_.velocity[3 * p + c];
-    if (std::isnan(v2)) nan_here = 1;
-    else local[(size_t)(2 * S)] = std::min(local[(size_t)(2 * S)], -std::sqrt(v2));
+    if (std::isnan(v2)) local[nan_seen] = -1;
+    else local[fastest] = std::min(local[fastest], -std::sqrt(v2));
   }
   PetscCallMPI(MPI_Allreduce(local.data(), global.data(), (int)local.size(), MPI_DOUBLE, MPI_MIN, comm_));
-  PetscCallMPI(MPI_Allreduce(&nan_here, &nan_anywhere, 1, MPI_INT, MPI_LOR, comm_));
-  const double v_max = -global[(size_t)(2 * S)];
+  const bool nan_anywhere = global[nan_seen] < 0;
+  const double v_max = -global[fastest];
   // The shortest contact: for each pair of species present, their smallest, lightest
   // particles against each other (closing at twice the fastest speed), and for each species
   // its smallest, lightest particle against a wall (closing at the fastest speed). A rigid
@@ -1596,8 +1600,8 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   // Explicit conduction: a particle's temperature relaxes towards its partners' at the rate
   // Σ H / C (W/K over J/K) of its contacts at the last step; forward Euler needs
   // Δt Σ H / C < 1 to keep it between them, kept with a factor 2.
-  double conduction_rate = 0, conduction_limit = INFINITY;
-  PetscCallMPI(MPI_Allreduce(&conduction_rate_, &conduction_rate, 1, MPI_DOUBLE, MPI_MAX, comm_));
+  const double conduction_rate = -global[conduction];
+  double conduction_limit = INFINITY;
   if (conduction_rate > 0) conduction_limit = 0.5 / conduction_rate;
   auto conductionLimit = [&]() {
     if (conduction_limit < *dt) {
