@@ -1322,8 +1322,6 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
       acc[kAcc * j + kAccF + c] += f_net * normal[c];
     }
-    acc[kAcc * i + kAccContacts] += 1.0;
-    acc[kAcc * j + kAccContacts] += 1.0;
     if (friction) {
       // The particle with the smaller id keeps the history; it is always owned (rebuild()
       // keeps an owned-ghost pair only on that particle's rank).
@@ -1405,7 +1403,6 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     const double attraction = cohesion_ ? cohesion_->force(pair, overlap) : 0.0;
     const double f_net = f - attraction, f_friction = f + friction_restore_ * attraction;
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f_net * n[c];
-    acc_[kAcc * p + kAccContacts] += 1.0;
     if (friction) {
       // The wall is body o; the normal from the particle to it is -n.
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
@@ -1429,6 +1426,27 @@ void DemSolver::contactGraphEdges(std::vector<PetscInt> *edges) {
         if (overlap > 0 || bridged) edges->insert(edges->end(), {i, j});
       },
       [](auto...) {}, bridge_ ? cohesion_range_ : 0.0);
+}
+
+PetscErrorCode DemSolver::contactCounts(std::vector<PetscReal> *counts) {
+  PetscFunctionBeginUser;
+  counts->assign((size_t)set_.total(), 0.0);
+  PetscReal *count = counts->data();
+  // Range 0: the pairs and wall candidates visited are those that overlap.
+  forEachPairContact(
+      [&](PetscInt i, PetscInt j, int, const double *, double) {
+        count[i] += 1;
+        count[j] += 1;
+      },
+      [](auto...) {});
+  auto wall = [&](size_t, PetscInt p, const double *, double) { count[p] += 1; };
+  auto ignore = [](auto...) {};
+  forEachWallContact(planes_, plane_candidates_, wall, ignore);
+  forEachWallContact(boxes_, box_candidates_, wall, ignore);
+  forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
+  PetscCall(halo_.returnGhostValues(set_, count));
+  counts->resize((size_t)set_.local);
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode DemSolver::elasticEnergy(double *energy) {
@@ -1797,14 +1815,14 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
 
 PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index, double time) {
   PetscFunctionBeginUser;
-  if (!forces_current_) { // the contact counts are those of the last force evaluation
+  if (!forces_current_) { // the forces (and their fluid part) of the current positions
     PetscCall(computeForces(0.0));
     forces_current_ = true;
   }
   const PetscInt n = set_.local;
   const size_t un = (size_t)n;
-  PetscCheck(acc_.size() >= kAcc * un, PETSC_COMM_SELF, PETSC_ERR_PLIB,
-             "writeParticles: the contact counts of the last force evaluation are missing");
+  std::vector<PetscReal> contacts;
+  PetscCall(contactCounts(&contacts));
   // Positions wrapped into the periodic box (between list builds they may lie up to half
   // the skin outside it).
   std::vector<PetscReal> position(set_.position.begin(), set_.position.begin() + 3 * n);
@@ -1812,11 +1830,10 @@ PetscErrorCode DemSolver::writeParticles(const std::string &dir, PetscInt index,
   wrapPeriodic(position.data(), n, velocity.data());
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
-  std::vector<PetscReal> id(un), owner(un, (PetscReal)rank), species(un), contacts(un);
+  std::vector<PetscReal> id(un), owner(un, (PetscReal)rank), species(un);
   for (size_t p = 0; p < un; ++p) {
     id[p] = (PetscReal)set_.id[p]; // exact below 2^53
     species[p] = (PetscReal)set_.species[p];
-    contacts[p] = acc_[kAcc * p + kAccContacts];
   }
   // An embedding scene's force on each particle (the gas's drag, pressure and buoyancy):
   // F + β (u - v) with the particle's current v (particle_store.h).

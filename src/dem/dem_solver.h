@@ -313,6 +313,10 @@ private:
   // Elastic energy of the normal springs of all contacts, J (the tangential springs not
   // included).
   PetscErrorCode elasticEnergy(double *energy);
+  // Each owned particle's contacts in force (overlaps with particles and walls) at the
+  // current positions, from the lists: what the force loop counts, but also right after a
+  // restart, whose forces come from the checkpoint without a force evaluation.
+  PetscErrorCode contactCounts(std::vector<PetscReal> *counts);
   // The history slot of particle p for partner `key`, taken if new; -1 if all are in use.
   PetscInt historySlot(PetscInt p, PetscInt64 key);
   // Before a build: the history of every contact in force into its keeper's slots (an error
@@ -405,12 +409,10 @@ private:
   // particle, and what they add to it: copied in and out once per force evaluation.
   static constexpr size_t kHot = 16, kHotX = 0, kHotV = 3, kHotW = 6, kHotR = 9, kHotM = 10, kHotId = 11,
                           kHotSpecies = 12;
-  // acc_ also counts each particle's contacts in force (kAccContacts: both partners of a
-  // pair, and walls), returned from ghosts to owners with the forces; after computeForces()
-  // the owned records hold the totals (the coordination number in the output).
   // kAccLiquid: the liquid (m³) a particle gives to new bridges (negative) and gets back
-  // from broken ones, returned from ghosts to owners with the forces.
-  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccContacts = 6, kAccLiquid = 7;
+  // from broken ones, returned from ghosts to owners with the forces. Slot 6 is free (the
+  // record is one cache line); the output's contact counts come from contactCounts().
+  static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccLiquid = 7;
   std::vector<double> hot_, acc_;
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
   PetscInt particle_count_ = 0;                 // all ranks' particles at the last build

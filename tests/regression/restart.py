@@ -22,7 +22,6 @@ import glob
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import h5py
@@ -96,6 +95,28 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
     same = [same_text(os.path.join(straight, x), os.path.join(first, x)) for x in indices]
     checks.at_least(name + ": XDMF indices identical (%s)" % ", ".join(indices), float(bool(same) and all(same)), 1)
     return straight, first
+
+
+def contacts_after_restart_elsewhere(args, checks, name, options, step, ranks=None):
+    """A run of `step` steps with a checkpoint at its end (its last output, at that step,
+    counts the contacts of that step's force evaluation), restarted into a new folder and
+    stopped there: the new folder's output at the restart time must count each particle's
+    contacts as the first one did, though a restart evaluates no force (the forces come
+    with the checkpoint; before 2026-12-20 the counts were set-up's)."""
+    first = common.run_tsunagi(args.tsunagi, args.work, name + "_checkpointed",
+                               options + [("-max_steps", step), ("-checkpoint_every_steps", step)], ranks=ranks)
+    elsewhere = common.run_tsunagi(args.tsunagi, args.work, name + "_elsewhere",
+                                   options + [("-max_steps", step),
+                                              ("-restart", os.path.join(first, "checkpoint_%09d.h5" % step))],
+                                   ranks=ranks)
+    original = by_id(last_output(first, "particles"))
+    restarted = by_id(os.path.join(elsewhere, "particles_000000.h5"))
+    same_size = len(original["contacts"]) == len(restarted["contacts"])
+    differ = int(np.sum(original["contacts"] != restarted["contacts"])) if same_size else len(original["contacts"])
+    print("  %s: %d contacts counted at the restart time (%d in the checkpointed run's last output)"
+          % (name, int(restarted["contacts"].sum()), int(original["contacts"].sum())))
+    checks.at_least(name + ": contacts in the checkpointed run's last output", float(original["contacts"].sum()), 1)
+    checks.less(name + ": restart elsewhere, particles whose contact count differs at the restart time", differ, 1)
 
 
 def by_id(path):
@@ -204,6 +225,7 @@ def main():
                 ("-dem_contact_rolling", "epsd"), ("-dem_rolling_friction", "0.1"), ("-dem_seed", "3"),
                 ("-end_time", "1"), ("-output_every", "0.01")]
     restart_case(args, checks, "granular", granular, 400)
+    contacts_after_restart_elsewhere(args, checks, "granular", granular, 200)
     # Wet: the liquid bridges (their volume in the contact history, kept across gaps) and the
     # particles' liquid continue too, on 2 ranks.
     # A touching lattice: bridges from the start.
@@ -211,6 +233,7 @@ def main():
         ("-dem_source", "lattice"), ("-dem_lattice_gap", "0"), ("-dem_cohesion", "liquid_bridge"),
         ("-dem_liquid_content", "0.02"), ("-dem_liquid_viscosity", "0.01")]
     _, wet_run = restart_case(args, checks, "wet_granular", wet, 400, ranks=2, datasets=11)
+    contacts_after_restart_elsewhere(args, checks, "wet_granular", wet, 200, ranks=2)
     monitor = common.read_csv(os.path.join(wet_run, "monitor.csv"))
     checks.at_least("wet_granular: fewest liquid bridges on a monitor row", float(monitor["liquid_bridges"].min()), 10)
 
