@@ -3,10 +3,11 @@
 Beverloo's correlation.
 
   . tools/mpi_env.sh; /usr/bin/python3 benchmarks/coarse_grain/silo.py --tsunagi build/app/tsunagi \\
-      --work /tmp/cg_silo [--out DIR] [--factors 1,2,3,4] [--end-time 1.0] [--ranks 2]
+      --work /tmp/cg_silo [--out DIR] [--factors 1,2,3,4] [--end-time 1.0] [--ranks 2] \\
+      [--slot 0.024 --width 0.1]
 
-A flat-bottomed slot silo, 100 mm wide, periodic over a depth of 20 mm: the floor at
-y = 150-155 mm is two solid boxes (-dem_wall_boxes) with a slot of D = 24 mm between them, the
+A flat-bottomed slot silo, 100 mm wide (--width), periodic over a depth of 20 mm: the floor at
+y = 150-155 mm is two solid boxes (-dem_wall_boxes) with a slot of D = 24 mm (--slot) between them, the
 full depth long; below it the particles fall 150 mm into the bottom of the box (room for
 all of them). Beads of 1.8-2.2 mm
 (uniform; rho 2500 kg/m3, E 5 MPa, nu 0.45, e 0.5, mu 0.5, rolling resistance 0.05) poured
@@ -57,14 +58,15 @@ def discharge(folder):
     return np.array(times), np.array(fractions), total
 
 
-def options(l, end_time, seed=1):
-    """The silo scene at coarse-graining factor l (the same solid mass for every l)."""
-    half = 0.5 * (WIDTH - SLOT)
-    floors = "0,%r,-1,%r,%r,1,%r,%r,-1,%r,%r,1" % (FLOOR, half, FLOOR + 0.005, half + SLOT, FLOOR, WIDTH,
+def options(l, end_time, seed=1, slot=SLOT, width=WIDTH):
+    """The silo scene at coarse-graining factor l (the same solid mass for every l), with a
+    slot `slot` wide in the middle of a floor `width` wide (m)."""
+    half = 0.5 * (width - slot)
+    floors = "0,%r,-1,%r,%r,1,%r,%r,-1,%r,%r,1" % (FLOOR, half, FLOOR + 0.005, half + slot, FLOOR, width,
                                                     FLOOR + 0.005)
-    return ["-particles", "-dem_domain", "0,0,0,%r,0.32,%r" % (WIDTH, DEPTH), "-dem_periodic", "z",
+    return ["-particles", "-dem_domain", "0,0,0,%r,0.32,%r" % (width, DEPTH), "-dem_periodic", "z",
             "-dem_wall_boxes", floors, "-dem_source", "random", "-dem_solid_fraction", "0.3", "-dem_seed", str(seed),
-            "-dem_source_region", "0,0.16,0,%r,0.31,%r" % (WIDTH, DEPTH), "-dem_size_distribution", "uniform",
+            "-dem_source_region", "0,0.16,0,%r,0.31,%r" % (width, DEPTH), "-dem_size_distribution", "uniform",
             "-dem_size_parameters", "%r,%r" % (0.0018 * l, 0.0022 * l), "-dem_coarse_grain", repr(l),
             "-dem_density", repr(RHO), "-dem_young", "5e6", "-dem_poisson", "0.45", "-dem_restitution", "0.5",
             "-dem_friction", "0.5", "-dem_contact_rolling", "constant", "-dem_rolling_friction", "0.05",
@@ -90,6 +92,8 @@ def main():
     parser.add_argument("--factors", default="1,2,3,4")
     parser.add_argument("--end-time", type=float, default=1.0)
     parser.add_argument("--ranks", type=int, default=2)
+    parser.add_argument("--slot", type=float, default=SLOT, help="slot width D (m); not the default: tables silo_slotNmm")
+    parser.add_argument("--width", type=float, default=WIDTH, help="silo width (m)")
     parser.add_argument("--reuse", action="store_true",
                         help="keep the runs already complete in --work (their CPU time from cpu_s.txt)")
     args = parser.parse_args()
@@ -97,10 +101,12 @@ def main():
     work = os.path.abspath(args.work)
     out = os.path.abspath(args.out or work)
     os.makedirs(out, exist_ok=True)
+    stem = "silo" if args.slot == SLOT else "silo_slot%gmm" % (1e3 * args.slot)
     rows, curves = [], []
     for l in (float(f) for f in args.factors.split(",")):
         folder = os.path.join(work, "l_%g" % l)
-        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + options(l, args.end_time)
+        scene = options(l, args.end_time, slot=args.slot, width=args.width)
+        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe", args.tsunagi] + scene
         cpu_path = os.path.join(folder, "cpu_s.txt")
         if args.reuse and os.path.isfile(cpu_path) and os.path.isfile(os.path.join(folder, "summary.json")):
             with open(cpu_path) as f:
@@ -113,7 +119,7 @@ def main():
         with open(os.path.join(folder, "summary.json")) as f:
             summary = json.load(f)["particles"]
         rows.append(dict(l=l, particles=summary["count"], rate=rate, cpu=cpu, points=int(steady.sum()),
-                         clogged=clogged, final=float(fraction[-1]), slot_diameters=SLOT / (l * D_MEAN)))
+                         clogged=clogged, final=float(fraction[-1]), slot_diameters=args.slot / (l * D_MEAN)))
         curves.append((l, t, fraction))
         print("  l = %g: %d particles, discharge %.4g kg/s from %d outputs, %.1f s CPU%s" %
               (l, summary["count"], rate, steady.sum(), cpu,
@@ -122,7 +128,7 @@ def main():
     bulk = 0.6 * RHO
 
     def beverloo(d):
-        return bulk * DEPTH * math.sqrt(9.81) * (SLOT - 1.5 * d) ** 1.5
+        return bulk * DEPTH * math.sqrt(9.81) * (args.slot - 1.5 * d) ** 1.5
     c_fit = reference["rate"] / beverloo(D_MEAN)
     header = ["l", "particles", "slot_in_diameters", "W_kg_per_s", "W_error_pct", "beverloo_at_l_d_kg_per_s",
               "beverloo_error_pct", "clogged_at", "cpu_s", "speedup"]
@@ -134,13 +140,13 @@ def main():
                       "%+.1f" % (100 * (r["rate"] / predicted - 1)),
                       "%.0f %%" % (100 * r["final"]) if r["clogged"] else "no", "%.1f" % r["cpu"],
                       "%.1f" % (reference["cpu"] / r["cpu"])])
-    path = benchlib.write_tables(out, "silo", header, table, notes=(
+    path = benchlib.write_tables(out, stem, header, table, notes=(
         "\nBeverloo's constant fitted to l = 1: C = %.3f (k = 1.5, rho_b = 0.6 rho, slot %g mm, length %g mm).\n"
-        % (c_fit, SLOT * 1e3, DEPTH * 1e3)))
-    spec = {"title": "Slot silo, coarse-grained: solid discharged", "xlabel": "t (s)",
+        % (c_fit, args.slot * 1e3, DEPTH * 1e3)))
+    spec = {"title": "Slot silo (D = %g mm), coarse-grained: solid discharged" % (1e3 * args.slot), "xlabel": "t (s)",
             "ylabel": "mass fraction below the floor", "xscale": "linear", "yscale": "linear",
             "series": [{"label": "l = %g" % l, "x": list(t), "y": list(f), "style": "-"} for l, t, f in curves]}
-    print("plot: %s" % plotlib.draw_figure(spec, os.path.join(out, "silo.png")))
+    print("plot: %s" % plotlib.draw_figure(spec, os.path.join(out, stem + ".png")))
     print("Beverloo C fitted to l = 1: %.3f; table: %s" % (c_fit, path))
 
 

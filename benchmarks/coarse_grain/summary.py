@@ -6,7 +6,8 @@ the error of each measure against l = 1 and the CPU speed-up, per factor l.
 
 Reads the tables the case scripts wrote (nothing is rerun):
 - benchmarks/coarse_grain/drum.csv (drum.py): dynamic angle of repose, surface speed;
-- benchmarks/coarse_grain/silo.csv (silo.py): discharge rate, and whether the silo clogged;
+- benchmarks/coarse_grain/silo.csv and silo_slot*.csv (silo.py, other slots): discharge
+  rate, and whether the silo clogged;
 - benchmarks/tradeoff/bed/tradeoff_coarse_grain.csv (benchmarks/tradeoff/run.sh, knob
   coarse_grain): mean and standard deviation of the pressure drop, bed height, dominant
   frequency of the pressure drop, against that harness's l = 1 reference.
@@ -15,6 +16,7 @@ measure). A measure is "within 5 %" when |error| <= 5 %; a clogged silo is no di
 """
 import argparse
 import csv
+import glob
 import os
 import sys
 
@@ -40,14 +42,17 @@ def measures():
         speedup = float(r["speedup"])
         rows.append(("drum", "angle of repose", l, float(r["angle_error_pct"]), speedup, ""))
         rows.append(("drum", "surface speed", l, float(r["speed_error_pct"]), speedup, ""))
-    for r in read(os.path.join(HERE, "silo.csv")):
-        l = float(r["l"])
-        if l == 1:
-            continue
-        clogged = r["clogged_at"] != "no"
-        note = "slot %s bead diameters%s" % (r["slot_in_diameters"], ", clogged at %s out" % r["clogged_at"]
-                                               if clogged else "")
-        rows.append(("silo", "discharge rate", l, float(r["W_error_pct"]), float(r["speedup"]), note))
+    for path in sorted(glob.glob(os.path.join(HERE, "silo*.csv"))):
+        stem = os.path.basename(path)[:-len(".csv")]
+        case = "silo" if stem == "silo" else "silo, " + stem[len("silo_slot"):] + " slot"
+        for r in read(path):
+            l = float(r["l"])
+            if l == 1:
+                continue
+            clogged = r["clogged_at"] != "no"
+            note = "slot %s bead diameters%s" % (r["slot_in_diameters"], ", clogged at %s out" % r["clogged_at"]
+                                                   if clogged else "")
+            rows.append((case, "discharge rate", l, float(r["W_error_pct"]), float(r["speedup"]), note))
     bed = os.path.join(ROOT, "benchmarks", "tradeoff", "bed", "tradeoff_coarse_grain.csv")
     names = [("dp_mean_error", "mean pressure drop"), ("dp_std_error", "std of pressure drop"),
              ("bed_height_error", "bed height"), ("dp_frequency_error", "pressure-drop frequency")]
@@ -76,14 +81,14 @@ def main():
         lines.append("- l = %g: %s" % (l, "; ".join(good) if good else "none"))
     lines += ["", "The pressure-drop frequency is the peak of a spectrum of the recorded window: it moves in",
               "steps of 1/T (0.5 Hz for the bed's 2 s, 14 % of its 3.5 Hz), so its 0 and +14 % are one bin",
-              "apart. The silo's l = 3 and 4 clogged: their rate is that of the flow before the arch."]
+              "apart. A clogged silo's rate is that of the flow before the arch."]
     benchlib.write_tables(args.out, "summary", header, table, notes="\n".join(lines) + "\n")
     series = []
-    styles = {"drum": "o-", "silo": "s-", "bubbling bed": "^-"}
+    styles = {"drum": "o-", "bubbling bed": "^-"}
     for case, measure in dict.fromkeys((c, m) for c, m, _, _, _, _ in rows):
         points = sorted((s, abs(e)) for c, m, _, e, s, _ in rows if (c, m) == (case, measure))
         series.append({"label": "%s: %s" % (case, measure), "x": [p[0] for p in points],
-                       "y": [max(p[1], 0.05) for p in points], "style": styles[case]})
+                       "y": [max(p[1], 0.05) for p in points], "style": styles.get(case, "s-")})
     spec = {"title": "Coarse graining (l = 2, 3, 4): |error| against l = 1 and CPU speed-up",
             "xlabel": "speed-up (CPU)", "ylabel": "|error| against l = 1 (%, floor 0.05)", "xscale": "log",
             "yscale": "log", "series": series}
