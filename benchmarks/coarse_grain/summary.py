@@ -89,6 +89,8 @@ def main():
         points = sorted((s, abs(e)) for c, m, _, e, s, _ in rows if (c, m) == (case, measure))
         series.append({"label": "%s: %s" % (case, measure), "x": [p[0] for p in points],
                        "y": [max(p[1], 0.05) for p in points], "style": styles.get(case, "s-")})
+    speedups = [s for _, _, _, _, s, _ in rows]
+    series.append({"label": "5 %", "x": [min(speedups), max(speedups)], "y": [5, 5], "style": "k--"})
     spec = {"title": "Coarse graining (l = 2, 3, 4): |error| against l = 1 and CPU speed-up",
             "xlabel": "speed-up (CPU)", "ylabel": "|error| against l = 1 (%, floor 0.05)", "xscale": "log",
             "yscale": "log", "series": series}
