@@ -107,13 +107,16 @@ CASES = [
          reference="Ergun (1952) pressure drop of a fixed bed at Re 1, 10, 100",
          headline=["Ergun - 1"],
          size="2 x 30 x 2 cells (fixed in the script)", quick=[]),
-    dict(name="coupled_fluidization", script="coupled_fluidization.py", args=["--cells", "10", "--ranks", "2"],
+    dict(name="coupled_fluidization", script="coupled_fluidization.py",
+         args=["--distributor", "inlet", "--dp-from", "0.001", "--model", "B", "--u-max", "1.6", "--hold", "3",
+               "--height", "0.12", "--ramp", "3.2"],
          reference="Wen & Yu (1966) minimum fluidization velocity; the bed's buoyant weight per area",
          headline=["U_mf", "plateau"],
-         size="10 x 30 x 10 cells of 2 mm, about 6900 particles, on 2 ranks (CTest: 4 x 30 x 4, 1100)",
-         note="the plateau (issue 4's 3 %) is judged here, not in CTest (--curve-only); it is not met yet: "
-              "the distributor plate carries a few per cent of the bed's weight (the script's docstring "
-              "says where and why)"),
+         size="4 x 60 x 4 cells of 2 mm (a 120 mm column), 1100 particles, held at 3 U_mf (CTest: 4 x 30 x 4, "
+              "plate, 1.9 U_mf)",
+         note="the plateau (issue 4's 3 %) is judged here, not in CTest (--curve-only, on a plate in a 60 mm "
+              "column, where the plate carries about 5 %); the script's docstring has the runs of other "
+              "seeds, columns and velocities"),
     dict(name="coupled_heat", script="coupled_heat.py", args=[],
          reference="lumped heating with Ranz-Marshall (CFDEM case); enthalpy conservation",
          headline=["T_p - lumped"],

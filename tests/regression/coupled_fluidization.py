@@ -57,7 +57,16 @@ bed slugs in this narrow column, which water does not). So the 3 % criterion is 
 average but not by every packing. The same on 10 x 10 cells (6875 particles, 2 ranks, 21 min,
 2026-12-17: --cells 10 --ranks 2 --distributor inlet --dp-from 0.001 --model B --u-max 1.2
 --hold 3): plateau -3.3 %, the plate 2.5 %, balance within 0.5 %, but U_mf -13 % of Wen-Yu:
-the wider column does not take the load off the distributor, and moves U_mf out of its 10 %. U_mf depends on how the bed packs (E,
+the wider column does not take the load off the distributor, and moves U_mf out of its 10 %.
+A taller column meets all three (2026-12-20): 120 mm (--height 0.12, 4 x 60 x 4 cells), so
+that the bed can be held at 3 U_mf (--u-max 1.6) without reaching the top; at 1.6 m/s in the
+60 mm column it does, and the lid then carries the bed (plateau -13 %). With --distributor
+inlet --dp-from 0.001 --model B --u-max 1.6 --hold 3 --height 0.12: plateau -2.2, -2.6 and
+-1.9 % (seeds default, 7, 13), U_mf -9.9, -9.7, -7.9 %, the inlet carrying 1.8 %; with a ramp
+as slow as the 1 m/s one (--ramp 3.2): plateau -2.5, -2.4 %, U_mf -4.6, -9.0 % (seeds
+default, 7). At 2.6 U_mf in the 60 mm column (--u-max 1.3) the plateau is -3.3 %. The
+fixed-bed fits of these ramps bend down (b < 0: the soft bed expands before it fluidizes),
+so U_mf is where the linear fit meets the plateau. U_mf depends on how the bed packs (E,
 the start), as Wen-Yu's correlation stands for a typical eps_mf of about 0.42.
 Run it with
   /usr/bin/python3 tests/regression/coupled_fluidization.py --tsunagi build/app/tsunagi --work /tmp/fz
@@ -77,7 +86,7 @@ import common
 RHO_G, MU, G = 1.2, 1.8e-5, 9.81
 D, RHO_P = 1e-3, 2500.0
 HEIGHT = 60e-3
-START, RAMP = 0.15, 2.0
+START, RAMP = 0.15, 2.0  # s: the bed settles, then the inlet velocity ramps (--ramp) to U_max
 
 
 def add_arguments(parser):
@@ -104,13 +113,15 @@ def add_arguments(parser):
     parser.add_argument("--seed", type=int, default=None, help="-dem_seed of the random packing")
     parser.add_argument("--young", type=float, default=1e5, help="Young's modulus of the particles (Pa)")
     parser.add_argument("--u-max", type=float, default=1.0, help="superficial velocity at the end of the ramp (m/s)")
+    parser.add_argument("--ramp", type=float, default=RAMP, help="duration of the ramp from 0 to U_max (s)")
+    parser.add_argument("--height", type=float, default=HEIGHT, help="column height (m; gas cells of 2 mm)")
 
 
 def main():
     args = common.parse_arguments(__doc__.splitlines()[0], add_arguments)
     started = time.monotonic()
     checks = common.Checks()
-    W, HOLD, U_MAX = 2e-3 * args.cells, args.hold, args.u_max
+    W, HOLD, U_MAX, H, RAMP = 2e-3 * args.cells, args.hold, args.u_max, args.height, args.ramp
     BOTTOM = 0.004 if args.distributor == "plate" else 0.0  # where the bed rests
     profile = "max(0,min(1,(t-%r)/%r))" % (START, RAMP)
     if args.source == "lattice":
@@ -122,13 +133,14 @@ def main():
                ("-dem_source_region", common.csv_list([0, BOTTOM + 0.001, 0, W, BOTTOM + 0.001 + args.bed, W])),
                ("-dem_density", repr(RHO_P)), ("-dem_young", repr(args.young)),
                ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
-               ("-fluid_grid", "%d,30,%d" % (args.cells, args.cells)), ("-fluid_extent", common.csv_list([W, HEIGHT, W])),
+               ("-fluid_grid", "%d,%d,%d" % (args.cells, round(H / 2e-3), args.cells)),
+               ("-fluid_extent", common.csv_list([W, H, W])),
                ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),
                ("-fluid_bc_xlo", "periodic"), ("-fluid_bc_xhi", "periodic"),
                ("-fluid_bc_zlo", "periodic"), ("-fluid_bc_zhi", "periodic"),
                ("-fluid_bc_ylo", "inlet"), ("-fluid_bc_ylo_velocity", common.csv_list([0.0, U_MAX, 0.0])),
                ("-fluid_bc_ylo_profile", profile), ("-fluid_bc_yhi", "outlet"),
-               ("-monitor_pressure_drop", "%r,0.056" % (0.003 if args.distributor == "plate" else args.dp_from)),
+               ("-monitor_pressure_drop", "%r,%r" % (0.003 if args.distributor == "plate" else args.dp_from, H - 0.004)),
                ("-coupling_interval", "10"),
                ("-end_time", repr(START + RAMP + HOLD)), ("-output_every", "0.1"), ("-monitor_every", "0.005")]
     options += [("-coupling_particle_void_fraction", args.particle_void_fraction), ("-coupling_model", args.model),
@@ -176,7 +188,7 @@ def main():
                 abs(plateau / weight + plate / weight - change / weight - 1), 0.01)
     # Where the gas carries the particles: the fluid force on the particles of each 1 mm layer
     # above the plate against their buoyant weight, over the outputs of the plateau window.
-    layers = np.arange(BOTTOM, HEIGHT, 0.001)
+    layers = np.arange(BOTTOM, H, 0.001)
     lifted, weighed = np.zeros(len(layers)), np.zeros(len(layers))
     m_buoyant = math.pi / 6 * D ** 3 * (RHO_P - RHO_G) * G
     for path in sorted(glob.glob(os.path.join(run, "particles_*.h5"))):
@@ -203,7 +215,8 @@ def main():
             f.write("%r,%r,%r\n" % row)
     u = np.linspace(0, u_mf, 50)
     top = [0.0, 1.1 * max(float(dp[ramping].max()), weight)]
-    checks.figure("curve", "Fluidization curve, %d particles, %d x 30 x %d cells" % (n, args.cells, args.cells),
+    cells = (args.cells, round(H / 2e-3), args.cells)
+    checks.figure("curve", "Fluidization curve, %d particles, %d x %d x %d cells" % ((n,) + cells),
                   "superficial velocity U (m/s)", "pressure drop (Pa)",
                   [("Tsunagi (ramp over %g s)" % RAMP, U[ramping], dp[ramping], "-"),
                    ("fixed-bed fit", u, a * u + b * u * u, "k--"),
