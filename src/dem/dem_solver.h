@@ -314,8 +314,9 @@ private:
   // included).
   PetscErrorCode elasticEnergy(double *energy);
   // Each owned particle's contacts in force (overlaps with particles and walls) at the
-  // current positions, from the lists: what the force loop counts, but also right after a
-  // restart, whose forces come from the checkpoint without a force evaluation.
+  // current positions, from the lists (the coordination number of the output). Counted
+  // here, not in the force loop, so that it is right after a restart too, whose forces come
+  // from the checkpoint without a force evaluation.
   PetscErrorCode contactCounts(std::vector<PetscReal> *counts);
   // The history slot of particle p for partner `key`, taken if new; -1 if all are in use.
   PetscInt historySlot(PetscInt p, PetscInt64 key);
