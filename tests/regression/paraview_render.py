@@ -12,7 +12,9 @@ with ParaView's XDMF reader and:
 - renders the gas box as an outline and the particles as spheres sized by their radius and
   coloured by temperature, and saves the picture.
 Checks: 3 time steps; one gas block and one particle block, each with those counts and
-arrays; the PNG exists, is 800 x 600 and is not of one colour.
+arrays; the PNG exists, is 800 x 600 and is not of one colour. With neither an X display nor
+xvfb-run, pvpython only reads (Debian's ParaView cannot render without a display: it crashes),
+the reading is checked, and the test then reports itself skipped, naming xvfb.
 """
 import json
 import os
