@@ -16,7 +16,10 @@ solid in l^-3 as many); l = 1 is the reference. Per run, from --average-from to 
   above the principal axis through the bed's centroid (a layer of fixed volume, whatever the
   beads' size);
 - the CPU time (user + system of the run and its ranks, os.wait4).
-Writes drum.csv, drum.md (error against l = 1 and speed-up) and drum.png.
+Writes drum.csv, drum.md (error against l = 1 and speed-up) and drum.png; and
+drum_profile.csv and drum_profile.png, the mean speed against depth below the surface at the
+bed's centre (bins of one original diameter), which shows where in the flowing layer the
+coarse beds differ.
 """
 import json
 import math
@@ -52,9 +55,9 @@ def options(l, end_time, seed=1):
             "-end_time", repr(end_time), "-output_every", "0.05"]
 
 
-def series(folder, average_from):
-    """Per particle output from average_from on: (angle of repose in degrees, surface speed)."""
-    angles, speeds = [], []
+def frames(folder, average_from):
+    """Per particle output from average_from on: (velocities, radii, offsets d from the bed's
+    centroid in the x-y plane, the unit principal axis of the bed's section, pointing +x)."""
     for path in sorted(f for f in os.listdir(folder) if f.startswith("particles_") and f.endswith(".h5")):
         with h5py.File(os.path.join(folder, path), "r") as h:
             if float(np.ravel(h.attrs["time"])[0]) < average_from:
@@ -63,18 +66,41 @@ def series(folder, average_from):
             v = np.array(h["velocity"])
             r = np.array(h["radius"]).ravel()
         volume = r ** 3
-        centre = (x * volume[:, None]).sum(axis=0) / volume.sum()
-        d = x - centre
+        d = x - (x * volume[:, None]).sum(axis=0) / volume.sum()
         values, vectors = np.linalg.eigh((d * volume[:, None]).T @ d)
         axis = vectors[:, np.argmax(values)]
-        if axis[0] < 0:
-            axis = -axis
+        yield v, r, d, (-axis if axis[0] < 0 else axis)
+
+
+def series(folder, average_from):
+    """Per particle output from average_from on: (angle of repose in degrees, surface speed)."""
+    angles, speeds = [], []
+    for v, r, d, axis in frames(folder, average_from):
+        volume = r ** 3
         angles.append(math.degrees(math.atan2(axis[1], axis[0])))
         height = d @ np.array([-axis[1], axis[0]])  # above the principal axis
         order = np.argsort(-height)
         top = order[np.cumsum(volume[order]) <= 0.1 * volume.sum()]
         speeds.append(float((np.linalg.norm(v[top], axis=1) * volume[top]).sum() / volume[top].sum()))
     return np.array(angles), np.array(speeds)
+
+
+def speed_profile(folder, average_from, bin_width=0.002, band=0.01, bins=15):
+    """Mean particle speed against depth below the free surface, in bins of bin_width (m; the
+    original bead diameter), over the outputs from average_from: particles within `band` (m)
+    of the bed's centroid along its principal axis, the surface the highest of them (by the
+    top of the sphere), each particle's depth that of its centre. Returns (depths, speeds)."""
+    sums, counts = np.zeros(bins), np.zeros(bins)
+    for v, r, d, axis in frames(folder, average_from):
+        along, height = d @ axis, d @ np.array([-axis[1], axis[0]])
+        near = np.abs(along) < band
+        depth = (height[near] + r[near]).max() - height[near]
+        k = np.floor(depth / bin_width).astype(int)
+        keep = k < bins
+        np.add.at(sums, k[keep], np.linalg.norm(v[near][keep], axis=1))
+        np.add.at(counts, k[keep], 1)
+    with np.errstate(invalid="ignore"):
+        return (np.arange(bins) + 0.5) * bin_width, sums / counts
 
 
 def measures(folder, average_from):
@@ -122,6 +148,19 @@ def main():
                        {"label": "surface speed", "x": [reference["cpu"] / r["cpu"] for r in rows],
                         "y": [100 * (r["speed"] / reference["speed"] - 1) for r in rows], "style": "s-"}]}
     print("plot: %s" % plotlib.draw_figure(spec, os.path.join(out, "drum.png")))
+    # The flowing layer against depth, in original bead diameters: the surface speed above
+    # is a layer of fixed volume; this shows where in the depth the coarse beds differ.
+    profiles = [(l, speed_profile(os.path.join(args.work, "l_%g" % l), args.average_from)) for l in factors]
+    spec = {"title": "Rotating drum: speed against depth below the surface (centre of the bed)",
+            "xlabel": "depth below the surface (m; bins of one original bead diameter)", "ylabel": "mean speed (m/s)",
+            "xscale": "linear", "yscale": "linear",
+            "series": [{"label": "l = %g" % l, "x": list(depth), "y": [None if math.isnan(u) else u for u in speed],
+                        "style": "o-"} for l, (depth, speed) in profiles]}
+    print("plot: %s" % plotlib.draw_figure(spec, os.path.join(out, "drum_profile.png")))
+    with open(os.path.join(out, "drum_profile.csv"), "w") as f:
+        f.write("depth_m," + ",".join("speed_l%g_m_per_s" % l for l in factors) + "\n")
+        for b, depth in enumerate(profiles[0][1][0]):
+            f.write("%.4f," % depth + ",".join("%.5f" % p[1][1][b] for p in profiles) + "\n")
     print("table: %s" % os.path.join(out, "drum.md"))
 
 
