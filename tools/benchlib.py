@@ -1,7 +1,11 @@
-"""What the benchmark scripts share: a timed run of tsunagi and the table files."""
+"""What the benchmark scripts share: a timed run of tsunagi, the table files, and the standard
+error of a correlated series."""
 import csv
+import math
 import os
 import subprocess
+
+import numpy as np
 
 
 def timed_run(command, folder):
@@ -29,6 +33,16 @@ def write_tables(out, stem, header, rows, notes=""):
             f.write("| " + " | ".join(row) + " |\n")
         f.write(notes)
     return os.path.join(out, stem + ".md")
+
+
+def batch_error(x, batches=8):
+    """Standard error of the mean of a correlated series from batch means (nan when the
+    series has fewer than two values per batch)."""
+    n = len(x) // batches
+    if n < 2:
+        return float("nan")
+    means = [np.mean(x[i * n:(i + 1) * n]) for i in range(batches)]
+    return float(np.std(means, ddof=1) / math.sqrt(batches))
 
 
 def argument_parser(description):

@@ -73,6 +73,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import benchlib  # noqa: E402
 import plotlib  # noqa: E402
 
 ROOT = plotlib.ROOT
@@ -206,15 +207,6 @@ def dominant_frequency(t, x):
     return float(freq[keep][np.argmax(power[keep])]) if np.any(keep) else float("nan")
 
 
-def batch_error(x, batches=8):
-    """Standard error of the mean of a correlated series from batch means."""
-    n = len(x) // batches
-    if n < 2:
-        return float("nan")
-    means = [np.mean(x[i * n:(i + 1) * n]) for i in range(batches)]
-    return float(np.std(means, ddof=1) / math.sqrt(batches))
-
-
 def output_time(path):
     with h5py.File(path, "r") as f:
         return float(np.ravel(f.attrs["time"])[0])
@@ -234,7 +226,7 @@ def measure(out, args):
     cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
     m = dict(wall_time_s=summary["wall_time_s"], cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
-             dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=batch_error(dp))
+             dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
     box = plotlib.scene_box(out)
     options = plotlib.read_case_options(out)
     vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else args.vertical
@@ -248,7 +240,7 @@ def measure(out, args):
     if not heights:
         raise SystemExit("%s: no particle output after --average-from %g (lower -output_every)" % (out, args.average_from))
     m["bed_height"] = float(np.mean(heights))
-    m["bed_height_se"] = batch_error(np.array(heights)) if len(heights) >= 16 else float("nan")
+    m["bed_height_se"] = benchlib.batch_error(np.array(heights)) if len(heights) >= 16 else float("nan")
     m["outputs"] = len(heights)
     # Time-averaged solid fraction: (ny, nx) in 2D, (nz, ny, nx) in 3D, natural order.
     total, count = None, 0

@@ -35,15 +35,6 @@ import drum  # noqa: E402
 import silo  # noqa: E402
 
 
-def batch_error(x, batches=8):
-    """Standard error of the mean of a correlated series from batch means."""
-    n = len(x) // batches
-    if n < 1:
-        return float("nan")
-    means = [np.mean(x[i * n:(i + 1) * n]) for i in range(batches)]
-    return float(np.std(means, ddof=1) / math.sqrt(batches))
-
-
 def silo_rate_error(folder, parts=4):
     """W and its standard error from the slopes of `parts` consecutive stretches of the fit."""
     t, fraction, rate, steady, _ = silo.discharge_rate(folder)
@@ -79,8 +70,8 @@ def main():
                 return folder, cpu
             folder, cpu = launch("drum", drum.options(l, args.drum_end_time, seed))
             angles, speeds = drum.series(folder, args.average_from)
-            values[("drum angle of repose (deg)", seed, ranks)] = (float(np.mean(angles)), batch_error(angles))
-            values[("drum surface speed (m/s)", seed, ranks)] = (float(np.mean(speeds)), batch_error(speeds))
+            values[("drum angle of repose (deg)", seed, ranks)] = (float(np.mean(angles)), benchlib.batch_error(angles))
+            values[("drum surface speed (m/s)", seed, ranks)] = (float(np.mean(speeds)), benchlib.batch_error(speeds))
             print("  drum seed %d, %d rank(s): angle %.2f, speed %.4f (%.0f s CPU)" %
                   (seed, ranks, np.mean(angles), np.mean(speeds), cpu))
             folder, cpu = launch("silo", silo.options(l, args.silo_end_time, seed))
