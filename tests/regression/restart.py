@@ -73,8 +73,10 @@ def same_text(path_a, path_b):
         return a.read() == b.read()
 
 
-def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
-    """Straight run of `steps` against half, checkpoint, restart, half."""
+def restart_case(args, checks, name, options, steps, ranks=None, datasets=8, contacts_elsewhere=False):
+    """Straight run of `steps` against half, checkpoint, restart, half. With
+    contacts_elsewhere, the checkpoint is also restarted into another folder before the
+    restart in place (contacts_after_restart_elsewhere)."""
     half = steps // 2
     straight = common.run_tsunagi(args.tsunagi, args.work, name + "_straight",
                                   options + [("-max_steps", steps)], ranks=ranks)
@@ -83,6 +85,8 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
     checkpoint = os.path.join(first, "checkpoint_%09d.h5" % half)
     if not checks.at_least(name + ": checkpoint written at step %d" % half, float(os.path.isfile(checkpoint)), 1):
         return straight, first
+    if contacts_elsewhere:  # while the first run's last output is that of the checkpoint's step
+        contacts_after_restart_elsewhere(args, checks, name, options, first, half, ranks)
     common.run_tsunagi(args.tsunagi, args.work, name + "_restarted",
                        options + [("-max_steps", steps), ("-restart", first)], ranks=ranks, fresh=False)
     differ, compared = differing_values(straight, first)
@@ -97,14 +101,12 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8):
     return straight, first
 
 
-def contacts_after_restart_elsewhere(args, checks, name, options, step, ranks=None):
-    """A run of `step` steps with a checkpoint at its end (its last output, at that step,
-    counts the contacts of that step's force evaluation), restarted into a new folder and
-    stopped there: the new folder's output at the restart time must count each particle's
-    contacts as the first one did, though a restart evaluates no force (the forces come
-    with the checkpoint; before 2026-12-20 the counts were set-up's)."""
-    first = common.run_tsunagi(args.tsunagi, args.work, name + "_checkpointed",
-                               options + [("-max_steps", step), ("-checkpoint_every_steps", step)], ranks=ranks)
+def contacts_after_restart_elsewhere(args, checks, name, options, first, step, ranks=None):
+    """The run `first` stopped at `step` with a checkpoint there (its last output, at that
+    step, counts the contacts of that step's force evaluation), restarted into a new folder
+    and stopped there: the new folder's output at the restart time must count each
+    particle's contacts as the first one did, though a restart evaluates no force (the
+    forces come with the checkpoint; before 2026-12-20 the counts were set-up's)."""
     elsewhere = common.run_tsunagi(args.tsunagi, args.work, name + "_elsewhere",
                                    options + [("-max_steps", step),
                                               ("-restart", os.path.join(first, "checkpoint_%09d.h5" % step))],
@@ -224,16 +226,14 @@ def main():
                 ("-dem_poisson", "0.45"), ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"),
                 ("-dem_contact_rolling", "epsd"), ("-dem_rolling_friction", "0.1"), ("-dem_seed", "3"),
                 ("-end_time", "1"), ("-output_every", "0.01")]
-    restart_case(args, checks, "granular", granular, 400)
-    contacts_after_restart_elsewhere(args, checks, "granular", granular, 200)
+    restart_case(args, checks, "granular", granular, 400, contacts_elsewhere=True)
     # Wet: the liquid bridges (their volume in the contact history, kept across gaps) and the
     # particles' liquid continue too, on 2 ranks.
     # A touching lattice: bridges from the start.
     wet = [o for o in granular if o[0] not in ("-dem_solid_fraction", "-dem_source", "-dem_size_parameters")] + [
         ("-dem_source", "lattice"), ("-dem_lattice_gap", "0"), ("-dem_cohesion", "liquid_bridge"),
         ("-dem_liquid_content", "0.02"), ("-dem_liquid_viscosity", "0.01")]
-    _, wet_run = restart_case(args, checks, "wet_granular", wet, 400, ranks=2, datasets=11)
-    contacts_after_restart_elsewhere(args, checks, "wet_granular", wet, 200, ranks=2)
+    _, wet_run = restart_case(args, checks, "wet_granular", wet, 400, ranks=2, datasets=11, contacts_elsewhere=True)
     monitor = common.read_csv(os.path.join(wet_run, "monitor.csv"))
     checks.at_least("wet_granular: fewest liquid bridges on a monitor row", float(monitor["liquid_bridges"].min()), 10)
 
