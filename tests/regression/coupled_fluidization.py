@@ -122,6 +122,7 @@ def main():
     started = time.monotonic()
     checks = common.Checks()
     W, HOLD, U_MAX, H, RAMP = 2e-3 * args.cells, args.hold, args.u_max, args.height, args.ramp
+    cells = (args.cells, round(H / 2e-3), args.cells)  # of 2 mm
     BOTTOM = 0.004 if args.distributor == "plate" else 0.0  # where the bed rests
     profile = "max(0,min(1,(t-%r)/%r))" % (START, RAMP)
     if args.source == "lattice":
@@ -133,7 +134,7 @@ def main():
                ("-dem_source_region", common.csv_list([0, BOTTOM + 0.001, 0, W, BOTTOM + 0.001 + args.bed, W])),
                ("-dem_density", repr(RHO_P)), ("-dem_young", repr(args.young)),
                ("-dem_restitution", "0.9"), ("-dem_friction", "0.3"), ("-gravity", "0,-9.81,0"),
-               ("-fluid_grid", "%d,%d,%d" % (args.cells, round(H / 2e-3), args.cells)),
+               ("-fluid_grid", "%d,%d,%d" % cells),
                ("-fluid_extent", common.csv_list([W, H, W])),
                ("-fluid_density", repr(RHO_G)), ("-fluid_viscosity", repr(MU)),
                ("-fluid_bc_xlo", "periodic"), ("-fluid_bc_xhi", "periodic"),
@@ -215,7 +216,6 @@ def main():
             f.write("%r,%r,%r\n" % row)
     u = np.linspace(0, u_mf, 50)
     top = [0.0, 1.1 * max(float(dp[ramping].max()), weight)]
-    cells = (args.cells, round(H / 2e-3), args.cells)
     checks.figure("curve", "Fluidization curve, %d particles, %d x %d x %d cells" % ((n,) + cells),
                   "superficial velocity U (m/s)", "pressure drop (Pa)",
                   [("Tsunagi (ramp over %g s)" % RAMP, U[ramping], dp[ramping], "-"),
