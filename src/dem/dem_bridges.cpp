@@ -29,6 +29,7 @@ void crossProduct(const double a[3], const double b[3], double c[3]) {
   c[1] = a[2] * b[0] - a[0] * b[2];
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
+double norm(const double a[3]) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 } // namespace
 
 PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attraction_scale) {
@@ -75,7 +76,7 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
 
   PetscCall(options.getChoice("-dem_lubrication", "newtonian", {"none", "newtonian", "power_law"},
                               "viscous forces of the liquid in a bridge (Reynolds lubrication; power_law: "
-                              "shear stress K |rate|^n, normal force only)",
+                              "shear stress K |rate|^n)",
                               &liquid));
   if (liquid != "none" || options.helpRequested()) {
     const bool newtonian = liquid == "newtonian";
@@ -98,8 +99,11 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
                               "value in contact)",
                               &ratio, {0.0, 1.0, true, true}));
     PetscCall(options.getBool("-dem_lubrication_shear", shear,
-                              "tangential and rotational lubrication too (Newtonian liquids only)", &shear));
-    // Coarse grains: F_N ∝ K R*^((n+3)/2) s^((1-3n)/2) is of degree 2 - n in length: K l^n.
+                              "tangential and rotational lubrication too (default for a Newtonian liquid; for a "
+                              "power-law one a hypothesis, liquid_bridge.h, so asked for explicitly)",
+                              &shear));
+    // Coarse grains: F_N ∝ K R*^((n+3)/2) s^((1-3n)/2) is of degree 2 - n in length: K l^n
+    // gives l² F_O. So does F_T ∝ K R* w^n s^(1-n); M_R ∝ K R*^(2+n) ω^n with ω ∝ 1/l gets l³.
     std::optional<Lubrication> lubrication =
         Lubrication::create(newtonian ? LubricationLiquid::newtonian : LubricationLiquid::power_law,
                             viscosity * std::pow(l, newtonian ? 1.0 : flow_index), flow_index, ratio,
@@ -219,11 +223,9 @@ void DemSolver::ruptureBridge(PetscInt i, PetscInt j, size_t q) {
 
 void DemSolver::lubricateShear(PetscInt i, PetscInt j, const double n[3], double overlap, double r_eff, double s) {
   const double *hi = &hot_[kHot * i], *hj = &hot_[kHot * j];
-  const double c_t = lubrication_->tangentialCoefficient(r_eff, s);
-  const double c_r = lubrication_->rotationalCoefficient(r_eff, s);
   // Levers from the centres to the middle of the gap (or of the overlap).
   const double l_i = hi[kHotR] - 0.5 * overlap, l_j = hj[kHotR] - 0.5 * overlap;
-  double wi_x_n[3], wj_x_n[3], v_rel[3], f_j[3], n_x_f[3], along = 0, spin_along = 0;
+  double wi_x_n[3], wj_x_n[3], v_rel[3], sliding[3], rolling[3], f_j[3], n_x_f[3], along = 0, spin_along = 0;
   crossProduct(&hi[kHotW], n, wi_x_n);
   crossProduct(&hj[kHotW], n, wj_x_n);
   // Velocity of j's surface point relative to i's, its tangential part resisted.
@@ -232,15 +234,22 @@ void DemSolver::lubricateShear(PetscInt i, PetscInt j, const double n[3], double
     along += v_rel[c] * n[c];
     spin_along += (hi[kHotW + c] - hj[kHotW + c]) * n[c];
   }
-  for (int c = 0; c < 3; ++c) f_j[c] = -c_t * (v_rel[c] - along * n[c]);
+  // The rolling part of ω_i - ω_j is resisted (the twist about the normal is not).
+  for (int c = 0; c < 3; ++c) {
+    sliding[c] = v_rel[c] - along * n[c];
+    rolling[c] = (hi[kHotW + c] - hj[kHotW + c]) - spin_along * n[c];
+  }
+  // The speeds matter to a power-law liquid's coefficients only.
+  const double c_t = lubrication_->tangentialCoefficient(r_eff, s, norm(sliding));
+  const double c_r = lubrication_->rotationalCoefficient(r_eff, s, norm(rolling));
+  for (int c = 0; c < 3; ++c) f_j[c] = -c_t * sliding[c];
   crossProduct(n, f_j, n_x_f);
   for (int c = 0; c < 3; ++c) {
-    // f_j acts on j at -l_j n, -f_j on i at +l_i n; the rolling part of ω_i - ω_j is resisted.
-    const double rolling = (hi[kHotW + c] - hj[kHotW + c]) - spin_along * n[c];
+    // f_j acts on j at -l_j n, -f_j on i at +l_i n.
     acc_[kAcc * i + kAccF + c] -= f_j[c];
     acc_[kAcc * j + kAccF + c] += f_j[c];
-    acc_[kAcc * i + kAccT + c] -= l_i * n_x_f[c] + c_r * rolling;
-    acc_[kAcc * j + kAccT + c] += -l_j * n_x_f[c] + c_r * rolling;
+    acc_[kAcc * i + kAccT + c] -= l_i * n_x_f[c] + c_r * rolling[c];
+    acc_[kAcc * j + kAccT + c] += -l_j * n_x_f[c] + c_r * rolling[c];
   }
 }
 

@@ -19,7 +19,22 @@ when they touch and breaks at the Lian distance s_c = (1 + theta/2) V^(1/3).
    prefactor C(n) = pi 2^(3(n+1)/2) ((2n+1)/(2n))^n B((n+3)/2, (3n-1)/2) written here on its
    own): v_out of the runs against an RK4 solution of m* s'' = f(s, s') through approach,
    contact and separation, within 0.5 %.
-3. Liquid: 216 wet particles (-dem_liquid_content) in a periodic box with random velocities
+3. Shear lubrication: the same impact with a tangential relative speed u = 0.3 v (each sphere
+   +-u/2 across the line of centres), frictionless contact, -dem_lubrication_shear: the
+   sliding of the surfaces w is resisted by F_T = C_T w (Goldman-Cox-Brenner for the
+   Newtonian liquid; for power-law liquids, n = 0.6 and 1.5, the film-integral form of
+   contact/liquid_bridge.h, 6 pi (8/15) K R* w^n I_n(s), written here on its own), which
+   also spins both spheres; they start spinning at +-0.3 v/R about z, which the rolling
+   torque M_R = C_R (w0 - w1) resists (Goldman-Cox-Brenner; M_R = 8 pi (2/5) K R*^2
+   (R* w_r)^n I_n(s) for the power-law liquids). The relative motion in the plane (gap, tilt
+   of the line of centres, relative velocity, the sum and the difference of the spins) by
+   RK4 as in 2; the runs' change of the relative velocity across the line, the sum of the
+   spins and the change of their difference after the rupture within 0.5 % of it.
+   (The across-line speed changes by the tilt of the line of centres too: its error is taken
+   against the part the shear lubrication adds.) For the power-law liquids the same RK4 with
+   another plausible form, Goldman et al.'s at the gap's viscosity K (w/s)^(n-1), differs by
+   over 10 tolerances: the checks tell the forms apart.
+4. Liquid: 216 wet particles (-dem_liquid_content) in a periodic box with random velocities
    form and break bridges; liquid on the particles + in the bridges stays at its initial
    total within 1e-12 relative at every monitor row, on 1 and 2 ranks, and the two runs'
    bridge counts and kinetic energies agree to 1e-9 over the first 6 ms (later the gas's
@@ -135,6 +150,144 @@ def lubrication_case(args, checks, label, v, options, lubrication):
     checks.less("%s: bridges left after the pair separated" % label, bridges, 0.5)
 
 
+def film_integral(s, edge, n):
+    """The integral of h^-n from s to edge (0 beyond it)."""
+    if s >= edge:
+        return 0.0
+    if n == 1:
+        return math.log(edge / s)
+    return (s ** (1 - n) - edge ** (1 - n)) / (n - 1)
+
+
+def sliding_coefficient(s, w, n, k):
+    """C_T = F_T / w (N s/m): Goldman et al.'s at n = 1, the film-integral form otherwise."""
+    if n == 1:
+        return 6 * math.pi * k * R_STAR * max(8.0 / 15.0 * math.log(R_STAR / s) + 0.9588, 0.0)
+    if w <= 0:
+        return 0.0
+    edge = R_STAR * math.exp(0.9588 * 15 / 8)
+    return 6 * math.pi * 8.0 / 15.0 * k * R_STAR * w ** (n - 1) * film_integral(s, edge, n)
+
+
+def rolling_coefficient(s, rate, n, k):
+    """C_R = M_R / omega_r (N m s): Goldman et al.'s at n = 1, the film-integral form otherwise."""
+    if n == 1:
+        return 8 * math.pi * k * R_STAR ** 3 * max(0.4 * math.log(R_STAR / s) + 0.3817, 0.0)
+    if rate <= 0:
+        return 0.0
+    edge = R_STAR * math.exp(0.3817 * 2.5)
+    return 8 * math.pi * 0.4 * k * R_STAR ** 3 * (R_STAR * rate) ** (n - 1) * film_integral(s, edge, n)
+
+
+def sliding_motion(v, u, spin0, lubrication, coefficient, rolling, dt):
+    """RK4 of the pair's relative motion in the x-y plane from a gap GAP along x, closing at v
+    and sliding at -u across, spinning (about z) at +-spin0/2: relative position r and velocity
+    g of sphere 1 from sphere 0, the sum O of their spins and their difference D = w0 - w1.
+    coefficient(s, w) is C_T, rolling(s, |D|) C_R. The sliding force's torque is the same on
+    both spheres (the pair is symmetric about the middle of the contact), so it turns O only;
+    the rolling torque turns D only. Returns (g, O, D) once the bridge has broken."""
+    inertia = 0.4 * MASS * R * R
+    s_min, s_c, f_cap0 = 0.01 * R_STAR, rupture(0.0), capillary(0.0, 0.0, "rabinovich")
+    state = np.array([2 * R + GAP, 0.0, -v, -u, 0.0, spin0])
+    bridged = False
+
+    def rate(y):
+        rx, ry, gx, gy, spin, twist = y
+        d = math.hypot(rx, ry)
+        nx, ny, s = rx / d, ry / d, d - 2 * R
+        if s >= 0 and not bridged:
+            return np.array([gx, gy, 0.0, 0.0, 0.0, 0.0])
+        approach = -(gx * nx + gy * ny)
+        if s < 0:
+            f_n = K_SPRING * (-s) - f_cap0 + lubrication(s_min, -approach)
+        else:
+            f_n = -capillary(s, 0.0, "rabinovich") + lubrication(max(s, s_min), -approach)
+        lever = R + 0.5 * s  # to the middle of the gap (or of the overlap)
+        # Sliding of 1's surface over 0's: g - lever O (z x n), its part across n.
+        slip_x, slip_y = gx + lever * spin * ny, gy - lever * spin * nx
+        along = slip_x * nx + slip_y * ny
+        slide_x, slide_y = slip_x - along * nx, slip_y - along * ny
+        c_t = coefficient(max(s, s_min), math.hypot(slide_x, slide_y))
+        f_x, f_y = f_n * nx - c_t * slide_x, f_n * ny - c_t * slide_y
+        torque = -lever * (nx * (-c_t * slide_y) - ny * (-c_t * slide_x))  # on each sphere
+        c_r = rolling(max(s, s_min), abs(twist))
+        return np.array([gx, gy, f_x / M_STAR, f_y / M_STAR, 2 * torque / inertia, -2 * c_r * twist / inertia])
+
+    for _ in range(10 ** 7):
+        s = math.hypot(state[0], state[1]) - 2 * R
+        if s < 0:
+            bridged = True
+        if bridged and s > s_c:
+            return state[2:4], state[4], state[5]
+        k1 = rate(state)
+        k2 = rate(state + 0.5 * dt * k1)
+        k3 = rate(state + 0.5 * dt * k2)
+        k4 = rate(state + dt * k3)
+        state = state + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    raise RuntimeError("the pair did not separate")
+
+
+def sliding_case(args, checks, label, v, options, lubrication, n, k):
+    u, spin0 = 0.3 * v, 0.3 * v / R
+    path = os.path.join(args.work, "sliding_%s.csv" % label)
+    x0, x1 = 0.5 * BOX - R - GAP / 2, 0.5 * BOX + R + GAP / 2
+    common.write_particle_file(path, [(x0, 0.5 * BOX, 0.5 * BOX, R, 0.5 * v, 0.5 * u, 0, 0, 0, 0.5 * spin0),
+                                      (x1, 0.5 * BOX, 0.5 * BOX, R, -0.5 * v, -0.5 * u, 0, 0, 0, -0.5 * spin0)],
+                               "x,y,z,r,vx,vy,vz,wx,wy,wz")
+    end = 0.006
+    run = common.run_tsunagi(args.tsunagi, args.work, "sliding_" + label, [
+        ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+        ("-dem_domain", "0,0,0,%r,%r,%r" % (BOX, BOX, BOX)), ("-gravity", "0,0,0"), ("-dem_density", repr(RHO)),
+        ("-dem_contact_normal", "linear"), ("-dem_stiffness", repr(K_SPRING)), ("-dem_restitution", "1"),
+        ("-dem_cohesion", "liquid_bridge"), ("-dem_bridge_volume", repr(VOLUME)), ("-dem_dt_fraction", "0.002"),
+        ("-dem_lubrication_shear", "true"), ("-end_time", repr(end)), ("-output_every", repr(end)),
+        ("-monitor_every", repr(end / 50)), ("-quiet", None)] + options)
+    last = common.last_particles(run, ("velocity", "angular_velocity"))
+    g = last["velocity"][1, :2] - last["velocity"][0, :2]
+    spin = last["angular_velocity"][0, 2] + last["angular_velocity"][1, 2]
+    twist = last["angular_velocity"][0, 2] - last["angular_velocity"][1, 2]
+    bridges = int(common.read_csv(os.path.join(run, "monitor.csv"))["liquid_bridges"][-1])
+
+    def motion(c_t, c_r):
+        return sliding_motion(v, u, spin0, lubrication, c_t, c_r, 2e-8)
+
+    g_rk4, spin_rk4, twist_rk4 = motion(lambda s, w: sliding_coefficient(s, w, n, k),
+                                        lambda s, w: rolling_coefficient(s, w, n, k))
+    g_dry, _, _ = motion(lambda s, w: 0.0, lambda s, w: 0.0)
+    # Another plausible form: Goldman et al.'s with the viscosity K (rate)^(n-1) of the gap,
+    # the rate w/s sliding and R* |D|/s rolling.
+    g_other, spin_other, twist_other = motion(
+        lambda s, w: sliding_coefficient(s, w, 1, k) * (w / s) ** (n - 1) if w > 0 else 0.0,
+        lambda s, w: rolling_coefficient(s, w, 1, k) * (R_STAR * w / s) ** (n - 1) if w > 0 else 0.0)
+    # The across-line speed changes by the tilt of the line of centres too: errors are taken
+    # against what the shear lubrication adds (the RK4's change less the one without it).
+    change, change_rk4, change_dry, change_other = g[1] + u, g_rk4[1] + u, g_dry[1] + u, g_other[1] + u
+    lubricated = change_rk4 - change_dry
+    rolled, rolled_rk4, rolled_other = twist - spin0, twist_rk4 - spin0, twist_other - spin0
+    print("  %s sliding: across-line speed change %.6g m/s (RK4 %.6g, without shear lubrication %.6g, with the gap's "
+          "viscosity %.6g); spins' sum %.6g 1/s (RK4 %.6g, with the gap's viscosity %.6g), change of their "
+          "difference %.6g 1/s (RK4 %.6g, %.6g); v_out along x %.6g (RK4 %.6g)" %
+          (label, change, change_rk4, change_dry, change_other, spin, spin_rk4, spin_other, rolled, rolled_rk4,
+           rolled_other, g[0], g_rk4[0]))
+    tolerance = 5e-3
+    checks.less("%s sliding: |change of the across-line speed - RK4| / the shear lubrication's part" % label,
+                abs(change - change_rk4) / abs(lubricated), tolerance)
+    checks.less("%s sliding: |sum of the spins / RK4 - 1|" % label, abs(spin / spin_rk4 - 1), tolerance)
+    checks.less("%s sliding: |change of the spins' difference (rolling) / RK4 - 1|" % label,
+                abs(rolled / rolled_rk4 - 1), tolerance)
+    checks.less("%s sliding: |v_out along x / RK4 - 1|" % label, abs(g[0] / g_rk4[0] - 1), tolerance)
+    checks.less("%s sliding: bridges left after the pair separated" % label, bridges, 0.5)
+    # The checks' power: without shear lubrication the spins' sum stays 0, their difference
+    # keeps spin0 and the speed misses all of its part; for a power-law liquid, Goldman et
+    # al.'s forms at the gap's viscosity miss by more than 10 tolerances too.
+    if n != 1:
+        sliding_miss = min(abs(change_other - change_rk4) / abs(lubricated), abs(spin_other / spin_rk4 - 1))
+        checks.at_least("%s sliding: Goldman et al. at the gap's viscosity against RK4, in tolerances" % label,
+                        sliding_miss / tolerance, 10)
+        checks.at_least("%s rolling: Goldman et al. at the gap's viscosity against RK4, in tolerances" % label,
+                        abs(rolled_other / rolled_rk4 - 1) / tolerance, 10)
+
+
 def write_gas(path, count_per_side, length, speed, seed):
     rng = np.random.default_rng(seed)
     spacing = length / count_per_side
@@ -187,7 +340,17 @@ def main():
                       ("-dem_liquid_flow_index", repr(n))],
                      lambda s, u: math.copysign(c_n * consistency * abs(u) ** n * R_STAR ** ((n + 3) / 2) *
                                                 s ** ((1 - 3 * n) / 2), -u))
-    # 3. Liquid conservation in a wet periodic gas.
+    # 3. Shear lubrication of a sliding pair.
+    sliding_case(args, checks, "newtonian", v, [("-dem_liquid_viscosity", repr(mu))],
+                 lambda s, u: 6 * math.pi * mu * R_STAR ** 2 * (-u) / s, 1, mu)
+    for n, consistency in ((0.6, 0.003), (1.5, 2e-5)):
+        c_n = power_law_prefactor(n)
+        sliding_case(args, checks, "power_law_%g" % n, v,
+                     [("-dem_lubrication", "power_law"), ("-dem_liquid_consistency", repr(consistency)),
+                      ("-dem_liquid_flow_index", repr(n))],
+                     lambda s, u, c_n=c_n, n=n, k=consistency: math.copysign(
+                         c_n * k * abs(u) ** n * R_STAR ** ((n + 3) / 2) * s ** ((1 - 3 * n) / 2), -u), n, consistency)
+    # 4. Liquid conservation in a wet periodic gas.
     path = os.path.join(args.work, "wet_gas.csv")
     length = 0.012
     write_gas(path, 6, length, 0.3, 7)

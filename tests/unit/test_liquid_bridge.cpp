@@ -106,15 +106,18 @@ TEST_CASE("Lubrication: Newtonian 6 pi mu R*^2 v / s and its floor", "[unit][bri
   CHECK(lub->effectiveGap(r_eff, -1e-6) == 0.01 * r_eff); // in contact: the floor
   // Goldman-Cox-Brenner coefficients, and their floor at 0 where the expansion fails.
   const double s = 1e-5;
-  CHECK(lub->tangentialCoefficient(r_eff, s) ==
-        Approx(6 * kPi * mu * r_eff * (8.0 / 15.0 * std::log(r_eff / s) + 0.9588)).epsilon(1e-14));
-  CHECK(lub->rotationalCoefficient(r_eff, s) ==
-        Approx(8 * kPi * mu * r_eff * r_eff * r_eff * (0.4 * std::log(r_eff / s) + 0.3817)).epsilon(1e-14));
-  CHECK(lub->tangentialCoefficient(r_eff, 7 * r_eff) == 0.0);
+  // A Newtonian liquid's coefficients do not depend on the speed.
+  for (double speed : {0.0, 1e-3, 1.0}) {
+    CHECK(lub->tangentialCoefficient(r_eff, s, speed) ==
+          Approx(6 * kPi * mu * r_eff * (8.0 / 15.0 * std::log(r_eff / s) + 0.9588)).epsilon(1e-14));
+    CHECK(lub->rotationalCoefficient(r_eff, s, speed) ==
+          Approx(8 * kPi * mu * r_eff * r_eff * r_eff * (0.4 * std::log(r_eff / s) + 0.3817)).epsilon(1e-14));
+  }
+  CHECK(lub->tangentialCoefficient(r_eff, 7 * r_eff, 1.0) == 0.0);
   const auto no_shear = Lubrication::create(LubricationLiquid::newtonian, 1e-3, 1.0, 0.01, false, &message);
   REQUIRE(no_shear);
-  CHECK(no_shear->tangentialCoefficient(r_eff, s) == 0.0);
-  CHECK(no_shear->rotationalCoefficient(r_eff, s) == 0.0);
+  CHECK(no_shear->tangentialCoefficient(r_eff, s, 1.0) == 0.0);
+  CHECK(no_shear->rotationalCoefficient(r_eff, s, 1.0) == 0.0);
 }
 
 TEST_CASE("Lubrication: the power-law squeeze film against its Reynolds problem", "[unit][bridge]") {
@@ -138,6 +141,80 @@ TEST_CASE("Lubrication: the power-law squeeze film against its Reynolds problem"
   CHECK(power->normalForce(r_eff, s, v) == Approx(newton->normalForce(r_eff, s, v)).epsilon(1e-13));
 }
 
+namespace {
+// The Couette stress K (w/h)^n of a surface sliding at w over the film h(r) = s + r²/(2R*),
+// integrated over the disc out to where h reaches `edge`: ∫ K (w/h)^n 2π r dr by the
+// trapezoidal rule in ln r from 1e-7 sqrt(2 R* s) (the disc inside misses < 1e-13 of it).
+double couetteQuadrature(double n, double k, double r_eff, double s, double w, double edge) {
+  const int points = 400000;
+  const double r_max = std::sqrt(2 * r_eff * (edge - s));
+  const double lo = std::log(1e-7 * std::sqrt(2 * r_eff * s)), hi = std::log(r_max), step = (hi - lo) / (points - 1);
+  double sum = 0;
+  for (int i = 0; i < points; ++i) {
+    const double r = std::exp(lo + step * i), h = s + r * r / (2 * r_eff);
+    const double term = k * std::pow(w / h, n) * 2 * kPi * r * r; // dr = r d(ln r)
+    sum += (i == 0 || i == points - 1) ? 0.5 * term : term;
+  }
+  return sum * step;
+}
+} // namespace
+
+TEST_CASE("Lubrication: power-law tangential and rolling forces, the hypothesis of liquid_bridge.h",
+          "[unit][bridge]") {
+  std::string message;
+  const double r_eff = 0.5e-3, k = 0.02;
+  const double edge_t = std::exp(0.9588 * 15.0 / 8.0) * r_eff, edge_r = std::exp(0.3817 * 2.5) * r_eff;
+  SECTION("n = 1 is Goldman, Cox and Brenner's, and n -> 1 tends to it") {
+    const auto power = Lubrication::create(LubricationLiquid::power_law, k, 1.0, 0.01, true, &message);
+    const auto newton = Lubrication::create(LubricationLiquid::newtonian, k, 1.0, 0.01, true, &message);
+    REQUIRE(power);
+    REQUIRE(newton);
+    for (double s : {5e-6, 1e-4, 1e-3, 2.9e-3}) {
+      INFO("s = " << s);
+      CHECK(power->tangentialCoefficient(r_eff, s, 0.3) == Approx(newton->tangentialCoefficient(r_eff, s, 0.3)).epsilon(1e-14));
+      CHECK(power->rotationalCoefficient(r_eff, s, 40.0) == Approx(newton->rotationalCoefficient(r_eff, s, 40.0)).epsilon(1e-14));
+      for (double n : {1 - 1e-7, 1 + 1e-7}) {
+        const auto near = Lubrication::create(LubricationLiquid::power_law, k, n, 0.01, true, &message);
+        REQUIRE(near);
+        // 1e-7 off n = 1 moves a coefficient by about 1e-7 ln(w s / ...): within 1e-5.
+        CHECK(near->tangentialCoefficient(r_eff, s, 0.3) == Approx(newton->tangentialCoefficient(r_eff, s, 0.3)).epsilon(1e-5));
+        CHECK(near->rotationalCoefficient(r_eff, s, 40.0) == Approx(newton->rotationalCoefficient(r_eff, s, 40.0)).epsilon(1e-5));
+      }
+    }
+    // The Newtonian forms vanish at the films' edges, as the hypothesis's integral does.
+    CHECK(newton->tangentialCoefficient(r_eff, edge_t * (1 - 1e-9), 1.0) < 1e-8 * newton->tangentialCoefficient(r_eff, 5e-6, 1.0));
+    CHECK(newton->rotationalCoefficient(r_eff, edge_r * (1 - 1e-9), 1.0) < 1e-8 * newton->rotationalCoefficient(r_eff, 5e-6, 1.0));
+  }
+  for (double n : {0.5, 0.8, 1.5, 2.0}) {
+    INFO("n = " << n);
+    const auto lub = Lubrication::create(LubricationLiquid::power_law, k, n, 0.01, true, &message);
+    REQUIRE(lub);
+    for (double s : {5e-6, 1e-4}) {
+      INFO("s = " << s);
+      const double w = 0.05, omega = 30.0;
+      // The Couette stress over the film is 5/8 of the force (the pressure adds 3/5 of it).
+      const double f_t = lub->tangentialCoefficient(r_eff, s, w) * w;
+      CHECK(5.0 / 8.0 * f_t == Approx(couetteQuadrature(n, k, r_eff, s, w, edge_t)).epsilon(1e-6));
+      // Rolling: the surface moves at R* ω; the stress acts at the lever R*.
+      const double m_r = lub->rotationalCoefficient(r_eff, s, omega) * omega;
+      CHECK(5.0 / 8.0 * m_r == Approx(r_eff * couetteQuadrature(n, k, r_eff, s, r_eff * omega, edge_r)).epsilon(1e-6));
+      // A power-law Stokes flow in a fixed geometry: force ∝ speed^n.
+      CHECK(lub->tangentialCoefficient(r_eff, s, 3 * w) * 3 * w == Approx(std::pow(3.0, n) * f_t).epsilon(1e-13));
+      CHECK(lub->rotationalCoefficient(r_eff, s, 3 * omega) * 3 * omega == Approx(std::pow(3.0, n) * m_r).epsilon(1e-13));
+    }
+    // At rest and beyond the film's edge: no force (and no 0 * inf).
+    CHECK(lub->tangentialCoefficient(r_eff, 5e-6, 0.0) == 0.0);
+    CHECK(lub->rotationalCoefficient(r_eff, 5e-6, 0.0) == 0.0);
+    CHECK(lub->tangentialCoefficient(r_eff, 1.01 * edge_t, 0.1) == 0.0);
+    CHECK(lub->rotationalCoefficient(r_eff, 1.01 * edge_r, 0.1) == 0.0);
+  }
+  // n > 1: the gap carries the force, F_T ∝ s^{1-n} as s -> 0 (thin-film theory).
+  const auto thick = Lubrication::create(LubricationLiquid::power_law, k, 2.0, 1e-6, true, &message);
+  REQUIRE(thick);
+  const double ratio = thick->tangentialCoefficient(r_eff, 1e-9, 0.1) / thick->tangentialCoefficient(r_eff, 1e-8, 0.1);
+  CHECK(ratio == Approx(10.0).epsilon(1e-4));
+}
+
 TEST_CASE("Liquid bridge and lubrication: create() refuses invalid parameters", "[unit][bridge]") {
   std::string message;
   CHECK_FALSE(LiquidBridge::create(CapillaryLaw::rabinovich, 0.0, 0, 1, &message));
@@ -149,8 +226,6 @@ TEST_CASE("Liquid bridge and lubrication: create() refuses invalid parameters", 
   CHECK(message.find("viscosity") != std::string::npos);
   CHECK_FALSE(Lubrication::create(LubricationLiquid::power_law, 1e-3, 0.3, 0.01, false, &message));
   CHECK(message.find("1/3") != std::string::npos);
-  CHECK_FALSE(Lubrication::create(LubricationLiquid::power_law, 1e-3, 0.5, 0.01, true, &message));
-  CHECK(message.find("-dem_lubrication_shear false") != std::string::npos);
   CHECK_FALSE(Lubrication::create(LubricationLiquid::newtonian, 1e-3, 1, 0.0, true, &message));
   CHECK(message.find("s_min") != std::string::npos);
 }

@@ -42,9 +42,25 @@
 //   C(n) = π 2^{3(n+1)/2} ((2n+1)/(2n))^n B((n+3)/2, (3n-1)/2),   n > 1/3,
 // B the Beta function; C(1) = 6π, so n = 1 with K = μ is the Newtonian F_N exactly (tested,
 // and C(n) against a quadrature of the same Reynolds problem). For n <= 1/3 the integral
-// diverges at large r: the thin-film form does not hold. No tangential or rotational power-law
-// form is established (Aspherix's "xu_powerlaw" is not published in a form at hand): a
-// power-law liquid has normal lubrication only, and asking for more is refused.
+// diverges at large r: the thin-film form does not hold.
+// Tangential and rotational forces of a power-law liquid: no published form is at hand
+// (Aspherix's "xu_powerlaw" is not), so this one is a hypothesis, opt-in with
+// -dem_lubrication_shear [H]. The Newtonian log terms are shear stress integrated over the
+// film: with r dr = R* dh, the Couette stress μ w/h of a surface sliding at w gives
+// 2π μ R* w ln(h_c/s), and Goldman et al.'s 6π (8/15) = (8/5) 2π says the film's pressure
+// adds 3/5 of that. Keeping that ratio and the stress's form per unit area, K (w/h)^n, gives
+//   F_T = 6π (8/15) K R* w^n I_n(s, h_T),    I_n(s, h) = ∫_s^h h'^{-n} dh'
+//                                                      = (s^{1-n} - h^{1-n})/(n - 1),
+//   M_R = 8π (2/5) K R*² (R* ω_r)^n I_n(s, h_R)           (the surface moves at R* ω_r),
+// cut off at h_T = R* exp(0.9588 · 15/8) and h_R = R* exp(0.3817 · 5/2), the films' outer
+// edges that make n = 1 the Newtonian forms above exactly (their floors at 0 included:
+// I_n = 0 for s >= h). What holds beyond n = 1: F_T ∝ w^n and M_R ∝ ω_r^n exactly (a
+// power-law Stokes flow in a fixed geometry scales its stresses as the speed^n), and for
+// n > 1 the film near the gap carries the force, F_T ∝ s^{1-n}, as thin-film theory has it.
+// What is assumed: the pressure's share 3/5 at every n, and for n < 1 (where the outer film
+// carries the force) the Newtonian outer edge. The coefficients returned are F/w and M/ω_r:
+// for n < 1 they grow without bound as the speed goes to 0, where the explicit step turns
+// the force into a chatter of amplitude (C dt/(2 m*))^{1/(1-n)}, far below any speed of note.
 #include "dem/contact/contact_pair.h"
 
 #include <algorithm>
@@ -108,7 +124,8 @@ enum class LubricationLiquid { newtonian, power_law };
 
 struct Lubrication {
   // Newtonian: μ [Pa s] > 0. Power law: consistency K [Pa s^n] > 0, flow index n in (1/3, 2].
-  // min_gap_ratio s_min/R* in (0, 1); shear: the tangential and rotational forces too.
+  // min_gap_ratio s_min/R* in (0, 1); shear: the tangential and rotational forces too
+  // (for a power-law liquid the hypothesis above).
   static std::optional<Lubrication> create(LubricationLiquid liquid, double viscosity, double flow_index,
                                            double min_gap_ratio, bool shear, std::string *message) {
     auto fail = [&](const std::string &text) {
@@ -122,9 +139,6 @@ struct Lubrication {
                   " must be in (1/3, 2]: at n <= 1/3 the squeeze-film force of the thin-film limit diverges");
     if (!(min_gap_ratio > 0 && min_gap_ratio < 1))
       return fail("minimum lubrication gap s_min/R* = " + detail::showValue(min_gap_ratio) + " must be in (0, 1)");
-    if (liquid == LubricationLiquid::power_law && shear)
-      return fail("no tangential or rotational lubrication form for a power-law liquid is established; set "
-                  "-dem_lubrication_shear false");
     const double n = liquid == LubricationLiquid::newtonian ? 1.0 : flow_index;
     return Lubrication(n, viscosity, min_gap_ratio, shear);
   }
@@ -150,15 +164,32 @@ struct Lubrication {
     return n_ * prefactor_ * k_ * std::pow(std::max(speed, 1e-300), n_ - 1.0) * std::pow(r_eff, 0.5 * (n_ + 3.0)) *
            std::pow(s, 0.5 * (1.0 - 3.0 * n_));
   }
-  // C_T (N s/m) and C_R (N m s) at gap s (already floored); 0 without shear lubrication.
-  double tangentialCoefficient(double r_eff, double s) const {
+  // C_T = F_T/w (N s/m) at gap s (already floored) and sliding speed w = |v_t| (m/s); C_R =
+  // M_R/ω_r (N m s) at rolling rate ω_r (1/s); 0 without shear lubrication or at rest.
+  double tangentialCoefficient(double r_eff, double s, double sliding_speed) const {
     if (!shear_) return 0.0;
-    return 6.0 * kPi * k_ * r_eff * detail::positivePart(8.0 / 15.0 * std::log(r_eff / s) + 0.9588);
+    if (n_ == 1.0) return 6.0 * kPi * k_ * r_eff * detail::positivePart(8.0 / 15.0 * std::log(r_eff / s) + 0.9588);
+    if (!(sliding_speed > 0)) return 0.0;
+    return 6.0 * kPi * (8.0 / 15.0) * k_ * r_eff * std::pow(sliding_speed, n_ - 1.0) *
+           filmIntegral(s, r_eff * tangentialEdge());
   }
-  double rotationalCoefficient(double r_eff, double s) const {
+  double rotationalCoefficient(double r_eff, double s, double rolling_rate) const {
     if (!shear_) return 0.0;
-    return 8.0 * kPi * k_ * r_eff * r_eff * r_eff * detail::positivePart(0.4 * std::log(r_eff / s) + 0.3817);
+    const double r3 = r_eff * r_eff * r_eff;
+    if (n_ == 1.0) return 8.0 * kPi * k_ * r3 * detail::positivePart(0.4 * std::log(r_eff / s) + 0.3817);
+    if (!(rolling_rate > 0)) return 0.0;
+    return 8.0 * kPi * 0.4 * k_ * r3 * std::pow(r_eff * rolling_rate, n_ - 1.0) * filmIntegral(s, r_eff * rotationalEdge());
   }
+  // I_n(s, h) = ∫_s^h h'^{-n} dh' (0 for s >= h), without the cancellation of its closed
+  // form near n = 1: h^{1-n} expm1((1-n) ln(s/h))/(n-1).
+  double filmIntegral(double s, double edge) const {
+    if (s >= edge) return 0.0;
+    const double x = (1.0 - n_) * std::log(s / edge);
+    return std::pow(edge, 1.0 - n_) * std::expm1(x) / (n_ - 1.0);
+  }
+  // The films' outer edges h/R* of the hypothesis above, where Goldman et al.'s forms vanish.
+  static double tangentialEdge() { return std::exp(0.9588 * 15.0 / 8.0); }
+  static double rotationalEdge() { return std::exp(0.3817 * 5.0 / 2.0); }
   bool shear() const { return shear_; }
   double minGapRatio() const { return min_gap_ratio_; }
 
