@@ -346,13 +346,14 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             &impact_speed_, Bound::positive()));
   // Strongly damped Tsuji contacts need a finer step for their restitution than for
   // stability: measured through the executable (Chung & Ooi test 3), e = 0.1 rebounds 6 %
-  // high at 1/20 of the contact time, e = 0.2 1.35 % high at 1/100, within 0.4 % at 1/200.
+  // high at 1/20 of the contact time, e = 0.2 1.35 % high at 1/100, within 0.4 % at 1/200;
+  // e = 0.49 on a wall 2.2 % low at 1/20: the error's sign depends on e.
   if (std::holds_alternative<TsujiDamping>(contact_->damping) && input.restitution < 0.5 && dt_fraction_ > 0.01 &&
       !options.helpRequested())
     PetscCall(PetscPrintf(comm_,
                           "tsunagi: warning: with Tsuji damping and e = %g, -dem_dt_fraction %g makes the rebound "
-                          "restitution come out several %% high (6 %% for e = 0.1 at 0.05); -dem_dt_fraction 0.005 "
-                          "gives it within 0.4 %%\n",
+                          "restitution come out several %% off (6 %% high for e = 0.1 at 0.05, 2 %% low for e = 0.49); "
+                          "-dem_dt_fraction 0.005 gives it within 0.4 %%\n",
                           (double)input.restitution, (double)dt_fraction_));
   PetscFunctionReturn(0);
 }
