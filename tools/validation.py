@@ -14,6 +14,10 @@ tolerance, and those plots (PNG files beside report.md), and a summary of all ca
 machine, the commit and the run times. The cases run one after the other (a case that uses
 two MPI ranks runs alone: the machine has two cores).
 
+--cases NAME,... runs those cases and keeps the others' results from the report.json of an
+earlier run in the same folder (each case's section says when and on which commit it ran);
+without an earlier report.json that holds them, the report has the cases run only.
+
 --quick runs a short subset (under 2 minutes on 2 cores; CTest's validation_quick test) into
 build/validation-quick unless --output says otherwise. The exit status is 0 when every case
 run passed, 1 otherwise.
@@ -261,8 +265,13 @@ def write_report(args, results, started_at, total):
               % " ".join(a.replace(ROOT + os.sep, "") for a in sys.argv[1:]),
               "- date: %s; total wall time %s (1-minute load average %.1f at the start)"
               % (started_at, minutes(total), args.load),
-              "- commit: %s" % args.commit,
-              "- machine: %s" % machine(),
+              "- commit: %s" % args.commit]
+    kept = [case["name"] for case, r in results if r.get("kept")]
+    if kept:
+        lines.append("- run this time: %s; kept from earlier runs (each section says when): %s"
+                     % (", ".join(case["name"] for case, r in results if not r.get("kept")) or "none",
+                        ", ".join(kept)))
+    lines += ["- machine: %s" % machine(),
               "",
               "Each case is a regression script of `tests/regression` (the same checks CTest judges) run "
               "with `--report`. A check passes when its measured value is below its tolerance (`<`) or at "
@@ -285,6 +294,8 @@ def write_report(args, results, started_at, total):
                   "- size: %s" % (case["size"] if not args.quick else "the --quick subset's, `%s` (the full "
                                   "report's: %s)" % (" ".join(case["quick"]) or "as CTest", case["size"])),
                   "- command: `/usr/bin/python3 %s --tsunagi build/app/tsunagi --work DIR`" % r["command"],
+                  "- run: %s, commit %s%s" % (r.get("date", "?"), r.get("commit", "?"),
+                                              " (kept from an earlier run)" if r.get("kept") else ""),
                   "- result: **%s** (%d of %d checks), %s" % ("PASS" if r["passed"] else "FAIL",
                                                               sum(1 for c in r["checks"] if c["passed"]),
                                                               len(r["checks"]), minutes(r["wall_time_s"]))]
@@ -315,8 +326,23 @@ def write_report(args, results, started_at, total):
     summary = [{"case": case["name"], "passed": r["passed"], "checks": len(r["checks"]),
                 "failed": [c["name"] for c in r["checks"] if not c["passed"]], "error": r.get("error"),
                 "wall_time_s": r["wall_time_s"]} for case, r in results]
+    # The full results too, for a later --cases run to keep.
+    full = {case["name"]: {k: v for k, v in r.items() if k != "kept"} for case, r in results}
     with open(os.path.join(args.output, "report.json"), "w") as f:
-        json.dump({"quick": args.quick, "total_wall_time_s": total, "cases": summary}, f, indent=1)
+        json.dump({"quick": args.quick, "total_wall_time_s": total, "cases": summary, "results": full}, f, indent=1)
+
+
+def earlier_results(args):
+    """The full results of an earlier run in args.output ({} if none, or of the other mode)."""
+    path = os.path.join(args.output, "report.json")
+    try:
+        with open(path) as f:
+            earlier = json.load(f)
+    except (OSError, ValueError):
+        return {}
+    if earlier.get("quick") != args.quick:
+        return {}
+    return earlier.get("results", {})
 
 
 def main():
@@ -330,6 +356,10 @@ def main():
     if not (os.path.isfile(args.tsunagi) and os.access(args.tsunagi, os.X_OK)):
         print("validation: %s is not an executable; build first (tools/setup.sh)" % args.tsunagi)
         return 1
+    # With --cases, the other cases' results of an earlier report are kept (and redrawn).
+    earlier = earlier_results(args) if args.cases else {}
+    if args.cases and not earlier:
+        print("validation: no earlier results in %s/report.json: the report has the cases run only" % args.output)
     # The folder is the report's own: an earlier report's pictures go with it.
     if os.path.isdir(args.output):
         for name in os.listdir(args.output):
@@ -344,13 +374,21 @@ def main():
     for case in args.selected:
         print("validation: %-24s ..." % case["name"], end=" ", flush=True)
         r = run_case(case, args)
+        r.update(date=started_at, commit=args.commit)
         results.append((case, r))
         print("%s (%s)%s" % ("PASS" if r["passed"] else "FAIL", minutes(r["wall_time_s"]),
                              "" if r["passed"] else "; log: %s" % r["log"]), flush=True)
+    run = {case["name"] for case, _ in results}
+    pool = [c for c in CASES if not args.quick or "quick" in c]
+    by_name = dict((case["name"], (case, r)) for case, r in results)
+    for case in pool:  # the report in the cases' order, the kept ones among them
+        if case["name"] not in run and case["name"] in earlier:
+            by_name[case["name"]] = (case, dict(earlier[case["name"]], kept=True))
+    results = [by_name[c["name"]] for c in pool if c["name"] in by_name]
     write_report(args, results, started_at, time.monotonic() - start)
-    failed = [case["name"] for case, r in results if not r["passed"]]
-    print("validation: %s (%d cases, %d failed%s) in %s" % (
-        os.path.join(args.output, "report.md"), len(results), len(failed),
+    failed = [case["name"] for case, r in results if not r["passed"] and not r.get("kept")]
+    print("validation: %s (%d case(s) run, %d failed%s) in %s" % (
+        os.path.join(args.output, "report.md"), len(run), len(failed),
         ": " + ", ".join(failed) if failed else "", minutes(time.monotonic() - start)))
     return 1 if failed else 0
 
