@@ -1643,11 +1643,12 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   // that one reduction serves them. It runs at every step, and on several ranks each
   // reduction is a synchronisation.
   const PetscInt S = moduli_.species;
-  const size_t fastest = (size_t)(2 * S), nan_seen = fastest + 1, conduction = fastest + 2;
-  std::vector<double> local(conduction + 1, INFINITY), global(local.size());
+  const size_t fastest = (size_t)(2 * S), nan_seen = fastest + 1, conduction = fastest + 2, deepest = fastest + 3;
+  std::vector<double> local(deepest + 1, INFINITY), global(local.size());
   local[fastest] = 0;
   local[nan_seen] = 0;
   local[conduction] = -conduction_rate_;
+  local[deepest] = -max_overlap_; // of the last force evaluation, / the smaller radius
   for (PetscInt p = 0; p < set_.local; ++p) {
     const size_t s = (size_t)set_.species[p];
     local[2 * s] = std::min(local[2 * s], (double)set_.radius[p]);
@@ -1660,6 +1661,21 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   PetscCallMPI(MPI_Allreduce(local.data(), global.data(), (int)local.size(), MPI_DOUBLE, MPI_MIN, comm_));
   const bool nan_anywhere = global[nan_seen] < 0;
   const double v_max = -global[fastest];
+  // Soft spheres driven an own radius into each other (or a wall) have passed the point
+  // where the contact law means anything, and may pass through: the run has diverged,
+  // whatever the step (the stability map counts half a radius as blown up already).
+  const double overlap_max = -global[deepest];
+  if (overlap_max > 1.0) {
+    *dt = NAN;
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "or stiffen the contacts: particles overlap by %.3g of the smaller radius, soft spheres driven into "
+                  "each other or a wall beyond any contact law; raise -dem_young (-dem_stiffness for linear springs) "
+                  "or -dem_stiffness_scale, or slow the impacts",
+                  overlap_max);
+    *limit = text;
+    PetscFunctionReturn(0);
+  }
   // The shortest contact: for each pair of species present, their smallest, lightest
   // particles against each other (closing at twice the fastest speed), and for each species
   // its smallest, lightest particle against a wall (closing at the fastest speed). A rigid

@@ -6,7 +6,9 @@ the output folder).
 Each case names the options, a phrase the message must contain, and whether the output
 folder may exist (only for errors that can only be found once the run has started).
 Last, -dt_guard false: the time step above the contact limit that a case refuses is run
-(with one warning), and when it makes the run diverge, the run stops as diverged.
+(with one warning), and when it makes the run diverge, the run stops as diverged; and
+spheres on springs too soft to carry them, driven deeper than their radius, stop the run as
+diverged too, with a message that names the overlap and what to stiffen.
 """
 import os
 import shutil
@@ -162,6 +164,29 @@ def guard_off(args, checks):
                 0 if ok else 1, 0.5)
 
 
+def interpenetration(args, checks):
+    """Spheres on springs too soft to carry them (linear, k = 0.01 N/m: the weight alone
+    presses them deeper than their radius) sink into the floor and each other: the run stops
+    as diverged, naming the overlap and what to stiffen, with its first output intact and no
+    summary.json."""
+    out = os.path.join(args.work, "interpenetration")
+    shutil.rmtree(out, ignore_errors=True)
+    result = subprocess.run([args.tsunagi, "-quiet", "-particles", "-dem_contact_normal", "linear", "-dem_stiffness",
+                             "0.01", "-end_time", "2", "-output_dir", out],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    message = result.stderr + result.stdout
+    ok = (result.returncode != 0 and "diverged" in message and "of the smaller radius" in message and
+          "-dem_stiffness" in message and os.path.exists(os.path.join(out, "particles_000000.h5")) and
+          not os.path.exists(os.path.join(out, "summary.json")))
+    if not ok:
+        print("interpenetration: exit %d\n%s" % (result.returncode, message))
+    else:
+        print("  %-36s exit %d: %s" % ("soft spheres sinking into the floor", result.returncode,
+                                       [m for m in message.splitlines() if "diverged" in m][0][:160]))
+    checks.less("spheres driven deeper than their radius stop the run as diverged (0 = as expected)",
+                0 if ok else 1, 0.5)
+
+
 def main():
     args = common.parse_arguments(__doc__)
     started = time.monotonic()
@@ -187,6 +212,7 @@ def main():
             print("  %-36s exit %d: %s" % (name, result.returncode, message.strip().splitlines()[0][:110]))
         checks.less(name + " (0 = refused as expected)", 0 if ok else 1, 0.5)
     guard_off(args, checks)
+    interpenetration(args, checks)
     return checks.finish("Bad input is refused with a clear message", started)
 
 
