@@ -127,8 +127,9 @@ struct MindlinCoulombDamped {
   // As MindlinCoulomb::force: advances the spring `xi` (3 reals, in/out) by `v_t` (velocity
   // of the other body's contact point relative to this one's, in the tangent plane) over
   // `dt`, and returns in `f` the tangential force on the OTHER body (the first gets -f).
-  void force(const ContactPair &pair, double overlap, double normal_force, const double normal[3],
-             const double v_t[3], double dt, double xi[3], double f[3]) const {
+  [[gnu::always_inline]] void force(const ContactPair &pair, double overlap, double normal_force,
+                                    const double normal[3], const double v_t[3], double dt, double xi[3],
+                                    double f[3]) const {
     detail::mindlinCoulombStep(mu_, beta_, pair, overlap, normal_force, normal, v_t, dt, xi, f);
   }
 
