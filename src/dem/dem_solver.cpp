@@ -1350,7 +1350,9 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
-  auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) __attribute__((always_inline)) {
+  // Inlined into the candidate loop: as a call of its own it cost about 5 % (issue 3).
+  auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3],
+                   double overlap) __attribute__((always_inline)) {
     if (!(overlap > 0) && bridge_) { // a gap: the liquid bridge's forces, if it has one
       if (!bridgeAcrossGap(i, j, (size_t)q, normal, overlap)) pair_history_.release((size_t)q, W);
       return;

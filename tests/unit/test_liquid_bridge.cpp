@@ -171,19 +171,23 @@ TEST_CASE("Lubrication: power-law tangential and rolling forces, the hypothesis 
     REQUIRE(newton);
     for (double s : {5e-6, 1e-4, 1e-3, 2.9e-3}) {
       INFO("s = " << s);
-      CHECK(power->tangentialCoefficient(r_eff, s, 0.3) == Approx(newton->tangentialCoefficient(r_eff, s, 0.3)).epsilon(1e-14));
-      CHECK(power->rotationalCoefficient(r_eff, s, 40.0) == Approx(newton->rotationalCoefficient(r_eff, s, 40.0)).epsilon(1e-14));
+      const double c_t = newton->tangentialCoefficient(r_eff, s, 0.3);
+      const double c_r = newton->rotationalCoefficient(r_eff, s, 40.0);
+      CHECK(power->tangentialCoefficient(r_eff, s, 0.3) == Approx(c_t).epsilon(1e-14));
+      CHECK(power->rotationalCoefficient(r_eff, s, 40.0) == Approx(c_r).epsilon(1e-14));
       for (double n : {1 - 1e-7, 1 + 1e-7}) {
         const auto near = Lubrication::create(LubricationLiquid::power_law, k, n, 0.01, true, &message);
         REQUIRE(near);
         // 1e-7 off n = 1 moves a coefficient by about 1e-7 ln(w s / ...): within 1e-5.
-        CHECK(near->tangentialCoefficient(r_eff, s, 0.3) == Approx(newton->tangentialCoefficient(r_eff, s, 0.3)).epsilon(1e-5));
-        CHECK(near->rotationalCoefficient(r_eff, s, 40.0) == Approx(newton->rotationalCoefficient(r_eff, s, 40.0)).epsilon(1e-5));
+        CHECK(near->tangentialCoefficient(r_eff, s, 0.3) == Approx(c_t).epsilon(1e-5));
+        CHECK(near->rotationalCoefficient(r_eff, s, 40.0) == Approx(c_r).epsilon(1e-5));
       }
     }
     // The Newtonian forms vanish at the films' edges, as the hypothesis's integral does.
-    CHECK(newton->tangentialCoefficient(r_eff, edge_t * (1 - 1e-9), 1.0) < 1e-8 * newton->tangentialCoefficient(r_eff, 5e-6, 1.0));
-    CHECK(newton->rotationalCoefficient(r_eff, edge_r * (1 - 1e-9), 1.0) < 1e-8 * newton->rotationalCoefficient(r_eff, 5e-6, 1.0));
+    const double near_t = newton->tangentialCoefficient(r_eff, edge_t * (1 - 1e-9), 1.0);
+    const double near_r = newton->rotationalCoefficient(r_eff, edge_r * (1 - 1e-9), 1.0);
+    CHECK(near_t < 1e-8 * newton->tangentialCoefficient(r_eff, 5e-6, 1.0));
+    CHECK(near_r < 1e-8 * newton->rotationalCoefficient(r_eff, 5e-6, 1.0));
   }
   for (double n : {0.5, 0.8, 1.5, 2.0}) {
     INFO("n = " << n);
@@ -197,10 +201,12 @@ TEST_CASE("Lubrication: power-law tangential and rolling forces, the hypothesis 
       CHECK(5.0 / 8.0 * f_t == Approx(couetteQuadrature(n, k, r_eff, s, w, edge_t)).epsilon(1e-6));
       // Rolling: the surface moves at R* ω; the stress acts at the lever R*.
       const double m_r = lub->rotationalCoefficient(r_eff, s, omega) * omega;
-      CHECK(5.0 / 8.0 * m_r == Approx(r_eff * couetteQuadrature(n, k, r_eff, s, r_eff * omega, edge_r)).epsilon(1e-6));
+      const double rolling_couette = r_eff * couetteQuadrature(n, k, r_eff, s, r_eff * omega, edge_r);
+      CHECK(5.0 / 8.0 * m_r == Approx(rolling_couette).epsilon(1e-6));
       // A power-law Stokes flow in a fixed geometry: force ∝ speed^n.
-      CHECK(lub->tangentialCoefficient(r_eff, s, 3 * w) * 3 * w == Approx(std::pow(3.0, n) * f_t).epsilon(1e-13));
-      CHECK(lub->rotationalCoefficient(r_eff, s, 3 * omega) * 3 * omega == Approx(std::pow(3.0, n) * m_r).epsilon(1e-13));
+      const double thrice = std::pow(3.0, n);
+      CHECK(lub->tangentialCoefficient(r_eff, s, 3 * w) * 3 * w == Approx(thrice * f_t).epsilon(1e-13));
+      CHECK(lub->rotationalCoefficient(r_eff, s, 3 * omega) * 3 * omega == Approx(thrice * m_r).epsilon(1e-13));
     }
     // At rest and beyond the film's edge: no force (and no 0 * inf).
     CHECK(lub->tangentialCoefficient(r_eff, 5e-6, 0.0) == 0.0);
@@ -211,7 +217,8 @@ TEST_CASE("Lubrication: power-law tangential and rolling forces, the hypothesis 
   // n > 1: the gap carries the force, F_T ∝ s^{1-n} as s -> 0 (thin-film theory).
   const auto thick = Lubrication::create(LubricationLiquid::power_law, k, 2.0, 1e-6, true, &message);
   REQUIRE(thick);
-  const double ratio = thick->tangentialCoefficient(r_eff, 1e-9, 0.1) / thick->tangentialCoefficient(r_eff, 1e-8, 0.1);
+  const double ratio =
+      thick->tangentialCoefficient(r_eff, 1e-9, 0.1) / thick->tangentialCoefficient(r_eff, 1e-8, 0.1);
   CHECK(ratio == Approx(10.0).epsilon(1e-4));
 }
 

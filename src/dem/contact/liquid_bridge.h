@@ -178,7 +178,8 @@ struct Lubrication {
     const double r3 = r_eff * r_eff * r_eff;
     if (n_ == 1.0) return 8.0 * kPi * k_ * r3 * detail::positivePart(0.4 * std::log(r_eff / s) + 0.3817);
     if (!(rolling_rate > 0)) return 0.0;
-    return 8.0 * kPi * 0.4 * k_ * r3 * std::pow(r_eff * rolling_rate, n_ - 1.0) * filmIntegral(s, r_eff * rotationalEdge());
+    return 8.0 * kPi * 0.4 * k_ * r3 * std::pow(r_eff * rolling_rate, n_ - 1.0) *
+           filmIntegral(s, r_eff * rotationalEdge());
   }
   // I_n(s, h) = ∫_s^h h'^{-n} dh' (0 for s >= h), without the cancellation of its closed
   // form near n = 1: h^{1-n} expm1((1-n) ln(s/h))/(n-1).

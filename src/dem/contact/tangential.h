@@ -25,8 +25,9 @@ namespace detail {
 // both are this step. Advances the spring `xi` by the relative tangential velocity `v_t`
 // (velocity of the other body's contact point relative to this one's, in the tangent
 // plane) over `dt`, and returns in `f` the tangential force on the OTHER body.
-[[gnu::always_inline]] inline void mindlinCoulombStep(double mu, double beta, const ContactPair &pair, double overlap, double normal_force,
-                               const double normal[3], const double v_t[3], double dt, double xi[3], double f[3]) {
+[[gnu::always_inline]] inline void mindlinCoulombStep(double mu, double beta, const ContactPair &pair, double overlap,
+                                                      double normal_force, const double normal[3], const double v_t[3],
+                                                      double dt, double xi[3], double f[3]) {
   constexpr double sqrt_five_sixths = 0.91287092917527685576; // sqrt(5/6)
   // Keep the spring in the tangent plane of this step (the contact may have rolled).
   const double along = xi[0] * normal[0] + xi[1] * normal[1] + xi[2] * normal[2];
