@@ -16,7 +16,7 @@ two MPI ranks runs alone: the machine has two cores).
 
 --cases NAME,... runs those cases and keeps the others' results from the report.json of an
 earlier run in the same folder (each case's section says when and on which commit it ran);
-without an earlier report.json that holds them, the report has the cases run only.
+where a report.md is there without such results, it refuses rather than replace it.
 
 --quick runs a short subset (under 2 minutes on 2 cores; CTest's validation_quick test) into
 build/validation-quick unless --output says otherwise. The exit status is 0 when every case
@@ -358,8 +358,11 @@ def main():
         return 1
     # With --cases, the other cases' results of an earlier report are kept (and redrawn).
     earlier = earlier_results(args) if args.cases else {}
-    if args.cases and not earlier:
-        print("validation: no earlier results in %s/report.json: the report has the cases run only" % args.output)
+    if args.cases and not earlier and os.path.isfile(os.path.join(args.output, "report.md")):
+        # A report of these cases only would replace the full one.
+        print("validation: %s/report.json holds no per-case results to keep (an older validation.py, or the other "
+              "mode, wrote it): run all cases once, or give --output for a report of these cases only" % args.output)
+        return 1
     # The folder is the report's own: an earlier report's pictures go with it.
     if os.path.isdir(args.output):
         for name in os.listdir(args.output):
