@@ -1663,17 +1663,19 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   PetscCallMPI(MPI_Allreduce(local.data(), global.data(), (int)local.size(), MPI_DOUBLE, MPI_MIN, comm_));
   const bool nan_anywhere = global[nan_seen] < 0;
   const double v_max = -global[fastest];
-  // Soft spheres driven an own radius into each other (or a wall) have passed the point
-  // where the contact law means anything, and may pass through: the run has diverged,
-  // whatever the step (the stability map counts half a radius as blown up already).
+  // An overlap of twice the smaller radius puts that sphere wholly inside the other (or
+  // beyond a wall): soft spheres are passing through each other and the run has diverged,
+  // whatever the step. (Overlaps of about one radius do occur in tests of extreme softness,
+  // Hertz with RPS at 1e-4 of the modulus, dem_cohesion.py; the stability map counts half a
+  // radius as blown up.)
   const double overlap_max = -global[deepest];
-  if (overlap_max > 1.0) {
+  if (overlap_max > 2.0) {
     *dt = NAN;
     char text[320];
     std::snprintf(text, sizeof text,
-                  "or stiffen the contacts: particles overlap by %.3g of the smaller radius, soft spheres driven into "
-                  "each other or a wall beyond any contact law; raise -dem_young (-dem_stiffness for linear springs) "
-                  "or -dem_stiffness_scale, or slow the impacts",
+                  "or stiffen the contacts: particles overlap by %.3g of the smaller radius, a sphere wholly inside "
+                  "another or beyond a wall; raise -dem_young (-dem_stiffness for linear springs) or "
+                  "-dem_stiffness_scale, or slow the impacts",
                   overlap_max);
     *limit = text;
     PetscFunctionReturn(0);

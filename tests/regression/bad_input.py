@@ -7,7 +7,7 @@ Each case names the options, a phrase the message must contain, and whether the 
 folder may exist (only for errors that can only be found once the run has started).
 Last, -dt_guard false: the time step above the contact limit that a case refuses is run
 (with one warning), and when it makes the run diverge, the run stops as diverged; and
-spheres on springs too soft to carry them, driven deeper than their radius, stop the run as
+spheres on springs too soft to carry them, sunk past their own diameter, stop the run as
 diverged too, with a message that names the overlap and what to stiffen.
 """
 import os
@@ -166,7 +166,7 @@ def guard_off(args, checks):
 
 def interpenetration(args, checks):
     """Spheres on springs too soft to carry them (linear, k = 0.01 N/m: the weight alone
-    presses them deeper than their radius) sink into the floor and each other: the run stops
+    presses them several radii deep) sink through the floor and each other: the run stops
     as diverged, naming the overlap and what to stiffen, with its first output intact and no
     summary.json."""
     out = os.path.join(args.work, "interpenetration")
@@ -183,7 +183,7 @@ def interpenetration(args, checks):
     else:
         print("  %-36s exit %d: %s" % ("soft spheres sinking into the floor", result.returncode,
                                        [m for m in message.splitlines() if "diverged" in m][0][:160]))
-    checks.less("spheres driven deeper than their radius stop the run as diverged (0 = as expected)",
+    checks.less("spheres sunk past their own diameter stop the run as diverged (0 = as expected)",
                 0 if ok else 1, 0.5)
 
 
