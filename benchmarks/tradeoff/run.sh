@@ -6,14 +6,17 @@
 #        limits (-coupling_interval 0), so that a softer contact lengthens the DEM step;
 #   bed  the uniform-inflow 3D bubbling bed of benchmarks/tradeoff/bubbling_bed_3d.opts
 #        (20,100 spheres of 1.5 mm, reference modulus 5e7 Pa).
-# Each runs 3 s of simulated time, averaged from 1 s, one knob at a time (KNOBS_JET,
-# KNOBS_BED below, or from the environment). Runs already complete in WORKDIR are kept, so
+# The jet bed runs 3 s of simulated time, averaged from 1 s; the bubbling bed 7 s, averaged
+# from 3 s (its height is still rising until about 3 s: a window from 1 s measured a
+# transient, benchmarks/README.md). One knob at a time (KNOBS_JET, KNOBS_BED below, or from
+# the environment). Runs already complete in WORKDIR are kept, so
 # the sweep can be extended. The tables (tradeoff.md, .csv) and plots (tradeoff.png) are in
 # WORKDIR/jet and WORKDIR/bed.
 #
 # usage: benchmarks/tradeoff/run.sh [WORKDIR]     (default /work/bench_tradeoff)
 # environment: CASES ["jet bed"], RANKS [1], JOBS [1] (runs at a time), END_TIME [3],
-#              AVERAGE_FROM [1], KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items),
+#              AVERAGE_FROM [1] (the jet's), END_TIME_BED [7], AVERAGE_FROM_BED [3],
+#              KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items),
 #              COMBINE_BED (combinations, separated by ';', each space-separated NAME=v), TSUNAGI
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -23,6 +26,8 @@ CASES=${CASES:-"jet bed"}
 RANKS=${RANKS:-1}
 END_TIME=${END_TIME:-3}
 AVERAGE_FROM=${AVERAGE_FROM:-1}
+END_TIME_BED=${END_TIME_BED:-7}
+AVERAGE_FROM_BED=${AVERAGE_FROM_BED:-3}
 TSUNAGI=${TSUNAGI:-$ROOT/build/app/tsunagi}
 KNOBS_JET=${KNOBS_JET:-"stiffness=0.1,0.01,0.001 grid=0.67,1.5 interval=20,100 rtol=1e-6,1e-4 projection=pcm,gaussian"}
 KNOBS_BED=${KNOBS_BED:-"seed=2 stiffness=0.1,0.01,0.001 rtol=1e-4"}
@@ -43,7 +48,8 @@ for c in $CASES; do
     bed)
       mapfile -t knobs < <(knob_args "$KNOBS_BED"; combine_args "$COMBINE_BED")
       /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$HERE/bubbling_bed_3d.opts" --work "$W/bed" \
-        --end-time "$END_TIME" --average-from "$AVERAGE_FROM" --ranks "$RANKS" --jobs "$JOBS" --tsunagi "$TSUNAGI" \
+        --end-time "$END_TIME_BED" --average-from "$AVERAGE_FROM_BED" --ranks "$RANKS" --jobs "$JOBS" \
+        --tsunagi "$TSUNAGI" \
         --option "-output_every 0.02" \
         --title "3D bubbling bed, 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
     *) echo "unknown case $c (jet, bed)"; exit 2 ;;
