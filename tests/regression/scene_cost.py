@@ -28,6 +28,10 @@
    packings (s/sqrt(n)), differences from the reference's mean and the 5 % verdict equal
    the values worked out by hand (to 1e-12), a failed row is left out, and the table and
    plot are written.
+5. tools/tradeoff_windows.py on the reference run of 3: its bed height over two windows
+   equals the mean over the window's particle outputs of the 95th percentile of the
+   centres' heights plus the mean radius, computed here from the files (within half a unit
+   of the 4th decimal the tool prints).
 """
 import csv
 import json
@@ -36,6 +40,9 @@ import subprocess
 import sys
 import time
 
+import h5py
+import numpy as np
+
 import common
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -43,6 +50,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 EXAMPLE = os.path.join(ROOT, "examples", "tsuji1993_jet.opts")
 TRADEOFF = os.path.join(ROOT, "tools", "tradeoff.py")
 REPLICAS = os.path.join(ROOT, "tools", "tradeoff_replicas.py")
+WINDOWS = os.path.join(ROOT, "tools", "tradeoff_windows.py")
 
 
 def summary(run):
@@ -185,6 +193,27 @@ def main():
     checks.less("tradeoff_replicas.py: coarse_grain=2 within 5 % (+4.9 %, -4.8 %), cfl=0.9 with it not (0 = right)",
                 0.0 if verdicts.get("coarse_grain=2") == "True" and verdicts.get("cfl=0.9 coarse_grain=2") == "False"
                 else 1.0, 0.5)
+    # 5. tools/tradeoff_windows.py against the particle files read here.
+    reference = os.path.join(args.work, "tradeoff", "reference")
+    result = subprocess.run([sys.executable, WINDOWS, reference, "--windows", "0-0.012,0.012-0.03"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    checks.less("tradeoff_windows.py exit status", result.returncode, 0.5)
+    printed = result.stdout.splitlines()[-1].split()[1:] if result.returncode == 0 else []
+    print("    windows: %s" % " ".join(printed))
+    bottom = 0.0  # the example's box starts at the origin
+    series = []
+    for name in sorted(n for n in os.listdir(reference) if n.startswith("particles_") and n.endswith(".h5")):
+        with h5py.File(os.path.join(reference, name), "r") as f:
+            y, r = np.array(f["position"])[:, 1], np.array(f["radius"])
+            series.append((float(np.ravel(f.attrs["time"])[0]), np.percentile(y, 95) + r.mean() - bottom))
+    series = np.array(series)
+    worst = 0.0 if len(printed) == 2 else 1.0
+    for (a, b), text in zip([(0, 0.012), (0.012, 0.03)], printed):
+        inside = (series[:, 0] >= a - 1e-9) & (series[:, 0] <= b + 1e-9)
+        # The tool prints 4 decimals: compare at that precision (half a unit of the last).
+        worst = max(worst, abs(float(text) - series[inside, 1].mean()) / 0.5e-4)
+    checks.less("tradeoff_windows.py: window means against the files, in half units of the printed 4th decimal",
+                worst, 1.0)
     return checks.finish("Scene cost and trade-off tool", started)
 
 
