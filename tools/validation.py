@@ -356,6 +356,7 @@ def main():
     if not (os.path.isfile(args.tsunagi) and os.access(args.tsunagi, os.X_OK)):
         print("validation: %s is not an executable; build first (tools/setup.sh)" % args.tsunagi)
         return 1
+    args.commit = commit()  # what runs: the tree as it is now (before the old pictures go)
     # With --cases, the other cases' results of an earlier report are kept (and redrawn).
     earlier = earlier_results(args) if args.cases else {}
     if args.cases and not earlier and os.path.isfile(os.path.join(args.output, "report.md")):
@@ -370,7 +371,6 @@ def main():
                 os.remove(os.path.join(args.output, name))
     os.makedirs(args.output, exist_ok=True)
     started_at = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
-    args.commit = commit()  # what runs: the tree as it is now
     args.load = os.getloadavg()[0]  # other work on the machine slows the runs
     start = time.monotonic()
     results = []
