@@ -149,19 +149,27 @@ def guard_off(args, checks):
     checks.less("-dt_guard false: a -dt above the contact limit runs, one warning (0 = as expected)",
                 0 if ok else 1, 0.5)
     out = os.path.join(args.work, "dt_guard_false_diverges")
+    stops_as_diverged(checks, "-dt_guard false: diverges",
+                      "-dt_guard false: the run it makes diverge stops as diverged (0 = as expected)",
+                      base + ["-end_time", "0.05", "-output_dir", out], out)
+
+
+def stops_as_diverged(checks, label, check_name, command, out, phrases=(), kept=()):
+    """Runs `command` (writing to `out`, emptied first), which must stop as diverged: a
+    non-zero exit, "diverged" and every one of `phrases` in its message, the files `kept`
+    (names in `out`) there and no summary.json."""
     shutil.rmtree(out, ignore_errors=True)
-    result = subprocess.run(base + ["-end_time", "0.05", "-output_dir", out],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
     message = result.stderr + result.stdout
-    ok = (result.returncode != 0 and "diverged" in message and
+    ok = (result.returncode != 0 and "diverged" in message and all(p in message for p in phrases) and
+          all(os.path.exists(os.path.join(out, k)) for k in kept) and
           not os.path.exists(os.path.join(out, "summary.json")))
     if not ok:
-        print("-dt_guard false, until it diverges: exit %d\n%s" % (result.returncode, message))
+        print("%s: exit %d\n%s" % (label, result.returncode, message))
     else:
-        print("  %-36s exit %d: %s" % ("-dt_guard false: diverges", result.returncode,
-                                       [m for m in message.splitlines() if "diverged" in m][0][:110]))
-    checks.less("-dt_guard false: the run it makes diverge stops as diverged (0 = as expected)",
-                0 if ok else 1, 0.5)
+        print("  %-36s exit %d: %s" % (label, result.returncode,
+                                       [m for m in message.splitlines() if "diverged" in m][0][:160]))
+    checks.less(check_name, 0 if ok else 1, 0.5)
 
 
 def interpenetration(args, checks):
@@ -170,21 +178,11 @@ def interpenetration(args, checks):
     as diverged, naming the overlap and what to stiffen, with its first output intact and no
     summary.json."""
     out = os.path.join(args.work, "interpenetration")
-    shutil.rmtree(out, ignore_errors=True)
-    result = subprocess.run([args.tsunagi, "-quiet", "-particles", "-dem_contact_normal", "linear", "-dem_stiffness",
-                             "0.01", "-end_time", "2", "-output_dir", out],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
-    message = result.stderr + result.stdout
-    ok = (result.returncode != 0 and "diverged" in message and "of the smaller radius" in message and
-          "-dem_stiffness" in message and os.path.exists(os.path.join(out, "particles_000000.h5")) and
-          not os.path.exists(os.path.join(out, "summary.json")))
-    if not ok:
-        print("interpenetration: exit %d\n%s" % (result.returncode, message))
-    else:
-        print("  %-36s exit %d: %s" % ("soft spheres sinking into the floor", result.returncode,
-                                       [m for m in message.splitlines() if "diverged" in m][0][:160]))
-    checks.less("spheres sunk past their own diameter stop the run as diverged (0 = as expected)",
-                0 if ok else 1, 0.5)
+    stops_as_diverged(checks, "soft spheres sinking into the floor",
+                      "spheres sunk past their own diameter stop the run as diverged (0 = as expected)",
+                      [args.tsunagi, "-quiet", "-particles", "-dem_contact_normal", "linear", "-dem_stiffness", "0.01",
+                       "-end_time", "2", "-output_dir", out], out,
+                      phrases=("of the smaller radius", "-dem_stiffness"), kept=("particles_000000.h5",))
 
 
 def main():
