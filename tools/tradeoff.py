@@ -212,6 +212,30 @@ def output_time(path):
         return float(np.ravel(f.attrs["time"])[0])
 
 
+def vertical_axis(out, vertical_3d):
+    """The run's vertical axis: y in 2D, `vertical_3d` in 3D."""
+    options = plotlib.read_case_options(out)
+    return 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else vertical_3d
+
+
+def bed_heights(out, vertical_3d, start=-math.inf):
+    """(time, bed height) of each particle output of the run in `out` from time `start` on:
+    the height below which 95 % of the particles' centres lie plus their mean radius (robust
+    against a few thrown particles), above the bottom of the box, along y in 2D and along
+    axis `vertical_3d` in 3D."""
+    box = plotlib.scene_box(out)
+    vertical = vertical_axis(out, vertical_3d)
+    rows = []
+    for path in plotlib.particle_files(out):
+        with h5py.File(path, "r") as f:
+            t = float(np.ravel(f.attrs["time"])[0])
+            if t < start - 1e-12:
+                continue
+            y, r = np.array(f["position"])[:, vertical], np.array(f["radius"])
+        rows.append((t, float(np.percentile(y, 95) + np.mean(r) - box[0][vertical])))
+    return rows
+
+
 def measure(out, args):
     monitor = plotlib.read_csv(os.path.join(out, "monitor.csv"))
     t = monitor["time"]
@@ -227,16 +251,8 @@ def measure(out, args):
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
     m = dict(wall_time_s=summary["wall_time_s"], cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
-    box = plotlib.scene_box(out)
-    options = plotlib.read_case_options(out)
-    vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else args.vertical
-    heights = []
-    for path in plotlib.particle_files(out):
-        if output_time(path) < args.average_from - 1e-12:
-            continue
-        with h5py.File(path, "r") as f:
-            y, r = np.array(f["position"])[:, vertical], np.array(f["radius"])
-        heights.append(float(np.percentile(y, 95) + np.mean(r) - box[0][vertical]))
+    box, vertical = plotlib.scene_box(out), vertical_axis(out, args.vertical)
+    heights = [h for _, h in bed_heights(out, args.vertical, args.average_from)]
     if not heights:
         raise SystemExit("%s: no particle output after --average-from %g (lower -output_every)" % (out, args.average_from))
     m["bed_height"] = float(np.mean(heights))

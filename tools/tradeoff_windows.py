@@ -7,8 +7,8 @@ that tools/tradeoff.py averages?
 
 For each run folder (a tsunagi output folder with particle outputs), the mean over the
 particle outputs in each window [a, b] (s) of the bed height as tools/tradeoff.py measures
-it: the height below which 95 % of the particles' centres lie, plus their mean radius,
-above the bottom of the box. A bed whose height moves from one window to the next is not
+it (tradeoff.bed_heights: the height below which 95 % of the particles' centres lie, plus
+their mean radius, above the bottom of the box). A bed whose height moves from one window to the next is not
 yet at steady state over the earlier ones (benchmarks/README.md: the bubbling bed rises
 until about 3 s). Prints a table (Markdown with --markdown).
 """
@@ -16,23 +16,10 @@ import argparse
 import os
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import plotlib  # noqa: E402
-
-
-def height_series(run, vertical):
-    """(time, bed height) of each particle output of the run, in time order."""
-    box = plotlib.scene_box(run)
-    rows = []
-    for path in plotlib.particle_files(run):
-        with h5py.File(path, "r") as f:
-            t = float(np.ravel(f.attrs["time"])[0])
-            y, r = np.array(f["position"])[:, vertical], np.array(f["radius"])
-        rows.append((t, float(np.percentile(y, 95) + np.mean(r) - box[0][vertical])))
-    return np.array(rows).reshape(-1, 2)
+import tradeoff  # noqa: E402
 
 
 def parse_windows(text):
@@ -61,9 +48,7 @@ def main():
     else:
         print("%-50s " % "run" + " ".join("%10s" % n for n in names))
     for run in args.runs:
-        options = plotlib.read_case_options(run)
-        vertical = 1 if len(options.get("-fluid_grid", "1,1").split(",")) == 2 else args.vertical
-        series = height_series(run, vertical)
+        series = np.array(tradeoff.bed_heights(run, args.vertical)).reshape(-1, 2)
         cells = []
         for a, b in windows:
             inside = (series[:, 0] >= a - 1e-9) & (series[:, 0] <= b + 1e-9)
