@@ -17,8 +17,9 @@ when they touch and breaks at the Lian distance s_c = (1 + theta/2) V^(1/3).
 2. Lubrication: the same impact with the bridge's viscous force F_N = 6 pi mu R*^2 v_n / s
    (s floored at 0.01 R*, its value in contact too), Newtonian and power-law (n = 0.6, the
    prefactor C(n) = pi 2^(3(n+1)/2) ((2n+1)/(2n))^n B((n+3)/2, (3n-1)/2) written here on its
-   own): v_out of the runs against an RK4 solution of m* s'' = f(s, s') through approach,
-   contact and separation, within 0.5 %.
+   own): v_out of the runs against an RK4 solution of the pair's relative motion (that of 3,
+   without sliding or spin: m* s'' = f(s, s')) through approach, contact and separation,
+   within 0.5 %.
 3. Shear lubrication: the same impact with a tangential relative speed u = 0.3 v (each sphere
    +-u/2 across the line of centres), frictionless contact, -dem_lubrication_shear: the
    sliding of the surfaces w is resisted by F_T = C_T w (Goldman-Cox-Brenner for the
@@ -28,7 +29,7 @@ when they touch and breaks at the Lian distance s_c = (1 + theta/2) V^(1/3).
    torque M_R = C_R (w0 - w1) resists (Goldman-Cox-Brenner; M_R = 8 pi (2/5) K R*^2
    (R* w_r)^n I_n(s) for the power-law liquids). The relative motion in the plane (gap, tilt
    of the line of centres, relative velocity, the sum and the difference of the spins) by
-   RK4 as in 2; the runs' change of the relative velocity across the line, the sum of the
+   RK4; the runs' change of the relative velocity across the line, the sum of the
    spins and the change of their difference after the rupture within 0.5 % of it.
    (The across-line speed changes by the tilt of the line of centres too: its error is taken
    against the part the shear lubrication adds.) For the power-law liquids the same RK4 with
@@ -102,48 +103,16 @@ def impact(args, label, v, bridge_options, end):
     return u[1] - u[0], int(monitor["liquid_bridges"][-1])
 
 
-def relative_motion(v, f_gap, f_contact, s_c, dt):
-    """RK4 of m* s'' = f(s, s') for the gap s between the pair, from s = GAP at s' = -v, until the
-    bridge breaks (s > s_c after a contact): returns s' then. f_gap(s, s') acts on a bridged gap,
-    f_contact(s, s') in contact (s < 0); no force before the first contact."""
-    s, u, bridged = GAP, -v, False
-
-    def force(s, u):
-        if s < 0:
-            return f_contact(s, u)
-        return f_gap(s, u) if bridged else 0.0
-
-    for _ in range(10 ** 7):
-        if s < 0:
-            bridged = True
-        if bridged and s > s_c:
-            return u
-        k1s, k1u = u, force(s, u) / M_STAR
-        k2s, k2u = u + 0.5 * dt * k1u, force(s + 0.5 * dt * k1s, u + 0.5 * dt * k1u) / M_STAR
-        k3s, k3u = u + 0.5 * dt * k2u, force(s + 0.5 * dt * k2s, u + 0.5 * dt * k2u) / M_STAR
-        k4s, k4u = u + dt * k3u, force(s + dt * k3s, u + dt * k3u) / M_STAR
-        s += dt / 6 * (k1s + 2 * k2s + 2 * k3s + k4s)
-        u += dt / 6 * (k1u + 2 * k2u + 2 * k3u + k4u)
-    raise RuntimeError("the pair did not separate")
-
-
 def power_law_prefactor(n):
     beta = math.gamma((n + 3) / 2) * math.gamma((3 * n - 1) / 2) / math.gamma(2 * n + 1)
     return math.pi * 2 ** (1.5 * (n + 1)) * ((2 * n + 1) / (2 * n)) ** n * beta
 
 
 def lubrication_case(args, checks, label, v, options, lubrication):
-    """lubrication(s_eff, approach) the viscous force, repulsive positive."""
-    s_min = 0.01 * R_STAR
-    f_cap0 = capillary(0.0, 0.0, "rabinovich")
-
-    def f_gap(s, u):  # s'' = f/m*: attraction pulls s down, lubrication opposes s'
-        return -capillary(s, 0.0, "rabinovich") + lubrication(max(s, s_min), u)
-
-    def f_contact(s, u):
-        return K_SPRING * (-s) - f_cap0 + lubrication(s_min, u)
-
-    expected = relative_motion(v, f_gap, f_contact, rupture(0.0), 2e-8)
+    """lubrication(s_eff, s') the viscous force, repulsive positive. The RK4 is the planar one
+    of the sliding case with neither sliding nor spin: the pair moves along the line only."""
+    no_shear = lambda s, w: 0.0  # noqa: E731
+    expected = sliding_motion(v, 0.0, 0.0, lubrication, no_shear, no_shear, 2e-8)[0][0]
     measured, bridges = impact(args, label, v, options, 0.006)
     print("  %s: v = %.4g m/s, v_out %.6g m/s, RK4 %.6g m/s" % (label, v, measured, expected))
     checks.less("%s: |v_out / RK4 - 1|" % label, abs(measured / expected - 1), 5e-3)
