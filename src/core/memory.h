@@ -28,7 +28,7 @@ std::size_t heapBytesInUse();
 // Peak resident set of this process so far, bytes.
 std::size_t residentPeakBytes();
 
-template <class T> std::size_t bytesOf(const std::vector<T> &v) { return v.capacity() * sizeof(T); }
+template <class T, class A> std::size_t bytesOf(const std::vector<T, A> &v) { return v.capacity() * sizeof(T); }
 template <class T> std::size_t bytesOf(const std::vector<std::vector<T>> &v) {
   std::size_t bytes = v.capacity() * sizeof(std::vector<T>);
   for (const std::vector<T> &inner : v) bytes += bytesOf(inner);

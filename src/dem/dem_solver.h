@@ -17,6 +17,7 @@
 // the neighbour list is rebuilt (after some particle has moved half the skin).
 // Walls: the non-periodic faces of the box, planes (-dem_wall_planes) and solid boxes
 // (-dem_wall_boxes), with the contact laws of particle pairs (walls.h).
+#include "core/aligned.h"
 #include "core/checkpoint.h"
 #include "core/options.h"
 #include "core/output.h"
@@ -427,7 +428,7 @@ private:
   // from broken ones, returned from ghosts to owners with the forces. Slot 6 is free (the
   // record is one cache line); the output's contact counts come from contactCounts().
   static constexpr size_t kAcc = 8, kAccF = 0, kAccT = 3, kAccLiquid = 7;
-  std::vector<double> hot_, acc_;
+  CacheAlignedVector<double> hot_, acc_; // records on cache-line boundaries
   std::vector<PetscReal> reference_positions_; // owned particles at the last build
   PetscInt particle_count_ = 0;                 // all ranks' particles at the last build
   bool forces_current_ = false;
