@@ -342,8 +342,10 @@ PetscErrorCode CoupledSolver::computeDrag() {
           }
           void_fraction = std::max(eps_min_, void_fraction);
           double slip2 = 0;
+          InterpolationStencil faces[3]; // for the gas velocity here and the spread below
           for (int d = 0; d < dim; ++d) {
-            const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return u[d](i, j, k); });
+            faces[d] = stencilAt(face_lattice_[d], x);
+            const double gas = interpolateAt(faces[d], [&](int i, int j, int k) { return u[d](i, j, k); });
             slip2 += (gas - v[d]) * (gas - v[d]);
           }
           // Model B: the particle takes the drag law's force divided by ε. A coarse particle
@@ -363,7 +365,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
           // the face gives, so the exchange conserves momentum.
           if (two_way_)
             for (int d = 0; d < dim; ++d)
-              forEachInterpolationNode(face_lattice_[d], x, [&](int i, int j, int k, double w) {
+              forEachStencilNode(faces[d], [&](int i, int j, int k, double w) {
               beta[d](i, j, k) += w * b / cell_volume_;
               beta_v[d](i, j, k) += w * b * v[d] / cell_volume_;
             });

@@ -49,11 +49,18 @@ struct StaggeredLattice {
   }
 };
 
-// Calls f(i, j, k, weight) for the 8 (2D: 4) nodes around x with their trilinear weights
-// (summing to one).
-template <class F> inline void forEachInterpolationNode(const StaggeredLattice &l, const double x[3], F &&f) {
+// Where x sits on a lattice: the lowest of its 8 (2D: 4) nodes and the fractions along the
+// axes. Computed once, it serves both an interpolation and the transpose spread of the same
+// particle (the drag: the gas velocity in, the momentum source out).
+struct InterpolationStencil {
+  int dim = 3;
   int base[3] = {0, 0, 0};
   double frac[3] = {0, 0, 0};
+};
+
+inline InterpolationStencil stencilAt(const StaggeredLattice &l, const double x[3]) {
+  InterpolationStencil st;
+  st.dim = l.dim;
   for (int a = 0; a < l.dim; ++a) {
     const double s = (x[a] - l.origin[a]) / l.h[a] - l.offset[a];
     int n = (int)std::floor(s);
@@ -68,16 +75,34 @@ template <class F> inline void forEachInterpolationNode(const StaggeredLattice &
         if (n < lo) n = lo, t = 0.0; // a single node
       }
     }
-    base[a] = n;
-    frac[a] = t;
+    st.base[a] = n;
+    st.frac[a] = t;
   }
-  const int corners = l.dim == 3 ? 8 : 4;
+  return st;
+}
+
+// Calls f(i, j, k, weight) for the 8 (2D: 4) nodes of the stencil with their trilinear
+// weights (summing to one).
+template <class F> inline void forEachStencilNode(const InterpolationStencil &st, F &&f) {
+  const int corners = st.dim == 3 ? 8 : 4;
   for (int c = 0; c < corners; ++c) {
     const int o[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
     double w = 1;
-    for (int a = 0; a < l.dim; ++a) w *= o[a] ? frac[a] : 1.0 - frac[a];
-    if (w != 0.0) f(base[0] + o[0], base[1] + o[1], l.dim == 3 ? base[2] + o[2] : 0, w);
+    for (int a = 0; a < st.dim; ++a) w *= o[a] ? st.frac[a] : 1.0 - st.frac[a];
+    if (w != 0.0) f(st.base[0] + o[0], st.base[1] + o[1], st.dim == 3 ? st.base[2] + o[2] : 0, w);
   }
+}
+
+// The same for the nodes around x.
+template <class F> inline void forEachInterpolationNode(const StaggeredLattice &l, const double x[3], F &&f) {
+  forEachStencilNode(stencilAt(l, x), f);
+}
+
+// The interpolated value of a field given by value(i, j, k) at the stencil's nodes.
+template <class Value> inline double interpolateAt(const InterpolationStencil &st, Value &&value) {
+  double sum = 0;
+  forEachStencilNode(st, [&](int i, int j, int k, double w) { sum += w * value(i, j, k); });
+  return sum;
 }
 
 // The interpolated value of a field given by value(i, j, k) at the lattice nodes.

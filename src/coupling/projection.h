@@ -68,6 +68,21 @@ inline const std::vector<std::string> &projectionNames() {
   return names;
 }
 
+// The cells one particle touches along one axis and its shares of them. create() limits a
+// kernel's reach to kMaxReach cells on each side of the centre's cell, so that no axis
+// touches more than 2 kMaxReach + 1 cells.
+struct AxisShares {
+  static constexpr int kMaxReach = 3;
+  int n = 0;
+  int cell[2 * kMaxReach + 1];
+  double share[2 * kMaxReach + 1];
+  void add(int c, double s) {
+    cell[n] = c;
+    share[n] = s;
+    ++n;
+  }
+};
+
 // The kernel chosen by name, with its parameter and its reach in cells.
 struct ProjectionKernel {
   ProjectionKind kind = ProjectionKind::divided;
@@ -98,6 +113,8 @@ struct ProjectionKernel {
       reach = 3 * sigma;
     }
     // From anywhere in its cell, the centre reaches ceil(reach / h) cells on each side.
+    // (Never beyond what the per-axis share arrays hold, whatever the ghost layer allows.)
+    max_reach = std::min(max_reach, AxisShares::kMaxReach);
     if (std::ceil(reach / h_min) > max_reach) {
       if (message) {
         char text[256];
@@ -122,11 +139,12 @@ struct ProjectionKernel {
       out->push_back({{centre[0], centre[1], centre[2]}, 1.0});
       return;
     }
-    // Per axis: the cells touched and their 1D shares.
-    std::array<std::vector<std::pair<int, double>>, 3> axis;
+    // Per axis: the cells touched and their 1D shares, in fixed arrays (this runs for every
+    // particle at every gas step: a heap allocation per axis cost more than the shares).
+    AxisShares axis[3];
     for (int a = 0; a < 3; ++a) {
       if (a >= grid.dim) {
-        axis[a] = {{0, 1.0}};
+        axis[a].add(0, 1.0);
         continue;
       }
       if (kind == ProjectionKind::divided) {
@@ -135,33 +153,34 @@ struct ProjectionKernel {
         for (int c = lo; c <= hi; ++c) {
           const double a0 = grid.origin[a] + c * grid.h[a], a1 = a0 + grid.h[a];
           const double share = capFraction(a1 - x[a], r) - capFraction(a0 - x[a], r);
-          if (share > 0) axis[a].push_back({c, share});
+          if (share > 0) axis[a].add(c, share);
         }
       } else {
         const int reach = (int)std::ceil(3 * sigma / grid.h[a]);
         for (int c = centre[a] - reach; c <= centre[a] + reach; ++c) {
           const double d = grid.origin[a] + (c + 0.5) * grid.h[a] - x[a];
-          if (std::fabs(d) <= 3 * sigma) axis[a].push_back({c, std::exp(-d * d / (2 * sigma * sigma))});
+          if (std::fabs(d) <= 3 * sigma) axis[a].add(c, std::exp(-d * d / (2 * sigma * sigma)));
         }
-        if (axis[a].empty()) axis[a].push_back({centre[a], 1.0}); // sigma much below h
+        if (axis[a].n == 0) axis[a].add(centre[a], 1.0); // sigma much below h
       }
       if (!grid.periodic[a]) {
         // Shares that fall outside a wall go to the edge cell: the volume stays inside.
-        std::vector<std::pair<int, double>> inside;
-        for (auto [c, s] : axis[a]) {
-          c = std::clamp(c, 0, grid.cells[a] - 1);
-          if (!inside.empty() && inside.back().first == c) inside.back().second += s;
-          else inside.push_back({c, s});
+        AxisShares inside;
+        for (int m = 0; m < axis[a].n; ++m) {
+          const int c = std::clamp(axis[a].cell[m], 0, grid.cells[a] - 1);
+          if (inside.n > 0 && inside.cell[inside.n - 1] == c) inside.share[inside.n - 1] += axis[a].share[m];
+          else inside.add(c, axis[a].share[m]);
         }
         axis[a] = inside;
       }
     }
     double total = 0;
-    for (const auto &[i, wi] : axis[0])
-      for (const auto &[j, wj] : axis[1])
-        for (const auto &[k, wk] : axis[2]) {
-          out->push_back({{i, j, k}, wi * wj * wk});
-          total += wi * wj * wk;
+    for (int mi = 0; mi < axis[0].n; ++mi)
+      for (int mj = 0; mj < axis[1].n; ++mj)
+        for (int mk = 0; mk < axis[2].n; ++mk) {
+          const double w = axis[0].share[mi] * axis[1].share[mj] * axis[2].share[mk];
+          out->push_back({{axis[0].cell[mi], axis[1].cell[mj], axis[2].cell[mk]}, w});
+          total += w;
         }
     for (CellWeight &w : *out) w.weight /= total; // the caps sum to 1 up to rounding
   }
