@@ -1296,29 +1296,50 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
   const int end_of_list = (int)neighbors_.partners.size();
   const bool accumulating = acc_.size() == kAcc * (size_t)set_.total();
   constexpr int kPrefetchAhead = 8;
+  // Each row in chunks, in stages: the distance test of every candidate, then the normal
+  // and overlap of the pairs found, then the visits. The test's outcome is then no branch
+  // the processor often mispredicts, and the roots and divisions of the normals overlap
+  // in a short loop instead of waiting in the visit's chain. 3.5 % of a step (issue 3);
+  // staging the normal force as well was slower (it lost the roots the friction shares).
+  constexpr int kChunk = 32;
+  int touching[kChunk];
+  double distance2[kChunk], overlaps[kChunk], normals[kChunk][3];
   for (PetscInt i = 0; i < set_.local; ++i) {
     const double *xi = &hot[kHot * i + kHotX];
-    for (int q = offsets[i]; q < offsets[i + 1]; ++q) {
-      const PetscInt j = partners[q];
-      // The partners' records lie scattered over a few cell layers: ask for one a few
-      // pairs ahead (the list has room: it ends with the last row's partners).
-      if (q + kPrefetchAhead < end_of_list) {
-        const size_t ahead = (size_t)partners[q + kPrefetchAhead];
-        __builtin_prefetch(&hot[kHot * ahead]);
-        __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
-        if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
+    const double r_i = hot[kHot * i + kHotR];
+    for (int chunk = offsets[i]; chunk < offsets[i + 1]; chunk += kChunk) {
+      const int chunk_end = std::min(chunk + kChunk, offsets[i + 1]);
+      int found = 0;
+      for (int q = chunk; q < chunk_end; ++q) {
+        const PetscInt j = partners[q];
+        // The partners' records lie scattered over a few cell layers: ask for one a few
+        // pairs ahead (the list has room: it ends with the last row's partners).
+        if (q + kPrefetchAhead < end_of_list) {
+          const size_t ahead = (size_t)partners[q + kPrefetchAhead];
+          __builtin_prefetch(&hot[kHot * ahead]);
+          __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
+          if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
+        }
+        const double *xj = &hot[kHot * j + kHotX];
+        const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        const double reach = r_i + hot[kHot * j + kHotR] + range;
+        touching[found] = q;
+        distance2[found] = d2;
+        found += !(d2 >= reach * reach); // no branch: a miss is overwritten by the next (NaN: a pair)
       }
-      const double *xj = &hot[kHot * j + kHotX];
-      const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      const double distance2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      const double touch = hot[kHot * i + kHotR] + hot[kHot * j + kHotR], reach = touch + range;
-      if (distance2 >= reach * reach) {
-        miss(i, j, q);
-        continue;
+      // The misses (their histories released), then the pairs found, in list order.
+      for (int q = chunk, next = 0; q < chunk_end; ++q) {
+        if (next < found && touching[next] == q) ++next;
+        else miss(i, partners[q], q);
       }
-      const double distance = std::sqrt(distance2), inverse = 1.0 / distance;
-      const double normal[3] = {r[0] * inverse, r[1] * inverse, r[2] * inverse}; // from i to j
-      visit(i, j, q, normal, touch - distance); // negative: a gap within the range
+      for (int t = 0; t < found; ++t) {
+        const double *xj = &hot[kHot * partners[touching[t]] + kHotX];
+        const double distance = std::sqrt(distance2[t]), inverse = 1.0 / distance;
+        for (int c = 0; c < 3; ++c) normals[t][c] = (xj[c] - xi[c]) * inverse; // from i to j
+        overlaps[t] = r_i + hot[kHot * partners[touching[t]] + kHotR] - distance; // < 0: a gap within range
+      }
+      for (int t = 0; t < found; ++t) visit(i, partners[touching[t]], touching[t], normals[t], overlaps[t]);
     }
   }
 }
