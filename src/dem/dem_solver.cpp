@@ -1368,13 +1368,15 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
   const Cohesion *cohesion = cohesion_.get();
+  // Read once: as a member it is loaded again after every store of the loop.
+  const bool bridges = bridge_ != nullptr;
   // The history of the listed pairs, read and written in list order.
   const PetscInt W = history_width_;
   // Each pair once, its force applied to both particles (Newton's third law).
   // Inlined into the candidate loop: as a call of its own it cost about 5 % (issue 3).
   auto visit = [&](PetscInt i, PetscInt j, int q, const double normal[3],
                    double overlap) __attribute__((always_inline)) {
-    if (!(overlap > 0) && bridge_) { // a gap: the liquid bridge's forces, if it has one
+    if (!(overlap > 0) && bridges) { // a gap: the liquid bridge's forces, if it has one
       if (!bridgeAcrossGap(i, j, (size_t)q, normal, overlap)) pair_history_.release((size_t)q, W);
       return;
     }
@@ -1409,7 +1411,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     const double attraction = cohesion ? cohesion->force(pair, overlap) : 0.0;
     double f_net = f - attraction;
     const double f_friction = f + friction_restore_ * attraction;
-    if (bridge_) f_net += bridgeInContact(i, j, (size_t)q, normal, overlap, approach);
+    if (bridges) f_net += bridgeInContact(i, j, (size_t)q, normal, overlap, approach);
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
       acc[kAcc * j + kAccF + c] += f_net * normal[c];
@@ -1430,7 +1432,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
   };
   auto miss = [&](PetscInt i, PetscInt j, int q) {
-    if (bridge_) ruptureBridge(i, j, (size_t)q);
+    if (bridges) ruptureBridge(i, j, (size_t)q);
     pair_history_.release((size_t)q, W);
   };
   if (stress_) {
@@ -1672,6 +1674,7 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   local[nan_seen] = 0;
   local[conduction] = -conduction_rate_;
   local[deepest] = -max_overlap_; // of the last force evaluation, / the smaller radius
+  double fastest2 = 0; // the largest |v|², its root taken once
   for (PetscInt p = 0; p < set_.local; ++p) {
     const size_t s = (size_t)set_.species[p];
     local[2 * s] = std::min(local[2 * s], (double)set_.radius[p]);
@@ -1679,8 +1682,9 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
     double v2 = 0;
     for (int c = 0; c < 3; ++c) v2 += set_.velocity[3 * p + c] * set_.velocity[3 * p + c];
     if (std::isnan(v2)) local[nan_seen] = -1;
-    else local[fastest] = std::min(local[fastest], -std::sqrt(v2));
+    else fastest2 = std::max(fastest2, v2);
   }
+  local[fastest] = -std::sqrt(fastest2);
   PetscCallMPI(MPI_Allreduce(local.data(), global.data(), (int)local.size(), MPI_DOUBLE, MPI_MIN, comm_));
   const bool nan_anywhere = global[nan_seen] < 0;
   const double v_max = -global[fastest];
