@@ -33,6 +33,12 @@ below). Each knob value is one run that differs from the reference in that knob 
 Every run goes to DIR/<knob>_<value> (the reference to DIR/reference); a run already complete
 there (summary.json with status completed and the same command) is not run again, so a
 sweep can be extended or resumed.
+--checkpoint-every S gives every run a checkpoint each S simulated seconds: a run stopped
+before its end (the machine needed, the session over) then continues from its newest
+checkpoint when the sweep is run again with the same command, bit-for-bit, instead of
+starting over, and its CPU time is that of all its parts (each checkpoint carries what was
+spent to reach it: summary.json cumulative_cpu_time_s; the work after the last checkpoint
+of a stopped part is redone, and counted once). For hour-long references.
 
 Measured over the window t >= --average-from, for each run:
   - time-mean pressure drop and its standard deviation (monitor.csv pressure_drop: the case
@@ -166,13 +172,27 @@ def _run_case(args, label, extra, started):
             os.rename(out, kept)
             print("  %-28s a completed run of another command is kept in %s" % (label, kept), flush=True)
     os.makedirs(out, exist_ok=True)
-    for path in (os.path.join(out, "case.opts"), summary_path, command_path):  # of a run that did not finish
-        if os.path.isfile(path):
-            os.remove(path)
-    print("  %-28s %s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)"), flush=True)
+    # A run of this command stopped after a checkpoint continues from it (--checkpoint-every).
+    started_path = os.path.join(out, "tradeoff_started.txt")
+    resume = False
+    if args.checkpoint_every > 0 and os.path.isfile(started_path) and glob.glob(os.path.join(out, "checkpoint_*.h5")):
+        with open(started_path) as f:
+            resume = f.read().strip() == text
+    if not resume:
+        stale = [os.path.join(out, n) for n in ("case.opts", "summary.json", "tradeoff_command.txt")]
+        for path in stale + glob.glob(os.path.join(out, "checkpoint_*.h5")):  # of a run that did not finish
+            if os.path.isfile(path):
+                os.remove(path)
+        with open(started_path, "w") as f:
+            f.write(text + "\n")
+    elif os.path.isfile(summary_path):
+        os.remove(summary_path)  # the stopped part's, if it wrote one
+    print("  %-28s %s%s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)",
+                            " (resumed from its newest checkpoint)" if resume else ""), flush=True)
     log_path = os.path.join(out, "tradeoff_log.txt")
-    with open(log_path, "w") as log:
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+    with open(log_path, "a" if resume else "w") as log:
+        process = subprocess.Popen(command + (["-restart", out] if resume else []), stdout=log,
+                                   stderr=subprocess.STDOUT)
         if started:
             while process.poll() is None and not os.path.isfile(os.path.join(out, "case.opts")):
                 time.sleep(0.5)
@@ -182,8 +202,14 @@ def _run_case(args, label, extra, started):
         # far less than the wall time; with --jobs > 1 the runs share the machine.
         _, status, usage = os.wait4(process.pid, 0)
         process.returncode = os.waitstatus_to_exitcode(status)
+    cpu = usage.ru_utime + usage.ru_stime
+    if resume and process.returncode == 0:
+        # The parts before this one, up to the checkpoint it continued from.
+        with open(summary_path) as f:
+            done = json.load(f)
+        cpu += done["cumulative_cpu_time_s"] - done["cpu_time_s"]
     with open(os.path.join(out, "tradeoff_cpu_s.txt"), "w") as f:
-        f.write("%r\n" % (usage.ru_utime + usage.ru_stime))
+        f.write("%r\n" % cpu)
     if process.returncode != 0:
         with open(log_path) as f:
             lines = [line for line in f.read().splitlines() if line.strip()]
@@ -249,7 +275,7 @@ def measure(out, args):
         summary = json.load(f)
     cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
-    m = dict(wall_time_s=summary["wall_time_s"], cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
+    m = dict(wall_time_s=summary.get("cumulative_wall_time_s", summary["wall_time_s"]), cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
     box, vertical = plotlib.scene_box(out), vertical_axis(out, args.vertical)
     heights = [h for _, h in bed_heights(out, args.vertical, args.average_from)]
@@ -324,6 +350,8 @@ def main():
                         help="runs at a time (default 1; more share the machine's cores, which slows each run's "
                              "CPU time a little through shared memory bandwidth)")
     parser.add_argument("--ranks", type=int, default=1)
+    parser.add_argument("--checkpoint-every", type=float, default=0.0,
+                        help="simulated seconds between checkpoints of every run (0: none): a stopped run resumes")
     parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"))
     parser.add_argument("--title", default=None)
     args = parser.parse_args()
@@ -333,6 +361,8 @@ def main():
     for text in args.option:
         parts = shlex.split(text)
         args.extra_options.append((parts[0], parts[1] if len(parts) > 1 else None))
+    if args.checkpoint_every > 0:
+        args.extra_options += [("-checkpoint_every", repr(args.checkpoint_every)), ("-checkpoint_keep", "2")]
     knobs = [parse_knob(k) for k in args.knob]
     # A combination: several knobs at one value each, in one run.
     combos = []

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <sys/resource.h>
 #include <sys/stat.h>
 
 namespace tsunagi {
@@ -102,6 +103,35 @@ PetscErrorCode checkInitialTimeStep(MPI_Comm comm, const RunSettings &settings, 
 
 namespace {
 
+// CPU seconds (user and system) this process has used since it started: set-up included.
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return (double)usage.ru_utime.tv_sec + 1e-6 * (double)usage.ru_utime.tv_usec + (double)usage.ru_stime.tv_sec +
+         1e-6 * (double)usage.ru_stime.tv_usec;
+}
+
+// What a run has cost, over all its ranks, carried across restarts: each checkpoint holds
+// the CPU and wall seconds spent to reach it (the runs before the restart up to the
+// checkpoint they were restarted from, and this run's since it started), so that a long
+// run continued in several parts reports what it cost in all (summary.json:
+// cumulative_cpu_time_s). Work done after a run's last checkpoint and lost when it was
+// stopped is not counted: it is redone by the restart, and counted there.
+struct RunCost {
+  double cpu_before = 0, wall_before = 0; // s, the parts before the restart
+  PetscLogDouble wall_start = 0;
+  PetscErrorCode now(MPI_Comm comm, double *cpu, double *wall) const {
+    PetscFunctionBeginUser;
+    double mine = processCpuSeconds();
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_SUM, comm));
+    PetscLogDouble t;
+    PetscCall(PetscTime(&t));
+    *cpu = mine;
+    *wall = (double)(t - wall_start);
+    PetscFunctionReturn(0);
+  }
+};
+
 // Where the loop stands between two steps: everything it needs to continue from a checkpoint.
 struct LoopState {
   double time = 0, dt = 0;
@@ -165,6 +195,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   PetscLogStage output_stage, checkpoint_stage;
   PetscFunctionBeginUser;
   PetscCall(PetscTime(&wall_start));
+  RunCost cost;
+  cost.wall_start = wall_start;
   PetscCall(logStage("Output", &output_stage));
   PetscCall(logStage("Checkpoint", &checkpoint_stage));
   const std::string dir = settings.output_dir;
@@ -202,6 +234,14 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(file.readValues("loop", &values, LoopState::kValues));
     double exact;
     PetscCall(file.readValue("exact", &exact));
+    bool has_cost;
+    PetscCall(file.has("cost", &has_cost)); // checkpoints before 2026-12-22 hold none
+    if (has_cost) {
+      std::vector<double> spent;
+      PetscCall(file.readValues("cost", &spent, 2));
+      cost.cpu_before = spent[0];
+      cost.wall_before = spent[1];
+    }
     PetscCall(file.popGroup());
     const LoopState saved = s;
     s.setValues(values);
@@ -267,6 +307,9 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(file.pushGroup("/run"));
     PetscCall(file.writeValues("loop", s.values()));
     PetscCall(file.writeValues("exact", {simulation.checkpointReady() ? 1.0 : 0.0}));
+    double cpu, wall;
+    PetscCall(cost.now(comm, &cpu, &wall));
+    PetscCall(file.writeValues("cost", {cost.cpu_before + cpu, cost.wall_before + wall}));
     PetscCall(file.popGroup());
     PetscCall(simulation.writeCheckpoint(file));
     PetscCall(file.commit());
@@ -359,6 +402,11 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   summary->set("checkpoints_written", checkpoints_written);
   if (!restart_path.empty()) summary->set("restarted_from", restart_path);
   summary->set("wall_time_s", (double)(wall_end - wall_start));
+  double cpu, wall;
+  PetscCall(cost.now(comm, &cpu, &wall));
+  summary->set("cpu_time_s", cpu); // this run's, all ranks, set-up included
+  summary->set("cumulative_cpu_time_s", cost.cpu_before + cpu);   // with the parts before a restart
+  summary->set("cumulative_wall_time_s", cost.wall_before + wall); // the run loops' wall time, likewise
   meter.sample(simulation.memoryUse());
   PetscCall(meter.report(comm, summary));
   PetscCall(simulation.finish(summary));

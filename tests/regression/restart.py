@@ -10,7 +10,9 @@ The restarted run's last field and particle outputs must equal the straight run'
 value, bit for bit, and its monitor.csv must be the straight run's, byte for byte (the
 first run's rows up to the checkpoint, then the restarted run's). The jet bed also on
 2 ranks, and its 2-rank checkpoint restarted on 1 rank (then the particles are summed in
-another order: agreement to a round-off tolerance, see below).
+another order: agreement to a round-off tolerance, see below). Each restart also carries
+the run's cost: the checkpoint holds the CPU and wall seconds spent to reach it, and the
+restarted run's summary.json adds them to its own (cumulative_cpu_time_s).
 
 Crash: the jet bed with a checkpoint every 20 steps is killed (SIGKILL) while it writes one
 (its .tmp file exists); the newest complete checkpoint must restart and reach the straight
@@ -19,6 +21,7 @@ run's state bit-for-bit, and the unfinished .tmp must not be taken for a checkpo
 Refusals: a missing checkpoint, a folder without one, and a checkpoint of another grid.
 """
 import glob
+import json
 import os
 import signal
 import subprocess
@@ -73,6 +76,31 @@ def same_text(path_a, path_b):
         return a.read() == b.read()
 
 
+def read_summary(folder):
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f)
+
+
+def check_cost(checks, name, straight, first, checkpoint, restarted):
+    """The run's cost carried across the restart: the checkpoint holds the CPU and wall
+    seconds (all ranks) spent to reach it, and the restarted run's cumulative figures are
+    its own plus those; a run without a restart reports its own."""
+    with h5py.File(checkpoint, "r") as f:
+        stored = np.array(f["run/cost"])  # the count, then the CPU and wall seconds
+    cpu, wall = float(stored[1]), float(stored[2])
+    print("  %s: cost at the checkpoint %.3f CPU s, %.3f wall s; first run %.3f CPU s; restarted run %.3f CPU s, "
+          "cumulative %.3f" % (name, cpu, wall, first["cpu_time_s"], restarted["cpu_time_s"],
+                              restarted["cumulative_cpu_time_s"]))
+    checks.less(name + ": straight run, |cumulative CPU - own CPU| (s)",
+                abs(straight["cumulative_cpu_time_s"] - straight["cpu_time_s"]), 1e-12)
+    checks.at_least(name + ": checkpoint's CPU seconds within (0, the first run's]",
+                    float(0 < cpu <= first["cpu_time_s"] and 0 < wall <= first["cumulative_wall_time_s"]), 1)
+    checks.less(name + ": restarted run, |cumulative CPU - own - checkpoint's| (s)",
+                abs(restarted["cumulative_cpu_time_s"] - restarted["cpu_time_s"] - cpu), 1e-9 * (1 + cpu))
+    checks.less(name + ": restarted run, |cumulative wall - own loop's - checkpoint's| (s)",
+                abs(restarted["cumulative_wall_time_s"] - restarted["wall_time_s"] - wall), 0.05 + 0.01 * wall)
+
+
 def restart_case(args, checks, name, options, steps, ranks=None, datasets=8, contacts_elsewhere=False):
     """Straight run of `steps` against half, checkpoint, restart, half. With
     contacts_elsewhere, the checkpoint is also restarted into another folder before the
@@ -87,8 +115,10 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8, con
         return straight, first
     if contacts_elsewhere:  # while the first run's last output is that of the checkpoint's step
         contacts_after_restart_elsewhere(args, checks, name, options, first, half, ranks)
+    first_summary = read_summary(first)
     common.run_tsunagi(args.tsunagi, args.work, name + "_restarted",
                        options + [("-max_steps", steps), ("-restart", first)], ranks=ranks, fresh=False)
+    check_cost(checks, name, read_summary(straight), first_summary, checkpoint, read_summary(first))
     differ, compared = differing_values(straight, first)
     checks.at_least(name + ": datasets compared", compared, datasets)
     checks.less(name + ": values that differ from the straight run", differ, 1)

@@ -32,10 +32,15 @@
    equals the mean over the window's particle outputs of the 95th percentile of the
    centres' heights plus the mean radius, computed here from the files (within half a unit
    of the 4th decimal the tool prints).
+6. tools/tradeoff.py --checkpoint-every: a sweep killed during its reference and run again
+   resumes the reference from its newest checkpoint, with the uninterrupted result (monitor.csv
+   byte for byte) and the CPU time of both parts (resumed_sweep).
 """
 import csv
+import glob
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -214,7 +219,61 @@ def main():
         worst = max(worst, abs(float(text) - series[inside, 1].mean()) / 0.5e-4)
     checks.less("tradeoff_windows.py: window means against the files, in half units of the printed 4th decimal",
                 worst, 1.0)
+    resumed_sweep(args, checks)
     return checks.finish("Scene cost and trade-off tool", started)
+
+
+def resumed_sweep(args, checks):
+    """6. tools/tradeoff.py --checkpoint-every: a sweep killed during its reference (SIGKILL
+    to the whole process group, after the reference's first checkpoint) and run again with
+    the same command resumes the reference from its newest checkpoint; the result is the
+    uninterrupted sweep's, byte for byte in monitor.csv, and its CPU time is the part after
+    the restart plus what the checkpoint says was spent to reach it."""
+    base = [sys.executable, TRADEOFF, EXAMPLE, "--end-time", "0.04", "--average-from", "0.02", "--option",
+            "-output_every 0.004", "--option", "-monitor_every 0.001", "--tsunagi", args.tsunagi,
+            "--checkpoint-every", "0.01"]
+    straight = os.path.join(args.work, "tradeoff_straight")
+    killed = os.path.join(args.work, "tradeoff_killed")
+    result = subprocess.run(base + ["--work", straight], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    checks.less("tradeoff.py --checkpoint-every, uninterrupted: exit status", result.returncode, 0.5)
+    process = subprocess.Popen(base + ["--work", killed], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                               start_new_session=True)
+    reference = os.path.join(killed, "reference")
+    deadline = time.time() + 300
+    while process.poll() is None and time.time() < deadline and not glob.glob(
+            os.path.join(reference, "checkpoint_*.h5")):
+        time.sleep(0.05)
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    stopped_early = not os.path.isfile(os.path.join(reference, "tradeoff_command.txt"))
+    checks.less("the sweep was killed before its reference finished (0 = it was)", 0.0 if stopped_early else 1.0, 0.5)
+    newest = sorted(glob.glob(os.path.join(reference, "checkpoint_*.h5")))
+    spent = 0.0
+    if newest:
+        with h5py.File(newest[-1], "r") as f:
+            spent = float(np.array(f["run/cost"])[1])
+    result = subprocess.run(base + ["--work", killed], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    print("\n".join("    " + line for line in result.stdout.splitlines()[:3]))
+    checks.less("tradeoff.py run again: exit status", result.returncode, 0.5)
+    checks.less("the reference resumed from its newest checkpoint (0 = it says so)",
+                0.0 if "resumed from its newest checkpoint" in result.stdout else 1.0, 0.5)
+    same = os.path.isfile(os.path.join(reference, "monitor.csv")) and open(
+        os.path.join(reference, "monitor.csv"), "rb").read() == open(
+            os.path.join(straight, "reference", "monitor.csv"), "rb").read()
+    checks.less("resumed reference's monitor.csv against the uninterrupted one's (0 = identical)",
+                0.0 if same else 1.0, 0.5)
+    if os.path.isfile(os.path.join(reference, "tradeoff_cpu_s.txt")):
+        cpu = float(open(os.path.join(reference, "tradeoff_cpu_s.txt")).read())
+        own = summary(reference)["cpu_time_s"]
+        print("    resumed reference: %.3f CPU s in all, %.3f at the checkpoint, %.3f after it" % (cpu, spent, own))
+        # The operating system's count of the part after the restart is its own count plus
+        # the process's start and exit (well below a second here).
+        checks.at_least("resumed reference: CPU time - the checkpoint's - its last part's own, not below 0 (s)",
+                        cpu - spent - own, -1e-6)
+        checks.less("resumed reference: CPU time - the checkpoint's - its last part's own, below 2 (s)",
+                    cpu - spent - own, 2.0)
+        checks.at_least("the checkpoint's CPU seconds (s)", spent, 1e-3)
 
 
 if __name__ == "__main__":
