@@ -6,6 +6,11 @@
 #        limits (-coupling_interval 0), so that a softer contact lengthens the DEM step;
 #   bed  the uniform-inflow 3D bubbling bed of benchmarks/tradeoff/bubbling_bed_3d.opts
 #        (20,100 spheres of 1.5 mm, reference modulus 5e7 Pa).
+#   bed_glass  the same bed with the modulus of glass, 6e10 Pa: issue 7's reference at the
+#        real spring constant, its stiffness knob a fraction of that (0.001: about the bed's
+#        5e7). About 10 h of CPU for the reference: its runs checkpoint every 0.05 s and a
+#        stopped one resumes when the script is run again (tradeoff.py --checkpoint-every).
+#        Into WORKDIR/bed_glass; knobs KNOBS_GLASS, combinations COMBINE_GLASS.
 # The jet bed runs 3 s of simulated time, averaged from 1 s; the bubbling bed 7 s, averaged
 # from 3 s (its height is still rising until about 3 s: a window from 1 s measured a
 # transient, benchmarks/README.md). One knob at a time (KNOBS_JET, KNOBS_BED below, or from
@@ -17,7 +22,8 @@
 # environment: CASES ["jet bed"], RANKS [1], JOBS [1] (runs at a time), END_TIME [3],
 #              AVERAGE_FROM [1] (the jet's), END_TIME_BED [7], AVERAGE_FROM_BED [3],
 #              KNOBS_JET, KNOBS_BED (space-separated NAME=v1,v2 items),
-#              COMBINE_BED (combinations, separated by ';', each space-separated NAME=v), TSUNAGI
+#              COMBINE_BED (combinations, separated by ';', each space-separated NAME=v), TSUNAGI,
+#              KNOBS_GLASS, COMBINE_GLASS
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -32,6 +38,8 @@ TSUNAGI=${TSUNAGI:-$ROOT/build/app/tsunagi}
 KNOBS_JET=${KNOBS_JET:-"stiffness=0.1,0.01,0.001 grid=0.67,1.5 interval=20,100 rtol=1e-6,1e-4 projection=pcm,gaussian"}
 KNOBS_BED=${KNOBS_BED:-"seed=2 stiffness=0.1,0.01,0.001 rtol=1e-4"}
 COMBINE_BED=${COMBINE_BED:-"stiffness=0.01 cfl=0.9;stiffness=0.001 cfl=0.9"}
+KNOBS_GLASS=${KNOBS_GLASS:-"stiffness=0.001,0.0001"}
+COMBINE_GLASS=${COMBINE_GLASS:-"stiffness=0.001 cfl=0.9;stiffness=0.0001 cfl=0.9"}
 JOBS=${JOBS:-1}
 # shellcheck disable=SC1091
 . "$ROOT/tools/mpi_env.sh"
@@ -52,6 +60,13 @@ for c in $CASES; do
         --tsunagi "$TSUNAGI" \
         --option "-output_every 0.02" \
         --title "3D bubbling bed, 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
-    *) echo "unknown case $c (jet, bed)"; exit 2 ;;
+    bed_glass)
+      mapfile -t knobs < <(knob_args "$KNOBS_GLASS"; combine_args "$COMBINE_GLASS")
+      /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$HERE/bubbling_bed_3d.opts" --work "$W/bed_glass" \
+        --end-time "$END_TIME_BED" --average-from "$AVERAGE_FROM_BED" --ranks "$RANKS" --jobs "$JOBS" \
+        --tsunagi "$TSUNAGI" --checkpoint-every 0.05 \
+        --option "-dem_young 6e10" --option "-output_every 0.02" \
+        --title "3D bubbling bed of glass (E = 60 GPa), 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
+    *) echo "unknown case $c (jet, bed, bed_glass)"; exit 2 ;;
   esac
 done
