@@ -83,13 +83,25 @@ inline InterpolationStencil stencilAt(const StaggeredLattice &l, const double x[
 
 // Calls f(i, j, k, weight) for the 8 (2D: 4) nodes of the stencil with their trilinear
 // weights (summing to one).
+// A node of weight 0 is skipped: at a clamped edge it may lie outside the field's array.
+// The loops have constant bounds (the compiler unrolls them): this runs several times per
+// particle at every gas step.
 template <class F> inline void forEachStencilNode(const InterpolationStencil &st, F &&f) {
-  const int corners = st.dim == 3 ? 8 : 4;
-  for (int c = 0; c < corners; ++c) {
-    const int o[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-    double w = 1;
-    for (int a = 0; a < st.dim; ++a) w *= o[a] ? st.frac[a] : 1.0 - st.frac[a];
-    if (w != 0.0) f(st.base[0] + o[0], st.base[1] + o[1], st.dim == 3 ? st.base[2] + o[2] : 0, w);
+  const double wx[2] = {1.0 - st.frac[0], st.frac[0]}, wy[2] = {1.0 - st.frac[1], st.frac[1]};
+  if (st.dim == 3) {
+    const double wz[2] = {1.0 - st.frac[2], st.frac[2]};
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+          const double w = wx[a] * wy[b] * wz[c];
+          if (w != 0.0) f(st.base[0] + a, st.base[1] + b, st.base[2] + c, w);
+        }
+  } else {
+    for (int b = 0; b < 2; ++b)
+      for (int a = 0; a < 2; ++a) {
+        const double w = wx[a] * wy[b];
+        if (w != 0.0) f(st.base[0] + a, st.base[1] + b, 0, w);
+      }
   }
 }
 
