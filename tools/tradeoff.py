@@ -275,7 +275,8 @@ def measure(out, args):
         summary = json.load(f)
     cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
-    m = dict(wall_time_s=summary.get("cumulative_wall_time_s", summary["wall_time_s"]), cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
+    wall = summary.get("cumulative_wall_time_s", summary["wall_time_s"])  # all the parts of a resumed run
+    m = dict(wall_time_s=wall, cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
     box, vertical = plotlib.scene_box(out), vertical_axis(out, args.vertical)
     heights = [h for _, h in bed_heights(out, args.vertical, args.average_from)]
