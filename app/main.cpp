@@ -324,7 +324,10 @@ public:
   }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return solver_.writeCheckpoint(file); }
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
-    return solver_.readCheckpoint(file, continue_series);
+    PetscFunctionBeginUser;
+    PetscCall(solver_.readCheckpoint(file, continue_series));
+    dem_steps_before_ = solver_.demSteps(); // the solver's count goes on from the checkpoint
+    PetscFunctionReturn(0);
   }
   bool checkpointReady() const override { return solver_.checkpointReady(); }
   std::string progressNote() const override {
@@ -344,8 +347,10 @@ public:
     PetscCall(solver_.dem().diagnostics(&d));
     PetscCall(solver_.diagnostics(&c));
     JsonObject coupled;
-    coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", solver_.demSteps())
-        .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)solver_.demSteps() / (double)clock_.steps : 0.0)
+    // This run's steps, both (after a restart the solver's DEM count includes the runs before).
+    const PetscInt dem_steps = solver_.demSteps() - dem_steps_before_;
+    coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", dem_steps)
+        .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)dem_steps / (double)clock_.steps : 0.0)
         .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
         .set("output_wall_time_s", output_time_)
@@ -361,7 +366,8 @@ private:
   coupling::CoupledSolver solver_;
   std::string dir_;
   StepClock clock_;
-  double output_time_ = 0; // s, in writeFields
+  double output_time_ = 0;       // s, in writeFields
+  PetscInt dem_steps_before_ = 0; // DEM steps of the runs before a restart
 };
 
 PetscErrorCode run() {

@@ -118,7 +118,14 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8, con
     first_summary = read_summary(first)
     common.run_tsunagi(args.tsunagi, args.work, name + "_restarted",
                        options + [("-max_steps", steps), ("-restart", first)], ranks=ranks, fresh=False)
-    check_cost(checks, name, read_summary(straight), first_summary, checkpoint, read_summary(first))
+    restarted_summary = read_summary(first)
+    check_cost(checks, name, read_summary(straight), first_summary, checkpoint, restarted_summary)
+    if "coupled" in first_summary:
+        # Each part reports its own gas and DEM steps: the two parts add up to the straight run.
+        whole = read_summary(straight)["coupled"]
+        for count in ("gas_steps", "dem_steps"):
+            parts = first_summary["coupled"][count] + restarted_summary["coupled"][count]
+            checks.less("%s: %s of the two parts - the straight run's" % (name, count), abs(parts - whole[count]), 0.5)
     differ, compared = differing_values(straight, first)
     checks.at_least(name + ": datasets compared", compared, datasets)
     checks.less(name + ": values that differ from the straight run", differ, 1)
