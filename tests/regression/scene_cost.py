@@ -40,6 +40,7 @@ import csv
 import glob
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -234,6 +235,8 @@ def resumed_sweep(args, checks):
             "--checkpoint-every", "0.01"]
     straight = os.path.join(args.work, "tradeoff_straight")
     killed = os.path.join(args.work, "tradeoff_killed")
+    for folder in (straight, killed):  # a sweep complete from an earlier test run would not be run again
+        shutil.rmtree(folder, ignore_errors=True)
     result = subprocess.run(base + ["--work", straight], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     checks.less("tradeoff.py --checkpoint-every, uninterrupted: exit status", result.returncode, 0.5)
     process = subprocess.Popen(base + ["--work", killed], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
