@@ -1002,13 +1002,22 @@ PetscErrorCode DemSolver::migrateAndSort() {
   PetscInt before, after;
   PetscCall(store_.globalCount(&before));
   set_.resizeGhosts(0);
-  PetscCall(store_.writeFrom(set_));
-  PetscCall(store_.migrate(*decomposition_));
-  PetscCall(store_.globalCount(&after));
-  PetscCheck(after == before, comm_, PETSC_ERR_PLIB, "Particle migration lost particles: %d before, %d after",
-             (int)before, (int)after);
+  PetscMPIInt ranks;
+  PetscCallMPI(MPI_Comm_size(comm_, &ranks));
+  // On one rank every particle stays where it is: the round trip through the swarm (two
+  // copies of every field and DMSwarm's migration) would leave the set as it was. It cost
+  // about 3 % of a softened coupled bed, whose list is rebuilt every 20 steps.
+  if (ranks > 1) {
+    PetscCall(store_.writeFrom(set_));
+    PetscCall(store_.migrate(*decomposition_));
+    PetscCall(store_.globalCount(&after));
+    PetscCheck(after == before, comm_, PETSC_ERR_PLIB, "Particle migration lost particles: %d before, %d after",
+               (int)before, (int)after);
+    PetscCall(store_.readInto(&set_));
+  } else {
+    after = set_.local;
+  }
   particle_count_ = after;
-  PetscCall(store_.readInto(&set_));
   sortByCell();
   PetscFunctionReturn(0);
 }
