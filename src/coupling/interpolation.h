@@ -119,9 +119,7 @@ template <class Value> inline double interpolateAt(const InterpolationStencil &s
 
 // The interpolated value of a field given by value(i, j, k) at the lattice nodes.
 template <class Value> inline double interpolate(const StaggeredLattice &l, const double x[3], Value &&value) {
-  double sum = 0;
-  forEachInterpolationNode(l, x, [&](int i, int j, int k, double w) { sum += w * value(i, j, k); });
-  return sum;
+  return interpolateAt(stencilAt(l, x), value);
 }
 
 } // namespace tsunagi::coupling
