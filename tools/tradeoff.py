@@ -178,15 +178,14 @@ def _run_case(args, label, extra, started):
     if args.checkpoint_every > 0 and os.path.isfile(started_path) and glob.glob(os.path.join(out, "checkpoint_*.h5")):
         with open(started_path) as f:
             resume = f.read().strip() == text
+    stale = [summary_path, command_path]  # of a run that did not finish (a stopped part's, when resuming)
     if not resume:
-        stale = [os.path.join(out, n) for n in ("case.opts", "summary.json", "tradeoff_command.txt")]
-        for path in stale + glob.glob(os.path.join(out, "checkpoint_*.h5")):  # of a run that did not finish
-            if os.path.isfile(path):
-                os.remove(path)
+        stale += [os.path.join(out, "case.opts")] + glob.glob(os.path.join(out, "checkpoint_*.h5"))
         with open(started_path, "w") as f:
             f.write(text + "\n")
-    elif os.path.isfile(summary_path):
-        os.remove(summary_path)  # the stopped part's, if it wrote one
+    for path in stale:
+        if os.path.isfile(path):
+            os.remove(path)
     print("  %-28s %s%s" % (label, " ".join("%s %s" % (n, v or "") for n, v in extra) or "(reference)",
                             " (resumed from its newest checkpoint)" if resume else ""), flush=True)
     log_path = os.path.join(out, "tradeoff_log.txt")

@@ -8,9 +8,9 @@ that tools/tradeoff.py averages?
 For each run folder (a tsunagi output folder with particle outputs), the mean over the
 particle outputs in each window [a, b] (s) of the bed height as tools/tradeoff.py measures
 it (tradeoff.bed_heights: the height below which 95 % of the particles' centres lie, plus
-their mean radius, above the bottom of the box). A bed whose height moves from one window to the next is not
-yet at steady state over the earlier ones (benchmarks/README.md: the bubbling bed rises
-until about 3 s). Prints a table (Markdown with --markdown).
+their mean radius, above the bottom of the box). A bed whose height moves from one window
+to the next is not yet at steady state over the earlier ones (benchmarks/README.md: the
+bubbling bed rises until about 3 s). Prints a table (Markdown with --markdown).
 """
 import argparse
 import os
