@@ -361,6 +361,9 @@ def main():
     for text in args.option:
         parts = shlex.split(text)
         args.extra_options.append((parts[0], parts[1] if len(parts) > 1 else None))
+    if not args.checkpoint_every >= 0:
+        raise SystemExit("--checkpoint-every %g: give the simulated seconds between checkpoints (> 0), or 0 for none"
+                         % args.checkpoint_every)
     if args.checkpoint_every > 0:
         args.extra_options += [("-checkpoint_every", repr(args.checkpoint_every)), ("-checkpoint_keep", "2")]
     knobs = [parse_knob(k) for k in args.knob]
