@@ -234,6 +234,7 @@ public:
         .set("particle_steps_per_s",
              clock_.seconds > 0 ? (double)d.particles * (double)clock_.steps / clock_.seconds : 0.0)
         .set("neighbor_list_builds", dem_.listBuilds()).set("mean_skin_m", dem_.meanSkin())
+        .set("pair_kernel", dem_.pairKernel())
         .set("stiffness_scale", dem_.stiffnessScale()).set("contact_time_factor", dem_.contactTimeFactor())
         .set("original_particles", d.original_particles);
     summary->set("particles", particles);
@@ -355,6 +356,7 @@ public:
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
         .set("output_wall_time_s", output_time_)
         .set("neighbor_list_builds", solver_.dem().listBuilds()).set("mean_skin_m", solver_.dem().meanSkin())
+        .set("pair_kernel", solver_.dem().pairKernel())
         .set("stiffness_scale", solver_.dem().stiffnessScale())
         .set("contact_time_factor", solver_.dem().contactTimeFactor())
         .set("original_particles", d.original_particles);

@@ -24,6 +24,21 @@ inline void cross(const double a[3], const double b[3], double c[3]) {
   c[1] = a[2] * b[0] - a[0] * b[2];
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
+
+// The velocity of o's contact point relative to p's, in the tangent plane of the unit
+// normal n (from p to o): v_rel = u_o - (v_p + r_p ω_p × n), v_t = v_rel - (v_rel·n) n,
+// with u_o the velocity of o's contact point (a particle's v_o - r_o ω_o × n: the levers end
+// at one point, so the pair's torques balance).
+[[gnu::always_inline]] inline void tangentialSlip(const double u_o[3], const double v_p[3], const double w_p[3],
+                                                  double r_p, const double n[3], double v_t[3]) {
+  double wp_x_n[3], v_rel[3], along = 0;
+  cross(w_p, n, wp_x_n);
+  for (int c = 0; c < 3; ++c) {
+    v_rel[c] = u_o[c] - (v_p[c] + r_p * wp_x_n[c]);
+    along += v_rel[c] * n[c];
+  }
+  for (int c = 0; c < 3; ++c) v_t[c] = v_rel[c] - along * n[c];
+}
 } // namespace
 
 PairModuli PairModuli::of(const std::vector<Material> &materials, double wall_young, double wall_poisson) {
@@ -323,6 +338,14 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             "(default: with -dem_shear_rate; a fully periodic box)",
                             &stress));
   stress_ = stress == PETSC_TRUE;
+  std::string pair_kernel;
+  PetscCall(options.getChoice("-dem_pair_kernel", "batched", {"batched", "scalar"},
+                              "how the particle-particle contact forces are computed: in batches, by a loop that "
+                              "vectorizes (batched; used for the normal laws with or without Mindlin friction, and "
+                              "scalar where cohesion, liquid bridges, rolling resistance or -dem_stress is on), or "
+                              "one contact at a time (scalar). Both give the same forces to round-off",
+                              &pair_kernel));
+  batched_pairs_ = pair_kernel == "batched";
   PetscBool hold = PETSC_FALSE;
   PetscCall(options.getBool("-dem_hold_particles", hold,
                             "the particles stay where they are with zero velocity (a fixed bed, e.g. for the "
@@ -1252,17 +1275,10 @@ template <class NormalLaw>
   auto v = [&](PetscInt b, int c) { return hot[kHot * b + kHotV + c]; };
   const bool wall = o < 0;
   if (tangential_) {
-    // Velocity of o's contact point relative to p's, v + ω × (lever along ±n), in the
-    // tangent plane. The levers end at one point, so the pair's torques balance.
-    double wp_x_n[3], wo_x_n[3] = {0, 0, 0}, v_rel[3], v_t[3], f_o[3], n_x_f[3], along = 0;
-    cross(&hot[kHot * p + kHotW], n, wp_x_n);
+    double wo_x_n[3] = {0, 0, 0}, u_o[3], v_t[3], f_o[3], n_x_f[3];
     if (!wall) cross(&hot[kHot * o + kHotW], n, wo_x_n);
-    for (int c = 0; c < 3; ++c) {
-      const double v_o = wall ? (wall_motion ? wall_motion[c] : 0.0) : v(o, c) - ro * wo_x_n[c];
-      v_rel[c] = v_o - (v(p, c) + rp * wp_x_n[c]);
-      along += v_rel[c] * n[c];
-    }
-    for (int c = 0; c < 3; ++c) v_t[c] = v_rel[c] - along * n[c];
+    for (int c = 0; c < 3; ++c) u_o[c] = wall ? (wall_motion ? wall_motion[c] : 0.0) : v(o, c) - ro * wo_x_n[c];
+    tangentialSlip(u_o, &hot[kHot * p + kHotV], &hot[kHot * p + kHotW], rp, n, v_t);
     tangential_->force(pair, overlap, f_n, n, v_t, dt, state, f_o);
     // f_o acts on o at -ro n, -f_o on p at +rp n: torques lever × force.
     cross(n, f_o, n_x_f);
@@ -1299,26 +1315,23 @@ template <class NormalLaw>
   }
 }
 
-template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss, double range) {
+template <bool kWholeRecords, class Found, class Miss>
+void DemSolver::forEachPairInRange(Found &&found, Miss &&miss, double range) {
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int end_of_list = (int)neighbors_.partners.size();
   const bool accumulating = acc_.size() == kAcc * (size_t)set_.total();
   constexpr int kPrefetchAhead = 8;
-  // Each row in chunks, in stages: the distance test of every candidate, then the normal
-  // and overlap of the pairs found, then the visits. The test's outcome is then no branch
-  // the processor often mispredicts, and the roots and divisions of the normals overlap
-  // in a short loop instead of waiting in the visit's chain. 3.5 % of a step (issue 3);
-  // staging the normal force as well was slower (it lost the roots the friction shares).
-  constexpr int kChunk = 32;
-  int touching[kChunk];
-  double distance2[kChunk], overlaps[kChunk], normals[kChunk][3];
+  // Each row in chunks: the distance test of every candidate first, with no branch the
+  // processor often mispredicts, then the misses, then the pairs found.
+  int touching[kPairChunk];
+  double distance2[kPairChunk];
   for (PetscInt i = 0; i < set_.local; ++i) {
     const double *xi = &hot[kHot * i + kHotX];
     const double r_i = hot[kHot * i + kHotR];
-    for (int chunk = offsets[i]; chunk < offsets[i + 1]; chunk += kChunk) {
-      const int chunk_end = std::min(chunk + kChunk, offsets[i + 1]);
-      int found = 0;
+    for (int chunk = offsets[i]; chunk < offsets[i + 1]; chunk += kPairChunk) {
+      const int chunk_end = std::min(chunk + kPairChunk, offsets[i + 1]);
+      int count = 0;
       for (int q = chunk; q < chunk_end; ++q) {
         const PetscInt j = partners[q];
         // The partners' records lie scattered over a few cell layers: ask for one a few
@@ -1326,31 +1339,50 @@ template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&vi
         if (q + kPrefetchAhead < end_of_list) {
           const size_t ahead = (size_t)partners[q + kPrefetchAhead];
           __builtin_prefetch(&hot[kHot * ahead]);
-          __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
-          if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
+          if (kWholeRecords) {
+            __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
+            if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
+          }
         }
         const double *xj = &hot[kHot * j + kHotX];
         const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
         const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         const double reach = r_i + hot[kHot * j + kHotR] + range;
-        touching[found] = q;
-        distance2[found] = d2;
-        found += !(d2 >= reach * reach); // no branch: a miss is overwritten by the next (NaN: a pair)
+        touching[count] = q;
+        distance2[count] = d2;
+        count += !(d2 >= reach * reach); // no branch: a miss is overwritten by the next (NaN: a pair)
       }
       // The misses (their histories released), then the pairs found, in list order.
       for (int q = chunk, next = 0; q < chunk_end; ++q) {
-        if (next < found && touching[next] == q) ++next;
+        if (next < count && touching[next] == q) ++next;
         else miss(i, partners[q], q);
       }
-      for (int t = 0; t < found; ++t) {
-        const double *xj = &hot[kHot * partners[touching[t]] + kHotX];
-        const double distance = std::sqrt(distance2[t]), inverse = 1.0 / distance;
-        for (int c = 0; c < 3; ++c) normals[t][c] = (xj[c] - xi[c]) * inverse; // from i to j
-        overlaps[t] = r_i + hot[kHot * partners[touching[t]] + kHotR] - distance; // < 0: a gap within range
-      }
-      for (int t = 0; t < found; ++t) visit(i, partners[touching[t]], touching[t], normals[t], overlaps[t]);
+      found(i, touching, distance2, count);
     }
   }
+}
+
+template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss, double range) {
+  const double *hot = hot_.data();
+  const int *partners = neighbors_.partners.data();
+  // The normals and overlaps of a chunk's pairs, then their visits: the roots and divisions
+  // then overlap in a short loop instead of waiting in the visit's chain. 3.5 % of a step
+  // (issue 3); staging the normal force as well was slower (it lost the roots the friction
+  // shares).
+  double overlaps[kPairChunk], normals[kPairChunk][3];
+  auto found = [&](PetscInt i, const int *touching, const double *distance2, int count)
+                   __attribute__((always_inline)) {
+    const double *xi = &hot[kHot * i + kHotX];
+    const double r_i = hot[kHot * i + kHotR];
+    for (int t = 0; t < count; ++t) {
+      const double *xj = &hot[kHot * partners[touching[t]] + kHotX];
+      const double distance = std::sqrt(distance2[t]), inverse = 1.0 / distance;
+      for (int c = 0; c < 3; ++c) normals[t][c] = (xj[c] - xi[c]) * inverse; // from i to j
+      overlaps[t] = r_i + hot[kHot * partners[touching[t]] + kHotR] - distance; // < 0: a gap within range
+    }
+    for (int t = 0; t < count; ++t) visit(i, partners[touching[t]], touching[t], normals[t], overlaps[t]);
+  };
+  forEachPairInRange<true>(found, miss, range);
 }
 
 template <class Shape, class Visit, class Miss>
@@ -1367,6 +1399,11 @@ void DemSolver::forEachWallContact(const std::vector<Shape> &walls, const std::v
 }
 
 template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, double dt) {
+  if (batchedPairs()) {
+    if (tangential_) batchedPairForces<NormalLaw, true>(law, dt);
+    else batchedPairForces<NormalLaw, false>(law, dt);
+    return;
+  }
   // The partner's data from one record (hot_) and its forces into one (acc_): a partner
   // costs two cache lines to read and one to write, not one per array.
   const double *hot = hot_.data();
@@ -1389,6 +1426,10 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       if (!bridgeAcrossGap(i, j, (size_t)q, normal, overlap)) pair_history_.release((size_t)q, W);
       return;
     }
+    if (!(overlap > 0) && !cohesion) { // touching at a point (overlap 0), or NaN: no force
+      if (friction) pair_history_.release((size_t)q, W);
+      return;
+    }
     if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
       const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
       ContactPair gap_pair;
@@ -1407,12 +1448,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     const double r_i = hi[kHotR], r_j = hj[kHotR];
     // Local to the contact: the compiler then knows the force stores do not touch it, and
     // keeps its fields (and their roots) in registers across the models.
-    ContactPair pair;
-    pair.radius = r_i * r_j / (r_i + r_j);
-    pair.mass = hi[kHotM] * hj[kHotM] / (hi[kHotM] + hj[kHotM]);
-    const PetscInt s_ij = (PetscInt)hi[kHotSpecies] * S + (PetscInt)hj[kHotSpecies];
-    pair.young = young[s_ij];
-    pair.shear = shear[s_ij];
+    const ContactPair pair = recordPair(hot, kHot * i, kHot * j, S, young, shear);
     const double f = law.force(pair, overlap, approach);
     // The attraction acts along the normal only: friction and rolling resistance below see
     // the repulsive force f (no adhesion-enhanced Coulomb limit), with a rescaled attraction
@@ -1461,6 +1497,194 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   }
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
+}
+
+template <class Index>
+[[gnu::always_inline]] inline ContactPair DemSolver::recordPair(const double *hot, Index a, Index b, PetscInt species,
+                                                               const double *young, const double *shear) {
+  ContactPair pair;
+  const double r_a = hot[a + kHotR], r_b = hot[b + kHotR], m_a = hot[a + kHotM], m_b = hot[b + kHotM];
+  pair.radius = r_a * r_b / (r_a + r_b);
+  pair.mass = m_a * m_b / (m_a + m_b);
+  const PetscInt s_ab = (PetscInt)hot[a + kHotSpecies] * species + (PetscInt)hot[b + kHotSpecies];
+  pair.young = young[s_ab];
+  pair.shear = shear[s_ab];
+  return pair;
+}
+
+// The contacts of one batch, one entry each, in list order: the pairs the distance test
+// found (particles i and j, list index q, squared distance), then what the kernel computed
+// for them (the force on j, the torques on i and j, the overlap relative to the smaller
+// radius; whether they touch).
+struct DemSolver::ContactBatch {
+  // 1024 contacts, about 125 kB: within the second-level cache. Larger batches measured
+  // faster on the dem_settle bed of 10,000 (2000 steps: 2.67 s at 128 contacts, 2.65 s at
+  // 256, 2.54 s at 1024), the loop's start and end paid less often.
+  static constexpr int kCapacity = 1024;
+  static constexpr int kLanes = 8; // doubles in an AVX-512 vector; kCapacity is a multiple
+  int size = 0;
+  int first[kCapacity], second[kCapacity], slot[kCapacity];
+  double distance2[kCapacity];
+  double force_j[3][kCapacity], torque_i[3][kCapacity], torque_j[3][kCapacity], relative_overlap[kCapacity];
+  double spring[3][kCapacity];
+  bool touching[kCapacity];
+};
+
+DemSolver::DemSolver() = default;
+DemSolver::~DemSolver() = default;
+
+template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(const NormalLaw &law, double dt) {
+  const int *partners = neighbors_.partners.data();
+  if (!contact_batch_) contact_batch_ = std::make_unique<ContactBatch>();
+  ContactBatch &batch = *contact_batch_;
+  batch.size = 0;
+  auto found = [&](PetscInt i, const int *touching, const double *distance2, int count)
+                   __attribute__((always_inline)) {
+    if (batch.size + count > ContactBatch::kCapacity) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
+    for (int t = 0; t < count; ++t) {
+      const int b = batch.size + t, j = partners[touching[t]];
+      batch.first[b] = (int)i;
+      batch.second[b] = j;
+      batch.slot[b] = touching[t];
+      batch.distance2[b] = distance2[t];
+    }
+    batch.size += count;
+  };
+  auto miss = [&](PetscInt, PetscInt, int q) { pair_history_.release((size_t)q, kFriction ? kSpring : 0); };
+  // Only the positions and radii prefetched: the kernel reads the rest of the records up
+  // to a batch later, too late for a prefetch now (2 % faster without).
+  forEachPairInRange<false>(found, miss, 0.0);
+  if (batch.size > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
+}
+
+template <class NormalLaw, bool kFriction>
+void DemSolver::flushContactBatch(const NormalLaw &law, ContactBatch &batch, double dt) {
+  // The models as local copies: their parameters are then values the vectorizer keeps in
+  // registers, not loads through references it cannot prove the stores leave alone (which
+  // kept it from vectorizing).
+  const auto elastic = law.normal;
+  const auto damping = law.damping;
+  const NormalLaw local_law{elastic, damping};
+  // (Without friction the kernel never calls it: any valid model stands in.)
+  const MindlinCoulombDamped friction_model = kFriction ? *tangential_ : *MindlinCoulombDamped::create(0, 1, nullptr);
+  const double *__restrict hot = hot_.data();
+  const double *__restrict spring = pair_history_.state.data();
+  const PetscInt S = moduli_.species;
+  const double *__restrict young = moduli_.young_pp.data(), *__restrict shear = moduli_.shear_pp.data();
+  const int n = batch.size;
+  // Padded to whole vectors with copies of the first contact, their results unused: the
+  // batch's last few contacts would otherwise run the loop's scalar remainder.
+  const int n_padded = (n + ContactBatch::kLanes - 1) / ContactBatch::kLanes * ContactBatch::kLanes;
+  for (int b = n; b < n_padded; ++b) {
+    batch.first[b] = batch.first[0];
+    batch.second[b] = batch.second[0];
+    batch.slot[b] = batch.slot[0];
+    batch.distance2[b] = batch.distance2[0];
+  }
+  // The kernel: each contact on its own, so the loop vectorizes (GCC 12, AVX-512: gathers
+  // from the records). Offsets into hot_ as int arithmetic: with pointers into it GCC finds
+  // no vector type for the loads and leaves the loop scalar. The physics is the scalar
+  // loop's (pairForces' visit and frictionForces), through the same functions.
+#pragma GCC ivdep
+  for (int b = 0; b < n_padded; ++b) {
+    const int ai = (int)kHot * batch.first[b], aj = (int)kHot * batch.second[b];
+    const double distance = std::sqrt(batch.distance2[b]), inverse = 1.0 / distance;
+    double normal[3]; // from i to j
+    for (int c = 0; c < 3; ++c) normal[c] = (hot[aj + kHotX + c] - hot[ai + kHotX + c]) * inverse;
+    const double r_i = hot[ai + kHotR], r_j = hot[aj + kHotR];
+    const double overlap = r_i + r_j - distance;
+    // Touching at a point (overlap 0) or NaN: no force, and the history is released.
+    batch.touching[b] = overlap > 0;
+    // Each reading of the records once (a gather of 8 for each): p's and o's below are these.
+    const double v_i[3] = {hot[ai + kHotV], hot[ai + kHotV + 1], hot[ai + kHotV + 2]};
+    const double v_j[3] = {hot[aj + kHotV], hot[aj + kHotV + 1], hot[aj + kHotV + 2]};
+    const double approach =
+        (v_i[0] - v_j[0]) * normal[0] + (v_i[1] - v_j[1]) * normal[1] + (v_i[2] - v_j[2]) * normal[2];
+    const ContactPair pair = recordPair(hot, ai, aj, S, young, shear);
+    const double f = local_law.force(pair, overlap, approach);
+    batch.relative_overlap[b] = overlap / std::min(r_i, r_j);
+    double force_j[3], torque_i[3] = {0, 0, 0}, torque_j[3] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c) force_j[c] = f * normal[c];
+    if (kFriction) {
+      // The particle with the smaller id, p, keeps the history (see pairForces).
+      const bool i_keeps = hot[ai + kHotId] < hot[aj + kHotId];
+      const double sign = i_keeps ? 1.0 : -1.0;
+      const double n_po[3] = {sign * normal[0], sign * normal[1], sign * normal[2]};
+      const double r_p = (i_keeps ? r_i : r_j) - 0.5 * overlap, r_o = (i_keeps ? r_j : r_i) - 0.5 * overlap;
+      const double w_i[3] = {hot[ai + kHotW], hot[ai + kHotW + 1], hot[ai + kHotW + 2]};
+      const double w_j[3] = {hot[aj + kHotW], hot[aj + kHotW + 1], hot[aj + kHotW + 2]};
+      double v_p[3], v_o[3], w_p[3], w_o[3];
+      for (int c = 0; c < 3; ++c) {
+        v_p[c] = i_keeps ? v_i[c] : v_j[c];
+        v_o[c] = i_keeps ? v_j[c] : v_i[c];
+        w_p[c] = i_keeps ? w_i[c] : w_j[c];
+        w_o[c] = i_keeps ? w_j[c] : w_i[c];
+      }
+      double wo_x_n[3], u_o[3], v_t[3], f_o[3], n_x_f[3];
+      cross(w_o, n_po, wo_x_n);
+      for (int c = 0; c < 3; ++c) u_o[c] = v_o[c] - r_o * wo_x_n[c];
+      tangentialSlip(u_o, v_p, w_p, r_p, n_po, v_t);
+      const int s = (int)kSpring * batch.slot[b];
+      double xi[3] = {spring[s], spring[s + 1], spring[s + 2]};
+      friction_model.force(pair, overlap, f, n_po, v_t, dt, xi, f_o);
+      for (int c = 0; c < 3; ++c) batch.spring[c][b] = xi[c];
+      // f_o acts on o at -r_o n_po, -f_o on p at +r_p n_po: torques lever × force.
+      cross(n_po, f_o, n_x_f);
+      for (int c = 0; c < 3; ++c) {
+        force_j[c] += sign * f_o[c];
+        torque_i[c] = -(i_keeps ? r_p : r_o) * n_x_f[c];
+        torque_j[c] = -(i_keeps ? r_o : r_p) * n_x_f[c];
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      batch.force_j[c][b] = force_j[c];
+      batch.torque_i[c][b] = torque_i[c];
+      batch.torque_j[c][b] = torque_j[c];
+    }
+  }
+  // The scatter, in list order. A row's pairs come one after another: the row particle's
+  // sums stay in registers until the row ends.
+  double *acc = acc_.data();
+  PetscReal *history = pair_history_.state.data();
+  double max_overlap = max_overlap_;
+  PetscInt contacts = 0;
+  size_t row = (size_t)batch.first[0];
+  double row_force[3] = {0, 0, 0}, row_torque[3] = {0, 0, 0};
+  for (int b = 0; b < n; ++b) {
+    const size_t i = (size_t)batch.first[b], j = (size_t)batch.second[b];
+    if (i != row) {
+      for (int c = 0; c < 3; ++c) {
+        acc[kAcc * row + kAccF + c] += row_force[c];
+        acc[kAcc * row + kAccT + c] += row_torque[c];
+        row_force[c] = row_torque[c] = 0;
+      }
+      row = i;
+    }
+    if (kFriction) {
+      // Not touching: the spring the kernel advanced is forgotten, as the contact that ended.
+      const size_t q = (size_t)batch.slot[b];
+      pair_history_.touching[q] = batch.touching[b];
+      for (int c = 0; c < 3; ++c) history[kSpring * q + c] = batch.touching[b] ? batch.spring[c][b] : 0.0;
+    }
+    if (!batch.touching[b]) continue;
+    for (int c = 0; c < 3; ++c) {
+      row_force[c] -= batch.force_j[c][b];
+      acc[kAcc * j + kAccF + c] += batch.force_j[c][b];
+      if (kFriction) {
+        row_torque[c] += batch.torque_i[c][b];
+        acc[kAcc * j + kAccT + c] += batch.torque_j[c][b];
+      }
+    }
+    ++contacts;
+    max_overlap = std::max(max_overlap, batch.relative_overlap[b]);
+  }
+  for (int c = 0; c < 3; ++c) {
+    acc[kAcc * row + kAccF + c] += row_force[c];
+    acc[kAcc * row + kAccT + c] += row_torque[c];
+  }
+  contacts_ += contacts;
+  max_overlap_ = max_overlap;
+  batch.size = 0;
 }
 
 template <class NormalLaw, class Shape>

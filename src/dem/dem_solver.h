@@ -122,6 +122,10 @@ struct DemEmbedding {
 
 class DemSolver {
 public:
+  DemSolver();
+  ~DemSolver(); // where ContactBatch is complete (dem_solver.cpp)
+  DemSolver(const DemSolver &) = delete;
+  DemSolver &operator=(const DemSolver &) = delete;
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const DemEmbedding &embedding = {});
   // The external forcing of each owned particle (kExternalWidth per particle: F, β, u; the
   // order of particles()); it moves with the particles when they are re-sorted or change
@@ -171,6 +175,9 @@ public:
   // Neighbour-list builds in this run (the first at set-up or restart included) and the
   // mean skin they used, m.
   PetscInt listBuilds() const { return list_builds_; }
+  // The kernel the particle-particle contact forces run in (-dem_pair_kernel): "batched", or
+  // "scalar" when asked for or when a model the batched kernel lacks is on.
+  const char *pairKernel() const { return batchedPairs() ? "batched" : "scalar"; }
   // Liquid bridges between the particles (-dem_cohesion liquid_bridge), and whether the
   // particles carry the liquid (-dem_liquid_content) rather than each bridge a fixed volume.
   bool hasBridges() const { return bridge_ != nullptr; }
@@ -278,6 +285,14 @@ private:
   // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
   // the neighbour list; and miss(i, j, q) for each listed pair beyond.
   template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss, double range = 0);
+  // Its distance test, row by row in chunks of at most kPairChunk candidates: miss(i, j, q)
+  // for the chunk's listed pairs beyond range, then found(i, qs, d2s, count) with the list
+  // indices and squared distances of those within it (NaN included), in list order.
+  static constexpr int kPairChunk = 32;
+  // kWholeRecords: it prefetches the whole records of the candidates ahead and their forces,
+  // not only their positions and radii.
+  template <bool kWholeRecords, class Found, class Miss>
+  void forEachPairInRange(Found &&found, Miss &&miss, double range);
   // Calls visit(c, p, normal from the wall to p, overlap) for each candidate c of `walls`
   // (particle p near wall w) in contact or within range of it (overlap <= 0), miss(c) for
   // the others.
@@ -285,6 +300,25 @@ private:
   void forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
                           Visit &&visit, Miss &&miss, double range = 0);
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
+  // pairForces for the common models: normal law and (optionally) Mindlin–Coulomb friction,
+  // no cohesion, bridges, rolling resistance or stress. The contacts are gathered in batches
+  // and their forces computed in one loop that vectorizes (issue 3), then added to the
+  // particles in list order, each row's particle summed in registers: the physics of
+  // pairForces, the same forces to round-off (the sums run in another order).
+  struct ContactBatch;                      // dem_solver.cpp
+  static constexpr PetscInt kSpring = 3;    // the tangential spring's reals in a contact's history
+  // R*, m* and the pair moduli of the hot records at offsets a and b (of kHot reals each).
+  template <class Index>
+  static ContactPair recordPair(const double *hot, Index a, Index b, PetscInt species, const double *young,
+                                const double *shear);
+  // Whether pairForces runs batchedPairForces: asked for, and no model it lacks. It keeps
+  // only the tangential spring in a contact's history.
+  bool batchedPairs() const {
+    return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
+           history_width_ == (tangential_ ? kSpring : 0);
+  }
+  template <class NormalLaw, bool kFriction> void batchedPairForces(const NormalLaw &law, double dt);
+  template <class NormalLaw, bool kFriction> void flushContactBatch(const NormalLaw &law, ContactBatch &batch, double dt);
   // Liquid bridges (dem_bridges.cpp). -dem_cohesion liquid_bridge's options; `attraction_scale`
   // the -dem_cohesion_scaling factor on the capillary force.
   PetscErrorCode readLiquidBridge(OptionRegistry &options, double attraction_scale);
@@ -388,6 +422,8 @@ private:
   double shear_offset_ = 0;    // m: Σ γ̇ L_y Δt, the upper images' x displacement (not wrapped)
   double shear_offset_at_build_ = 0; // m: shear_offset_ at the last list build
   bool stress_ = false;              // -dem_stress
+  bool batched_pairs_ = true;        // -dem_pair_kernel batched
+  std::unique_ptr<ContactBatch> contact_batch_; // batchedPairForces' scratch, made at first use
   // Σ over this rank's pairs of the last force evaluation of d n_α f_β (f on the partner
   // along n; compressive positive), row-major 3 x 3, J.
   double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -422,7 +458,9 @@ private:
   CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
-  static constexpr size_t kHot = 16, kHotX = 0, kHotV = 3, kHotW = 6, kHotR = 9, kHotM = 10, kHotId = 11,
+  // The distance test reads x and R only: they fill the first half of the first cache line,
+  // and the second line (spin, id, species) is fetched only for the pairs in contact.
+  static constexpr size_t kHot = 16, kHotX = 0, kHotR = 3, kHotV = 4, kHotM = 7, kHotW = 8, kHotId = 11,
                           kHotSpecies = 12;
   // kAccLiquid: the liquid (m³) a particle gives to new bridges (negative) and gets back
   // from broken ones, returned from ghosts to owners with the forces. Slot 6 is free (the

@@ -10,6 +10,8 @@ every step, run on
 - 2 ranks cut across the periodic axis (-dem_processors 2,1,1): ghosts through the cut and
   through the periodic faces go to the same neighbour with different shifts;
 - 3 ranks stacked along y (-dem_processors 1,3,1): the top rank starts with no particles.
+- and 1 rank with the contact forces computed one contact at a time (-dem_pair_kernel
+  scalar) instead of by the batched, vectorized kernel the other runs use.
 Checks, at every one of the 201 outputs: the particle count; positions (relative to d) and
 velocities and spins (relative to their largest magnitude) of each particle (matched by id)
 against the 1-rank run within 1e-10. Also that particles did change rank in both
@@ -17,11 +19,13 @@ directions (upwards and downwards, and across the periodic faces), that the empt
 started empty, and that a box too thin for the blocks asked for is refused with a message.
 
 The tolerance: the runs differ only in the order floating-point sums are taken (contacts
-of a particle are visited in another order), about 1e-16 per step; in this chaotic
+of a particle are visited in another order; the batched kernel sums a row's forces apart
+and its compiled arithmetic fuses other multiply-adds), about 1e-16 per step; in this chaotic
 packing a difference grows about tenfold every 2000 steps (measured over 10000 steps,
 benchmarks/README.md), so after 200 steps it is ~1e-14 and 1e-10 leaves a wide margin,
 while a lost or double-counted contact force would show at the 1e-3 level at once.
 """
+import json
 import os
 import subprocess
 import time
@@ -83,8 +87,16 @@ def main():
                                               options + [("-dem_processors", "2,1,1")], 300, ranks=2),
         "3 ranks (1,3,1)": common.run_tsunagi(args.tsunagi, args.work, "np3",
                                               options + [("-dem_processors", "1,3,1")], 300, ranks=3),
+        "1 rank, scalar pair kernel": common.run_tsunagi(args.tsunagi, args.work, "np1_scalar",
+                                                         options + [("-dem_pair_kernel", "scalar")], timeout=300),
     }
     checks = common.Checks()
+    for name, run in runs.items():  # each ran the kernel it was meant to
+        with open(os.path.join(run, "summary.json")) as f:
+            kernel = json.load(f)["particles"]["pair_kernel"]
+        checks.at_least("%s: ran the %s pair kernel (summary.json: %s)" % (name, "scalar" if "scalar" in name
+                                                                             else "batched", kernel),
+                        float(kernel == ("scalar" if "scalar" in name else "batched")), 1)
     reference = [load(runs["1 rank"], s) for s in range(STEPS + 1)]
     for name, run in runs.items():
         monitor = common.read_csv(os.path.join(run, "monitor.csv"))
@@ -116,6 +128,8 @@ def main():
             previous = state
         for k, v in worst.items():
             checks.less("%s: max %s difference over %d steps (relative)" % (name, k, STEPS), v, 1e-10)
+        if name.startswith("1"):
+            continue
         checks.at_least("%s: particles moving to a higher rank" % name, up, 1)
         checks.at_least("%s: particles moving to a lower rank" % name, down, 1)
         if name.startswith("2"):
