@@ -307,7 +307,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(file.pushGroup("/run"));
     PetscCall(file.writeValues("loop", s.values()));
     PetscCall(file.writeValues("exact", {simulation.checkpointReady() ? 1.0 : 0.0}));
-    double cpu, wall;
+    double cpu = 0, wall = 0;
     PetscCall(cost.now(comm, &cpu, &wall));
     PetscCall(file.writeValues("cost", {cost.cpu_before + cpu, cost.wall_before + wall}));
     PetscCall(file.popGroup());
@@ -402,7 +402,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   summary->set("checkpoints_written", checkpoints_written);
   if (!restart_path.empty()) summary->set("restarted_from", restart_path);
   summary->set("wall_time_s", (double)(wall_end - wall_start));
-  double cpu, wall;
+  double cpu = 0, wall = 0;
   PetscCall(cost.now(comm, &cpu, &wall));
   summary->set("cpu_time_s", cpu); // this run's, all ranks, set-up included
   summary->set("cumulative_cpu_time_s", cost.cpu_before + cpu);   // with the parts before a restart

@@ -1315,23 +1315,26 @@ template <class NormalLaw>
   }
 }
 
-template <bool kWholeRecords, class Found, class Miss>
-void DemSolver::forEachPairInRange(Found &&found, Miss &&miss, double range) {
+template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss, double range) {
   const double *hot = hot_.data();
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int end_of_list = (int)neighbors_.partners.size();
   const bool accumulating = acc_.size() == kAcc * (size_t)set_.total();
   constexpr int kPrefetchAhead = 8;
-  // Each row in chunks: the distance test of every candidate first, with no branch the
-  // processor often mispredicts, then the misses, then the pairs found.
-  int touching[kPairChunk];
-  double distance2[kPairChunk];
+  // Each row in chunks, in stages: the distance test of every candidate, then the normal
+  // and overlap of the pairs found, then the visits. The test's outcome is then no branch
+  // the processor often mispredicts, and the roots and divisions of the normals overlap
+  // in a short loop instead of waiting in the visit's chain. 3.5 % of a step (issue 3);
+  // staging the normal force as well was slower (it lost the roots the friction shares).
+  constexpr int kChunk = 32;
+  int touching[kChunk];
+  double distance2[kChunk], overlaps[kChunk], normals[kChunk][3];
   for (PetscInt i = 0; i < set_.local; ++i) {
     const double *xi = &hot[kHot * i + kHotX];
     const double r_i = hot[kHot * i + kHotR];
-    for (int chunk = offsets[i]; chunk < offsets[i + 1]; chunk += kPairChunk) {
-      const int chunk_end = std::min(chunk + kPairChunk, offsets[i + 1]);
-      int count = 0;
+    for (int chunk = offsets[i]; chunk < offsets[i + 1]; chunk += kChunk) {
+      const int chunk_end = std::min(chunk + kChunk, offsets[i + 1]);
+      int found = 0;
       for (int q = chunk; q < chunk_end; ++q) {
         const PetscInt j = partners[q];
         // The partners' records lie scattered over a few cell layers: ask for one a few
@@ -1339,50 +1342,31 @@ void DemSolver::forEachPairInRange(Found &&found, Miss &&miss, double range) {
         if (q + kPrefetchAhead < end_of_list) {
           const size_t ahead = (size_t)partners[q + kPrefetchAhead];
           __builtin_prefetch(&hot[kHot * ahead]);
-          if (kWholeRecords) {
-            __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
-            if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
-          }
+          __builtin_prefetch(&hot[kHot * ahead + 8]); // the record spans two cache lines
+          if (accumulating) __builtin_prefetch(&acc_[kAcc * ahead], 1); // and its forces are added to
         }
         const double *xj = &hot[kHot * j + kHotX];
         const double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
         const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         const double reach = r_i + hot[kHot * j + kHotR] + range;
-        touching[count] = q;
-        distance2[count] = d2;
-        count += !(d2 >= reach * reach); // no branch: a miss is overwritten by the next (NaN: a pair)
+        touching[found] = q;
+        distance2[found] = d2;
+        found += !(d2 >= reach * reach); // no branch: a miss is overwritten by the next (NaN: a pair)
       }
       // The misses (their histories released), then the pairs found, in list order.
       for (int q = chunk, next = 0; q < chunk_end; ++q) {
-        if (next < count && touching[next] == q) ++next;
+        if (next < found && touching[next] == q) ++next;
         else miss(i, partners[q], q);
       }
-      found(i, touching, distance2, count);
+      for (int t = 0; t < found; ++t) {
+        const double *xj = &hot[kHot * partners[touching[t]] + kHotX];
+        const double distance = std::sqrt(distance2[t]), inverse = 1.0 / distance;
+        for (int c = 0; c < 3; ++c) normals[t][c] = (xj[c] - xi[c]) * inverse; // from i to j
+        overlaps[t] = r_i + hot[kHot * partners[touching[t]] + kHotR] - distance; // < 0: a gap within range
+      }
+      for (int t = 0; t < found; ++t) visit(i, partners[touching[t]], touching[t], normals[t], overlaps[t]);
     }
   }
-}
-
-template <class Visit, class Miss> void DemSolver::forEachPairContact(Visit &&visit, Miss &&miss, double range) {
-  const double *hot = hot_.data();
-  const int *partners = neighbors_.partners.data();
-  // The normals and overlaps of a chunk's pairs, then their visits: the roots and divisions
-  // then overlap in a short loop instead of waiting in the visit's chain. 3.5 % of a step
-  // (issue 3); staging the normal force as well was slower (it lost the roots the friction
-  // shares).
-  double overlaps[kPairChunk], normals[kPairChunk][3];
-  auto found = [&](PetscInt i, const int *touching, const double *distance2, int count)
-                   __attribute__((always_inline)) {
-    const double *xi = &hot[kHot * i + kHotX];
-    const double r_i = hot[kHot * i + kHotR];
-    for (int t = 0; t < count; ++t) {
-      const double *xj = &hot[kHot * partners[touching[t]] + kHotX];
-      const double distance = std::sqrt(distance2[t]), inverse = 1.0 / distance;
-      for (int c = 0; c < 3; ++c) normals[t][c] = (xj[c] - xi[c]) * inverse; // from i to j
-      overlaps[t] = r_i + hot[kHot * partners[touching[t]] + kHotR] - distance; // < 0: a gap within range
-    }
-    for (int t = 0; t < count; ++t) visit(i, partners[touching[t]], touching[t], normals[t], overlaps[t]);
-  };
-  forEachPairInRange<true>(found, miss, range);
 }
 
 template <class Shape, class Visit, class Miss>
@@ -1512,14 +1496,15 @@ template <class Index>
   return pair;
 }
 
-// The contacts of one batch, one entry each, in list order: the pairs the distance test
-// found (particles i and j, list index q, squared distance), then what the kernel computed
-// for them (the force on j, the torques on i and j, the overlap relative to the smaller
-// radius; whether they touch).
+// One block of the neighbour list and the contacts in it, in list order: the block's
+// candidates (row particle, squared distance, whether in range); the pairs in range
+// (particles i and j, list index q, squared distance); then what the kernel computed for
+// them (the force on j, the torques on i and j, the spring, the overlap relative to the
+// smaller radius, whether they touch).
 struct DemSolver::ContactBatch {
-  // 1024 contacts, about 125 kB: within the second-level cache. Larger batches measured
-  // faster on the dem_settle bed of 10,000 (2000 steps: 2.67 s at 128 contacts, 2.65 s at
-  // 256, 2.54 s at 1024), the loop's start and end paid less often.
+  // 1024 candidates (about 500 contacts in a dense bed; 150 kB with the contacts' arrays):
+  // on the dem_settle bed of 10,000, 2000 steps took 2.04-2.07 s, against 2.08-2.17 s with
+  // 512 and 2.01-2.24 s with 2048 (alternated; the loops' start and end against the cache).
   static constexpr int kCapacity = 1024;
   static constexpr int kLanes = 8; // doubles in an AVX-512 vector; kCapacity is a multiple
   int size = 0;
@@ -1528,33 +1513,71 @@ struct DemSolver::ContactBatch {
   double force_j[3][kCapacity], torque_i[3][kCapacity], torque_j[3][kCapacity], relative_overlap[kCapacity];
   double spring[3][kCapacity];
   bool touching[kCapacity];
+  // The block of candidates the distance test takes: row, squared distance, in range.
+  int candidate_row[kCapacity], candidate_hit[kCapacity];
+  double candidate_distance2[kCapacity];
 };
 
 DemSolver::DemSolver() = default;
 DemSolver::~DemSolver() = default;
 
 template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(const NormalLaw &law, double dt) {
-  const int *partners = neighbors_.partners.data();
+  const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
+  const int candidates = offsets[set_.local];
+  const double *__restrict hot = hot_.data();
   if (!contact_batch_) contact_batch_ = std::make_unique<ContactBatch>();
   ContactBatch &batch = *contact_batch_;
-  batch.size = 0;
-  auto found = [&](PetscInt i, const int *touching, const double *distance2, int count)
-                   __attribute__((always_inline)) {
-    if (batch.size + count > ContactBatch::kCapacity) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
-    for (int t = 0; t < count; ++t) {
-      const int b = batch.size + t, j = partners[touching[t]];
-      batch.first[b] = (int)i;
-      batch.second[b] = j;
-      batch.slot[b] = touching[t];
-      batch.distance2[b] = distance2[t];
+  int *__restrict row_of = batch.candidate_row;
+  double *__restrict distance2 = batch.candidate_distance2;
+  int *__restrict hit = batch.candidate_hit;
+  int *__restrict first = batch.first, *__restrict second = batch.second, *__restrict slot = batch.slot;
+  double *__restrict pair_distance2 = batch.distance2;
+  // The histories of the pairs that stopped touching are released here (pair_history_.release).
+  char *__restrict touching = pair_history_.touching.data();
+  PetscReal *__restrict spring = pair_history_.state.data();
+  PetscInt row = 0;
+  // The list in blocks of kCapacity candidates (rows cut where a block ends), each in four
+  // loops: the candidates' rows; their distance test, vectorized; the pairs in range packed
+  // into the batch; the kernel and the scatter (flushContactBatch). The scalar loop's
+  // staged test (forEachPairContact) works row by row, and rows are too short to vectorize.
+  for (int q0 = 0; q0 < candidates; q0 += ContactBatch::kCapacity) {
+    const int m = std::min(ContactBatch::kCapacity, candidates - q0);
+    for (int t = 0; t < m;) {
+      while (offsets[row + 1] <= q0 + t) ++row; // past the rows ended (or empty)
+      const int row_end = std::min(offsets[row + 1] - q0, m);
+      for (; t < row_end; ++t) row_of[t] = (int)row;
     }
-    batch.size += count;
-  };
-  auto miss = [&](PetscInt, PetscInt, int q) { pair_history_.release((size_t)q, kFriction ? kSpring : 0); };
-  // Only the positions and radii prefetched: the kernel reads the rest of the records up
-  // to a batch later, too late for a prefetch now (2 % faster without).
-  forEachPairInRange<false>(found, miss, 0.0);
-  if (batch.size > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
+    // The distance test of the block, vectorized (gathers of both records' x and R).
+#pragma GCC ivdep
+    for (int t = 0; t < m; ++t) {
+      const int ai = (int)kHot * row_of[t], aj = (int)kHot * partners[q0 + t];
+      const double r[3] = {hot[aj + kHotX] - hot[ai + kHotX], hot[aj + kHotX + 1] - hot[ai + kHotX + 1],
+                           hot[aj + kHotX + 2] - hot[ai + kHotX + 2]};
+      const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      const double reach = hot[ai + kHotR] + hot[aj + kHotR];
+      distance2[t] = d2;
+      hit[t] = !(d2 >= reach * reach); // NaN: a pair (the kernel then finds no contact)
+    }
+    // The pairs found into the batch, without a branch; the misses' histories released (a
+    // branch almost always not taken: a contact that ended since the last step).
+    int found = 0;
+    for (int t = 0; t < m; ++t) {
+      const int q = q0 + t;
+      first[found] = row_of[t];
+      second[found] = partners[q];
+      slot[found] = q;
+      pair_distance2[found] = distance2[t];
+      found += hit[t];
+      // One branch, on the rare case: a branch on hit[t] alone, taken half the time at
+      // random, was mispredicted.
+      if (kFriction && (touching[q] & (hit[t] ^ 1))) {
+        touching[q] = 0;
+        for (int c = 0; c < kSpring; ++c) spring[kSpring * q + c] = 0.0;
+      }
+    }
+    batch.size = found;
+    if (found > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
+  }
 }
 
 template <class NormalLaw, bool kFriction>

@@ -285,14 +285,6 @@ private:
   // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
   // the neighbour list; and miss(i, j, q) for each listed pair beyond.
   template <class Visit, class Miss> void forEachPairContact(Visit &&visit, Miss &&miss, double range = 0);
-  // Its distance test, row by row in chunks of at most kPairChunk candidates: miss(i, j, q)
-  // for the chunk's listed pairs beyond range, then found(i, qs, d2s, count) with the list
-  // indices and squared distances of those within it (NaN included), in list order.
-  static constexpr int kPairChunk = 32;
-  // kWholeRecords: it prefetches the whole records of the candidates ahead and their forces,
-  // not only their positions and radii.
-  template <bool kWholeRecords, class Found, class Miss>
-  void forEachPairInRange(Found &&found, Miss &&miss, double range);
   // Calls visit(c, p, normal from the wall to p, overlap) for each candidate c of `walls`
   // (particle p near wall w) in contact or within range of it (overlap <= 0), miss(c) for
   // the others.
@@ -301,10 +293,11 @@ private:
                           Visit &&visit, Miss &&miss, double range = 0);
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
   // pairForces for the common models: normal law and (optionally) Mindlin–Coulomb friction,
-  // no cohesion, bridges, rolling resistance or stress. The contacts are gathered in batches
-  // and their forces computed in one loop that vectorizes (issue 3), then added to the
-  // particles in list order, each row's particle summed in registers: the physics of
-  // pairForces, the same forces to round-off (the sums run in another order).
+  // no cohesion, bridges, rolling resistance or stress. The list is taken in blocks: the
+  // distance test of a block and the forces of its contacts each in one loop that
+  // vectorizes (issue 3), then the forces added to the particles in list order, each row's
+  // particle summed in registers. The physics of pairForces, the same forces to round-off
+  // (the sums run in another order, the multiply-adds fused in other places).
   struct ContactBatch;                      // dem_solver.cpp
   static constexpr PetscInt kSpring = 3;    // the tangential spring's reals in a contact's history
   // R*, m* and the pair moduli of the hot records at offsets a and b (of kHot reals each).

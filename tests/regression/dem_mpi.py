@@ -118,7 +118,9 @@ def main():
             dx[:, 0] = np.minimum(dx[:, 0], BOX[0] - dx[:, 0])  # periodic x: the nearer image
             worst["position"] = max(worst["position"], dx.max() / D)
             for k in ("velocity", "angular_velocity"):
-                worst[k] = max(worst[k], np.abs(state[k] - ref[k]).max() / np.abs(ref[k]).max())
+                # At the start nothing spins: the difference then counts as it is (0/0 was a
+                # NaN, which max() passed over).
+                worst[k] = max(worst[k], np.abs(state[k] - ref[k]).max() / max(np.abs(ref[k]).max(), 1e-300))
             if previous is not None:
                 up += int(np.sum(state["rank"] > previous["rank"]))
                 down += int(np.sum(state["rank"] < previous["rank"]))
