@@ -1524,7 +1524,7 @@ DemSolver::~DemSolver() = default;
 template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(const NormalLaw &law, double dt) {
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int candidates = offsets[set_.local];
-  const double *__restrict hot = hot_.data();
+  const double *__restrict hot = hot_.data(), *acc = acc_.data();
   if (!contact_batch_) contact_batch_ = std::make_unique<ContactBatch>();
   ContactBatch &batch = *contact_batch_;
   int *__restrict row_of = batch.candidate_row;
@@ -1545,7 +1545,12 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
     for (int t = 0; t < m;) {
       while (offsets[row + 1] <= q0 + t) ++row; // past the rows ended (or empty)
       const int row_end = std::min(offsets[row + 1] - q0, m);
-      for (; t < row_end; ++t) row_of[t] = (int)row;
+      for (; t < row_end; ++t) {
+        row_of[t] = (int)row;
+        // The partner's position and radius for the distance test below: without, at 1e5
+        // particles (13 MB of records) the batched loop was slower than the scalar one.
+        __builtin_prefetch(&hot[kHot * partners[q0 + t]]);
+      }
     }
     // The distance test of the block, vectorized (gathers of both records' x and R).
 #pragma GCC ivdep
@@ -1574,6 +1579,12 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
         touching[q] = 0;
         for (int c = 0; c < kSpring; ++c) spring[kSpring * q + c] = 0.0;
       }
+    }
+    // The rest of the pairs' records and their forces, for the kernel and the scatter (in a
+    // loop of its own: under `if (hit[t])` above, a mispredicted branch, it cost 20 % at 1e4).
+    for (int b = 0; b < found; ++b) {
+      __builtin_prefetch(&hot[kHot * second[b] + 8]);
+      __builtin_prefetch(&acc[kAcc * second[b]], 1);
     }
     batch.size = found;
     if (found > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
