@@ -1547,9 +1547,14 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
       const int row_end = std::min(offsets[row + 1] - q0, m);
       for (; t < row_end; ++t) {
         row_of[t] = (int)row;
-        // The partner's position and radius for the distance test below: without, at 1e5
-        // particles (13 MB of records) the batched loop was slower than the scalar one.
+        // The partner's record (both lines) and forces, for the distance test below and, if
+        // in range, the kernel and the scatter. Without, at 1e5 particles (13 MB of records)
+        // the gathers waited for memory one by one and the batched loop was slower than the
+        // scalar one; the second line and the forces only for the pairs in range, just
+        // before the kernel, were 4 % slower at 1e5 (1.5 % faster at 1e4).
         __builtin_prefetch(&hot[kHot * partners[q0 + t]]);
+        __builtin_prefetch(&hot[kHot * partners[q0 + t] + 8]);
+        __builtin_prefetch(&acc[kAcc * partners[q0 + t]], 1);
       }
     }
     // The distance test of the block, vectorized (gathers of both records' x and R).
@@ -1579,12 +1584,6 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
         touching[q] = 0;
         for (int c = 0; c < kSpring; ++c) spring[kSpring * q + c] = 0.0;
       }
-    }
-    // The rest of the pairs' records and their forces, for the kernel and the scatter (in a
-    // loop of its own: under `if (hit[t])` above, a mispredicted branch, it cost 20 % at 1e4).
-    for (int b = 0; b < found; ++b) {
-      __builtin_prefetch(&hot[kHot * second[b] + 8]);
-      __builtin_prefetch(&acc[kAcc * second[b]], 1);
     }
     batch.size = found;
     if (found > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
