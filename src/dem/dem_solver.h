@@ -35,6 +35,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -305,10 +306,12 @@ private:
   static ContactPair recordPair(const double *hot, Index a, Index b, PetscInt species, const double *young,
                                 const double *shear);
   // Whether pairForces runs batchedPairForces: asked for, and no model it lacks. It keeps
-  // only the tangential spring in a contact's history.
+  // only the tangential spring in a contact's history, and indexes the records with int
+  // (what vectorizes), so up to 134 million particles and ghosts on a rank.
   bool batchedPairs() const {
     return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
-           history_width_ == (tangential_ ? kSpring : 0);
+           history_width_ == (tangential_ ? kSpring : 0) &&
+           (size_t)set_.total() * kHot < (size_t)std::numeric_limits<int>::max();
   }
   template <class NormalLaw, bool kFriction> void batchedPairForces(const NormalLaw &law, double dt);
   template <class NormalLaw, bool kFriction> void flushContactBatch(const NormalLaw &law, ContactBatch &batch, double dt);
