@@ -327,7 +327,8 @@ public:
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
     PetscFunctionBeginUser;
     PetscCall(solver_.readCheckpoint(file, continue_series));
-    dem_steps_before_ = solver_.demSteps(); // the solver's count goes on from the checkpoint
+    dem_steps_before_ = solver_.demSteps(); // the solver's counts go on from the checkpoint
+    bounded_before_ = solver_.boundedCellSteps();
     PetscFunctionReturn(0);
   }
   bool checkpointReady() const override { return solver_.checkpointReady(); }
@@ -348,11 +349,12 @@ public:
     PetscCall(solver_.dem().diagnostics(&d));
     PetscCall(solver_.diagnostics(&c));
     JsonObject coupled;
-    // This run's steps, both (after a restart the solver's DEM count includes the runs before).
+    // This run's steps, all (after a restart the solver's DEM and bounded-cell counts include
+    // the runs before).
     const PetscInt dem_steps = solver_.demSteps() - dem_steps_before_;
     coupled.set("particles", d.particles).set("gas_steps", clock_.steps).set("dem_steps", dem_steps)
         .set("dem_steps_per_gas_step", clock_.steps > 0 ? (double)dem_steps / (double)clock_.steps : 0.0)
-        .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total)
+        .set("step_wall_time_s", clock_.seconds).set("bounded_cell_steps", c.bounded_total - bounded_before_)
         .set("solid_volume_on_grid", c.solid_volume).set("final_bed_height", c.bed_height)
         .set("output_wall_time_s", output_time_)
         .set("neighbor_list_builds", solver_.dem().listBuilds()).set("mean_skin_m", solver_.dem().meanSkin())
@@ -370,6 +372,7 @@ private:
   StepClock clock_;
   double output_time_ = 0;       // s, in writeFields
   PetscInt dem_steps_before_ = 0; // DEM steps of the runs before a restart
+  PetscInt bounded_before_ = 0;   // and their bounded cell-steps
 };
 
 PetscErrorCode run() {

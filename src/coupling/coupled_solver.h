@@ -115,6 +115,7 @@ public:
   bool hasMass() const { return mass_; }
   double depth() const { return depth_; } // m, 2D (0 in 3D)
   PetscInt demSteps() const { return dem_steps_; } // DEM steps taken so far
+  PetscInt boundedCellSteps() const { return bounded_total_; } // cell-steps with a bounded void fraction so far
   // Checkpoint/restart (core/checkpoint.h): the gas, the particles and what the next step
   // reads of the last one (group /coupling). readCheckpoint follows a setUp with the same options.
   PetscErrorCode writeCheckpoint(CheckpointWriter &file);

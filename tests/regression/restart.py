@@ -12,7 +12,9 @@ first run's rows up to the checkpoint, then the restarted run's). The jet bed al
 2 ranks, and its 2-rank checkpoint restarted on 1 rank (then the particles are summed in
 another order: agreement to a round-off tolerance, see below). Each restart also carries
 the run's cost: the checkpoint holds the CPU and wall seconds spent to reach it, and the
-restarted run's summary.json adds them to its own (cumulative_cpu_time_s).
+restarted run's summary.json adds them to its own (cumulative_cpu_time_s), while its gas
+steps, DEM steps and bounded cell-steps are its own: the two parts' add up to the straight
+run's (the drying bed has a void-fraction bound of 0.6, so that cells are bounded).
 
 Crash: the jet bed with a checkpoint every 20 steps is killed (SIGKILL) while it writes one
 (its .tmp file exists); the newest complete checkpoint must restart and reach the straight
@@ -121,9 +123,10 @@ def restart_case(args, checks, name, options, steps, ranks=None, datasets=8, con
     restarted_summary = read_summary(first)
     check_cost(checks, name, read_summary(straight), first_summary, checkpoint, restarted_summary)
     if "coupled" in first_summary:
-        # Each part reports its own gas and DEM steps: the two parts add up to the straight run.
+        # Each part reports its own gas and DEM steps and bounded cell-steps: the two parts add
+        # up to the straight run.
         whole = read_summary(straight)["coupled"]
-        for count in ("gas_steps", "dem_steps"):
+        for count in ("gas_steps", "dem_steps", "bounded_cell_steps"):
             parts = first_summary["coupled"][count] + restarted_summary["coupled"][count]
             checks.less("%s: %s of the two parts - the straight run's" % (name, count), abs(parts - whole[count]), 0.5)
     differ, compared = differing_values(straight, first)
@@ -252,8 +255,10 @@ def main():
 
     crash_case(args, checks, jet, straight)
 
+    # A lower bound on the void fraction the bed's densest cells pass: the count of bounded
+    # cell-steps is then not zero, and restart_case checks that the parts' counts add up.
     drying = [("-options_file", os.path.join(EXAMPLES, "drying_bed.opts")), ("-output_every", "0.002"),
-              ("-monitor_every", "0.0005")]
+              ("-monitor_every", "0.0005"), ("-coupling_void_fraction_min", "0.6")]
     restart_case(args, checks, "drying", drying, 60)
     cavity = [("-options_file", os.path.join(EXAMPLES, "cavity.opts")), ("-les", None), ("-output_every", "0.5")]
     restart_case(args, checks, "cavity_les", cavity, 60, datasets=5)  # velocity, pressure, eps, nu_t, time
