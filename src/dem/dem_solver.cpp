@@ -1532,9 +1532,7 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
   int *__restrict hit = batch.candidate_hit;
   int *__restrict first = batch.first, *__restrict second = batch.second, *__restrict slot = batch.slot;
   double *__restrict pair_distance2 = batch.distance2;
-  // The histories of the pairs that stopped touching are released here (pair_history_.release).
-  char *__restrict touching = pair_history_.touching.data();
-  PetscReal *__restrict spring = pair_history_.state.data();
+  const char *touching = pair_history_.touching.data(); // which pairs' histories to release
   PetscInt row = 0;
   // The list in blocks of kCapacity candidates (rows cut where a block ends), each in four
   // loops: the candidates' rows; their distance test, vectorized; the pairs in range packed
@@ -1580,10 +1578,7 @@ template <class NormalLaw, bool kFriction> void DemSolver::batchedPairForces(con
       found += hit[t];
       // One branch, on the rare case: a branch on hit[t] alone, taken half the time at
       // random, was mispredicted.
-      if (kFriction && (touching[q] & (hit[t] ^ 1))) {
-        touching[q] = 0;
-        for (int c = 0; c < kSpring; ++c) spring[kSpring * q + c] = 0.0;
-      }
+      if (kFriction && (touching[q] & (hit[t] ^ 1))) pair_history_.release((size_t)q, kSpring);
     }
     batch.size = found;
     if (found > 0) flushContactBatch<NormalLaw, kFriction>(law, batch, dt);
@@ -1643,7 +1638,9 @@ void DemSolver::flushContactBatch(const NormalLaw &law, ContactBatch &batch, dou
       const bool i_keeps = hot[ai + kHotId] < hot[aj + kHotId];
       const double sign = i_keeps ? 1.0 : -1.0;
       const double n_po[3] = {sign * normal[0], sign * normal[1], sign * normal[2]};
-      const double r_p = (i_keeps ? r_i : r_j) - 0.5 * overlap, r_o = (i_keeps ? r_j : r_i) - 0.5 * overlap;
+      // Lever arms to the middle of the overlap.
+      const double lever_i = r_i - 0.5 * overlap, lever_j = r_j - 0.5 * overlap;
+      const double r_p = i_keeps ? lever_i : lever_j, r_o = i_keeps ? lever_j : lever_i;
       const double w_i[3] = {hot[ai + kHotW], hot[ai + kHotW + 1], hot[ai + kHotW + 2]};
       const double w_j[3] = {hot[aj + kHotW], hot[aj + kHotW + 1], hot[aj + kHotW + 2]};
       double v_p[3], v_o[3], w_p[3], w_o[3];
@@ -1665,8 +1662,8 @@ void DemSolver::flushContactBatch(const NormalLaw &law, ContactBatch &batch, dou
       cross(n_po, f_o, n_x_f);
       for (int c = 0; c < 3; ++c) {
         force_j[c] += sign * f_o[c];
-        torque_i[c] = -(i_keeps ? r_p : r_o) * n_x_f[c];
-        torque_j[c] = -(i_keeps ? r_o : r_p) * n_x_f[c];
+        torque_i[c] = -lever_i * n_x_f[c];
+        torque_j[c] = -lever_j * n_x_f[c];
       }
     }
     for (int c = 0; c < 3; ++c) {
@@ -1695,6 +1692,8 @@ void DemSolver::flushContactBatch(const NormalLaw &law, ContactBatch &batch, dou
     }
     if (kFriction) {
       // Not touching: the spring the kernel advanced is forgotten, as the contact that ended.
+      // (CandidateHistory::touch and release, written out: with their branch on the flag the
+      // scatter measured 1-2 % slower.)
       const size_t q = (size_t)batch.slot[b];
       pair_history_.touching[q] = batch.touching[b];
       for (int c = 0; c < 3; ++c) history[kSpring * q + c] = batch.touching[b] ? batch.spring[c][b] : 0.0;
@@ -1717,7 +1716,6 @@ void DemSolver::flushContactBatch(const NormalLaw &law, ContactBatch &batch, dou
   }
   contacts_ += contacts;
   max_overlap_ = max_overlap;
-  batch.size = 0;
 }
 
 template <class NormalLaw, class Shape>

@@ -454,8 +454,8 @@ private:
   CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
-  // The distance test reads x and R only: they fill the first half of the first cache line,
-  // and the second line (spin, id, species) is fetched only for the pairs in contact.
+  // The distance test reads x and R only: they fill the first half of the first cache line
+  // (the contact's forces read the second too: spin, id, species).
   static constexpr size_t kHot = 16, kHotX = 0, kHotR = 3, kHotV = 4, kHotM = 7, kHotW = 8, kHotId = 11,
                           kHotSpecies = 12;
   // kAccLiquid: the liquid (m³) a particle gives to new bridges (negative) and gets back

@@ -94,9 +94,9 @@ def main():
     for name, run in runs.items():  # each ran the kernel it was meant to
         with open(os.path.join(run, "summary.json")) as f:
             kernel = json.load(f)["particles"]["pair_kernel"]
-        checks.at_least("%s: ran the %s pair kernel (summary.json: %s)" % (name, "scalar" if "scalar" in name
-                                                                             else "batched", kernel),
-                        float(kernel == ("scalar" if "scalar" in name else "batched")), 1)
+        expected = "scalar" if "scalar" in name else "batched"
+        checks.at_least("%s: ran the %s pair kernel (summary.json: %s)" % (name, expected, kernel),
+                        float(kernel == expected), 1)
     reference = [load(runs["1 rank"], s) for s in range(STEPS + 1)]
     for name, run in runs.items():
         monitor = common.read_csv(os.path.join(run, "monitor.csv"))
