@@ -39,6 +39,14 @@ checkpoint when the sweep is run again with the same command, bit-for-bit, inste
 starting over, and its CPU time is that of all its parts (each checkpoint carries what was
 spent to reach it: summary.json cumulative_cpu_time_s; the work after the last checkpoint
 of a stopped part is redone, and counted once). For hour-long references.
+--start-from CHECKPOINT starts every run from one checkpoint (of any run of the case, -restart),
+each with its own knobs, instead of from the case's initial state: for a reference too dear to
+run through its settling, all runs share a state already at steady state and are measured from
+there. The knobs then act from the checkpoint on: give --average-from late enough after it
+that the runs have forgotten their common start (a few bubble periods in a bubbling bed). The
+CPU time is each run's own from the checkpoint on (what the checkpoint carries is not counted).
+Knobs that cannot act from a checkpoint are refused: grid (the gas fields are the
+checkpoint's) and coarse_grain (so are the particles).
 
 Measured over the window t >= --average-from, for each run:
   - time-mean pressure drop and its standard deviation (monitor.csv pressure_drop: the case
@@ -83,6 +91,7 @@ import benchlib  # noqa: E402
 import plotlib  # noqa: E402
 
 ROOT = plotlib.ROOT
+LOOP_TIME = 0  # the simulated time's place in a checkpoint's /run/loop (after its count): run_loop.cpp LoopState
 KNOBS = ("stiffness", "grid", "interval", "rtol", "projection", "dt_fraction", "cfl", "seed", "coarse_grain")
 
 
@@ -137,6 +146,8 @@ def case_command(args, label, extra):
     for name, value in args.extra_options + [("-end_time", repr(args.end_time))] + extra:
         command += [name] + ([value] if value is not None else [])
     command += ["-output_dir", out, "-quiet"]
+    if args.start_from:
+        command += ["-restart", args.start_from]
     if args.ranks > 1:
         command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe"] + command
     return out, command
@@ -190,8 +201,10 @@ def _run_case(args, label, extra, started):
                             " (resumed from its newest checkpoint)" if resume else ""), flush=True)
     log_path = os.path.join(out, "tradeoff_log.txt")
     with open(log_path, "a" if resume else "w") as log:
-        process = subprocess.Popen(command + (["-restart", out] if resume else []), stdout=log,
-                                   stderr=subprocess.STDOUT)
+        if resume:
+            # From this run's own newest checkpoint (instead of --start-from's, if given).
+            command = command[:-2] + ["-restart", out] if args.start_from else command + ["-restart", out]
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
         if started:
             while process.poll() is None and not os.path.isfile(os.path.join(out, "case.opts")):
                 time.sleep(0.5)
@@ -206,7 +219,7 @@ def _run_case(args, label, extra, started):
         # The parts before this one, up to the checkpoint it continued from.
         with open(summary_path) as f:
             done = json.load(f)
-        cpu += done["cumulative_cpu_time_s"] - done["cpu_time_s"]
+        cpu += done["cumulative_cpu_time_s"] - done["cpu_time_s"] - args.start_cpu
     with open(os.path.join(out, "tradeoff_cpu_s.txt"), "w") as f:
         f.write("%r\n" % cpu)
     if process.returncode != 0:
@@ -352,6 +365,8 @@ def main():
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--checkpoint-every", type=float, default=0.0,
                         help="simulated seconds between checkpoints of every run (0: none): a stopped run resumes")
+    parser.add_argument("--start-from", default=None,
+                        help="a checkpoint file every run starts from (-restart), each with its own knobs")
     parser.add_argument("--tsunagi", default=os.path.join(ROOT, "build", "app", "tsunagi"))
     parser.add_argument("--title", default=None)
     args = parser.parse_args()
@@ -366,6 +381,18 @@ def main():
                          % args.checkpoint_every)
     if args.checkpoint_every > 0:
         args.extra_options += [("-checkpoint_every", repr(args.checkpoint_every)), ("-checkpoint_keep", "2")]
+    args.start_cpu = 0.0  # CPU carried in --start-from's checkpoint: not a cost of the runs
+    if args.start_from:
+        args.start_from = os.path.abspath(args.start_from)
+        if not os.path.isfile(args.start_from):
+            raise SystemExit("--start-from %s: give a checkpoint file (checkpoint_*.h5)" % args.start_from)
+        with h5py.File(args.start_from, "r") as f:
+            start_time = float(np.ravel(f["/run/loop"])[1 + LOOP_TIME])
+            if "/run/cost" in f:
+                args.start_cpu = float(np.ravel(f["/run/cost"])[1])
+        if args.average_from < start_time + 1e-12 or args.end_time <= start_time:
+            raise SystemExit("--start-from %s is at t = %g s: give --average-from after it (time for the runs to "
+                             "forget their common start) and --end-time after that" % (args.start_from, start_time))
     knobs = [parse_knob(k) for k in args.knob]
     # A combination: several knobs at one value each, in one run.
     combos = []
@@ -374,6 +401,11 @@ def main():
         if not parts or any(len(values) != 1 for _, values in parts):
             raise SystemExit("--combine '%s': give NAME=v items with one value each, space-separated" % text)
         combos.append([(name, values[0]) for name, values in parts])
+    fixed = {"grid", "coarse_grain"} & {name for name, _ in knobs + [nv for combo in combos for nv in combo]}
+    if args.start_from and fixed:
+        raise SystemExit("--start-from: the knob%s %s cannot act from a checkpoint (its gas grid and particles are "
+                         "the checkpoint's); sweep %s from the case's initial state" %
+                         ("s" if len(fixed) > 1 else "", ", ".join(sorted(fixed)), "them" if len(fixed) > 1 else "it"))
     os.makedirs(args.work, exist_ok=True)
     print("tradeoff: reference %s, %g s simulated, averaged from %g s" % (args.case, args.end_time, args.average_from))
     # The knobs' options come from the reference's resolved options (case.opts, written at

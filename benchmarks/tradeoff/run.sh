@@ -11,6 +11,15 @@
 #        5e7). About 10 h of CPU for the reference: its runs checkpoint every 0.05 s and a
 #        stopped one resumes when the script is run again (tradeoff.py --checkpoint-every).
 #        Into WORKDIR/bed_glass; knobs KNOBS_GLASS, combinations COMBINE_GLASS.
+#   bed_glass_steady  the same glass reference and knobs, from a common state at steady
+#        state instead of from the initial packing: the bed is first run to 3 s at 1/1000 of
+#        glass (6e7 Pa, 18 minutes on 2 ranks; WORKDIR/bed_glass_steady_spinup), then every run
+#        starts from that checkpoint with its own modulus (tradeoff.py --start-from) and is
+#        measured over 3.4-5 s (0.4 s, more than a bubble period, to forget the common start).
+#        The glass reference's settling, which the measurement does not use, is not paid:
+#        about 2.6 h of CPU instead of 10. Into WORKDIR/bed_glass_steady; knobs KNOBS_GLASS,
+#        combinations COMBINE_GLASS_STEADY (with a noise floor: 1/1000 with a tighter
+#        pressure tolerance, the same bed but for round-off that chaos then amplifies).
 # The jet bed runs 3 s of simulated time, averaged from 1 s; the bubbling bed 7 s, averaged
 # from 3 s (its height is still rising until about 3 s: a window from 1 s measured a
 # transient, benchmarks/README.md). One knob at a time (KNOBS_JET, KNOBS_BED below, or from
@@ -40,6 +49,7 @@ KNOBS_BED=${KNOBS_BED:-"seed=2 stiffness=0.1,0.01,0.001 rtol=1e-4"}
 COMBINE_BED=${COMBINE_BED:-"stiffness=0.01 cfl=0.9;stiffness=0.001 cfl=0.9"}
 KNOBS_GLASS=${KNOBS_GLASS:-"stiffness=0.001,0.0001"}
 COMBINE_GLASS=${COMBINE_GLASS:-"stiffness=0.001 cfl=0.9;stiffness=0.0001 cfl=0.9"}
+COMBINE_GLASS_STEADY=${COMBINE_GLASS_STEADY:-"$COMBINE_GLASS;stiffness=0.001 rtol=1e-9"}
 JOBS=${JOBS:-1}
 # shellcheck disable=SC1091
 . "$ROOT/tools/mpi_env.sh"
@@ -67,6 +77,19 @@ for c in $CASES; do
         --tsunagi "$TSUNAGI" --checkpoint-every 0.05 \
         --option "-dem_young 6e10" --option "-output_every 0.02" \
         --title "3D bubbling bed of glass (E = 60 GPa), 20,100 particles: speed against accuracy" "${knobs[@]}" ;;
-    *) echo "unknown case $c (jet, bed, bed_glass)"; exit 2 ;;
+    bed_glass_steady)
+      spinup="$W/bed_glass_steady_spinup"
+      if ! grep -qs '"status": "completed"' "$spinup/summary.json"; then
+        mpiexec -n "$RANKS" --oversubscribe "$TSUNAGI" -options_file "$HERE/bubbling_bed_3d.opts" -dem_young 6e7 \
+          -end_time 3 -output_every 0.5 -checkpoint_every 1 -output_dir "$spinup" -quiet
+      fi
+      start=$(find "$spinup" -name 'checkpoint_*.h5' | sort | tail -n 1)
+      mapfile -t knobs < <(knob_args "$KNOBS_GLASS"; combine_args "$COMBINE_GLASS_STEADY")
+      /usr/bin/python3 "$ROOT/tools/tradeoff.py" "$HERE/bubbling_bed_3d.opts" --work "$W/bed_glass_steady" \
+        --start-from "$start" --end-time 5 --average-from 3.4 --ranks "$RANKS" --jobs "$JOBS" \
+        --tsunagi "$TSUNAGI" --checkpoint-every 0.1 \
+        --option "-dem_young 6e10" --option "-output_every 0.02" \
+        --title "3D bubbling bed of glass (E = 60 GPa), 20,100 particles, from a common state at 3 s" "${knobs[@]}" ;;
+    *) echo "unknown case $c (jet, bed, bed_glass, bed_glass_steady)"; exit 2 ;;
   esac
 done

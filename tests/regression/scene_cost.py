@@ -35,6 +35,14 @@
 6. tools/tradeoff.py --checkpoint-every: a sweep killed during its reference and run again
    resumes the reference from its newest checkpoint, with the uninterrupted result (monitor.csv
    byte for byte) and the CPU time of both parts (resumed_sweep).
+7. tools/tradeoff.py --start-from: a sweep from the uninterrupted reference's checkpoint at
+   0.03 s (its runs checkpointing every 0.004 s), killed during its reference and run again, resumes
+   that reference from its own newest checkpoint, not from the common start; its monitor.csv
+   from 0.03 s to 0.04 s (it runs on to 0.06 s) is the uninterrupted reference's, byte for byte
+   (but for the step that lands on 0.04 s, the end there, an output time here), and its CPU time is the
+   runs' own after the common start, without what that checkpoint carries; a knob at its
+   reference value has errors of 0; the grid knob, which cannot act from a checkpoint, is
+   refused up front (started_sweep).
 """
 import csv
 import glob
@@ -277,6 +285,94 @@ def resumed_sweep(args, checks):
         checks.less("resumed reference: CPU time - the checkpoint's - its last part's own, below 2 (s)",
                     cpu - spent - own, 2.0)
         checks.at_least("the checkpoint's CPU seconds (s)", spent, 1e-3)
+    started_sweep(args, checks, base, straight)
+
+
+def monitor_rows_between(path, start, end):
+    """The lines of monitor.csv after the header whose time is in (start, end]."""
+    with open(path) as f:
+        return [line for line in f.read().splitlines()[1:] if start + 1e-12 < float(line.split(",")[0]) <= end + 1e-12]
+
+
+def started_sweep(args, checks, base, straight):
+    """7. tools/tradeoff.py --start-from, killed and resumed (see the module's docstring)."""
+    checkpoints = sorted(glob.glob(os.path.join(straight, "reference", "checkpoint_*.h5")))
+    if len(checkpoints) < 2:
+        checks.less("the uninterrupted reference kept two checkpoints (0 = it did)", 1.0, 0.5)
+        return
+    start = checkpoints[0]  # of the two kept (-checkpoint_keep 2), the earlier: about 0.03 s
+    with h5py.File(start, "r") as f:
+        start_time = float(np.ravel(f["run/loop"])[1])
+        carried = float(np.ravel(f["run/cost"])[1])
+    work = os.path.join(args.work, "tradeoff_started")
+    shutil.rmtree(work, ignore_errors=True)
+    rtol = "1e-08"  # the pressure solver's default, as in 3.
+    # Its runs checkpoint every 0.004 s (the uninterrupted one's every 0.01), so that the
+    # kill comes soon after the common start, and end at 0.06 s, so that the window
+    # (from 0.004 s after the start) holds enough monitor rows; up to 0.04 s they are the
+    # uninterrupted reference's.
+    changed = {"0.02": repr(start_time + 0.004), "0.01": "0.004", "0.04": "0.06"}
+    command = [changed.get(c, c) for c in base] + [
+        "--work", work, "--start-from", start, "--knob=-fluid_pressure_ksp_rtol=%s" % rtol]
+    refused = subprocess.run(command + ["--knob", "grid=0.5"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True)
+    checks.less("--start-from with the grid knob: refused before any run (0 = exit status 1 with the reason, "
+                "no run folder)", 0.0 if refused.returncode == 1 and "cannot act from a checkpoint" in refused.stdout
+                and not os.path.isdir(work) else 1.0, 0.5)
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True)
+    reference = os.path.join(work, "reference")
+    deadline = time.time() + 300
+    while process.poll() is None and time.time() < deadline and not glob.glob(
+            os.path.join(reference, "checkpoint_*.h5")):
+        time.sleep(0.05)
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    checks.less("the started sweep was killed before its reference finished (0 = it was)",
+                0.0 if not os.path.isfile(os.path.join(reference, "tradeoff_command.txt")) else 1.0, 0.5)
+    own = sorted(glob.glob(os.path.join(reference, "checkpoint_*.h5")))
+    spent = 0.0
+    if own:
+        with h5py.File(own[-1], "r") as f:
+            spent = float(np.ravel(f["run/cost"])[1])
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    print("\n".join("    " + line for line in result.stdout.splitlines()[:3]))
+    checks.less("tradeoff.py --start-from run again: exit status", result.returncode, 0.5)
+    checks.less("the started reference resumed from its own newest checkpoint (0 = it says so)",
+                0.0 if "resumed from its newest checkpoint" in result.stdout else 1.0, 0.5)
+    restarted = summary(reference).get("restarted_from", "") if os.path.isfile(
+        os.path.join(reference, "summary.json")) else ""
+    checks.less("its last part restarted from its own checkpoint, not the common start (0 = it did)",
+                0.0 if os.path.dirname(os.path.abspath(restarted)) == os.path.abspath(reference) else 1.0, 0.5)
+    # Up to the step before 0.04 s: that step is cut to land on the end time in the
+    # uninterrupted run and on an output time (0.036 + 0.004, which rounds otherwise) here.
+    mine = monitor_rows_between(os.path.join(reference, "monitor.csv"), start_time, 0.0399) if restarted else []
+    theirs = monitor_rows_between(os.path.join(straight, "reference", "monitor.csv"), start_time, 0.0399)
+    print("    started reference: %d monitor rows from t = %.4f s to 0.0399 s, the uninterrupted run %d" %
+          (len(mine), start_time, len(theirs)))
+    checks.less("started reference's monitor.csv after the common start against the uninterrupted one's "
+                "(0 = identical)", 0.0 if mine == theirs and len(mine) > 5 else 1.0, 0.5)
+    if os.path.isfile(os.path.join(reference, "tradeoff_cpu_s.txt")):
+        cpu = float(open(os.path.join(reference, "tradeoff_cpu_s.txt")).read())
+        last = summary(reference)["cpu_time_s"]
+        print("    started reference: %.3f CPU s counted; at the common start %.3f, at its own checkpoint %.3f, "
+              "its last part %.3f" % (cpu, carried, spent, last))
+        # Counted: its first part up to its own checkpoint (that checkpoint's cost less the
+        # common start's) and its last part, each with its process's start and exit
+        # (measured 0.015 s).
+        checks.at_least("started reference: CPU counted - its parts' own, not below 0 (s)",
+                        cpu - (spent - carried) - last, -1e-6)
+        # Below what the common start carries (1.3 s), so that counting it too fails.
+        checks.less("started reference: CPU counted - its parts' own, below 0.5 (s)", cpu - (spent - carried) - last,
+                    0.5)
+    rows = {}
+    if result.returncode == 0:
+        with open(os.path.join(work, "tradeoff.csv"), newline="") as f:
+            rows = {row["knob"]: row for row in csv.DictReader(f)}
+    same = rows.get("-fluid_pressure_ksp_rtol")
+    keys = ["dp_mean_error", "dp_std_error", "bed_height_error", "profile1_error", "profile2_error"]
+    checks.less("--start-from: knob at the reference's own value, largest |error|",
+                max(abs(float(same[k])) for k in keys) if same else 1.0, 1e-14)
 
 
 if __name__ == "__main__":
