@@ -287,7 +287,8 @@ def measure(out, args):
         summary = json.load(f)
     cpu_path = os.path.join(out, "tradeoff_cpu_s.txt")
     cpu = float(open(cpu_path).read()) if os.path.isfile(cpu_path) else None
-    wall = summary.get("cumulative_wall_time_s", summary["wall_time_s"])  # all the parts of a resumed run
+    # All the parts of a resumed run, less what --start-from's checkpoint carries.
+    wall = summary.get("cumulative_wall_time_s", summary["wall_time_s"]) - args.start_wall
     m = dict(wall_time_s=wall, cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
     box, vertical = plotlib.scene_box(out), vertical_axis(out, args.vertical)
@@ -381,7 +382,7 @@ def main():
                          % args.checkpoint_every)
     if args.checkpoint_every > 0:
         args.extra_options += [("-checkpoint_every", repr(args.checkpoint_every)), ("-checkpoint_keep", "2")]
-    args.start_cpu = 0.0  # CPU carried in --start-from's checkpoint: not a cost of the runs
+    args.start_cpu = args.start_wall = 0.0  # what --start-from's checkpoint carries: not a cost of the runs
     if args.start_from:
         args.start_from = os.path.abspath(args.start_from)
         if not os.path.isfile(args.start_from):
@@ -389,7 +390,7 @@ def main():
         with h5py.File(args.start_from, "r") as f:
             start_time = float(np.ravel(f["/run/loop"])[1 + LOOP_TIME])
             if "/run/cost" in f:
-                args.start_cpu = float(np.ravel(f["/run/cost"])[1])
+                args.start_cpu, args.start_wall = (float(x) for x in np.ravel(f["/run/cost"])[1:3])
         if args.average_from < start_time + 1e-12 or args.end_time <= start_time:
             raise SystemExit("--start-from %s is at t = %g s: give --average-from after it (time for the runs to "
                              "forget their common start) and --end-time after that" % (args.start_from, start_time))

@@ -49,7 +49,7 @@ KNOBS_BED=${KNOBS_BED:-"seed=2 stiffness=0.1,0.01,0.001 rtol=1e-4"}
 COMBINE_BED=${COMBINE_BED:-"stiffness=0.01 cfl=0.9;stiffness=0.001 cfl=0.9"}
 KNOBS_GLASS=${KNOBS_GLASS:-"stiffness=0.001,0.0001"}
 COMBINE_GLASS=${COMBINE_GLASS:-"stiffness=0.001 cfl=0.9;stiffness=0.0001 cfl=0.9"}
-COMBINE_GLASS_STEADY=${COMBINE_GLASS_STEADY:-"$COMBINE_GLASS;stiffness=0.001 rtol=1e-9"}
+COMBINE_GLASS_STEADY=${COMBINE_GLASS_STEADY:-"stiffness=0.001 rtol=1e-9;stiffness=0.0001 cfl=0.9;stiffness=0.001 cfl=0.9"}
 JOBS=${JOBS:-1}
 # shellcheck disable=SC1091
 . "$ROOT/tools/mpi_env.sh"
