@@ -17,7 +17,7 @@
 #        starts from that checkpoint with its own modulus (tradeoff.py --start-from) and is
 #        measured over 3.4-5 s (0.4 s, more than a bubble period, to forget the common start).
 #        The glass reference's settling, which the measurement does not use, is not paid:
-#        about 2.6 h of CPU instead of 10. Into WORKDIR/bed_glass_steady; knobs KNOBS_GLASS,
+#        3.4 h of CPU (1.7 h on 2 ranks) instead of 10 or more. Into WORKDIR/bed_glass_steady; knobs KNOBS_GLASS,
 #        combinations COMBINE_GLASS_STEADY (with a noise floor: 1/1000 with a tighter
 #        pressure tolerance, the same bed but for round-off that chaos then amplifies).
 # The jet bed runs 3 s of simulated time, averaged from 1 s; the bubbling bed 7 s, averaged
