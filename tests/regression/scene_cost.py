@@ -232,6 +232,27 @@ def main():
     return checks.finish("Scene cost and trade-off tool", started)
 
 
+def kill_after_first_checkpoint(command, reference):
+    """Runs the sweep `command` and kills it (SIGKILL to its whole process group) once its
+    reference folder holds a checkpoint: (whether it was stopped before the reference
+    finished, the CPU seconds its newest checkpoint says were spent to reach it)."""
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.time() + 300
+    while process.poll() is None and time.time() < deadline and not glob.glob(
+            os.path.join(reference, "checkpoint_*.h5")):
+        time.sleep(0.05)
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    stopped_early = not os.path.isfile(os.path.join(reference, "tradeoff_command.txt"))
+    newest = sorted(glob.glob(os.path.join(reference, "checkpoint_*.h5")))
+    spent = 0.0
+    if newest:
+        with h5py.File(newest[-1], "r") as f:
+            spent = float(np.ravel(f["run/cost"])[1])
+    return stopped_early, spent
+
+
 def resumed_sweep(args, checks):
     """6. tools/tradeoff.py --checkpoint-every: a sweep killed during its reference (SIGKILL
     to the whole process group, after the reference's first checkpoint) and run again with
@@ -247,23 +268,9 @@ def resumed_sweep(args, checks):
         shutil.rmtree(folder, ignore_errors=True)
     result = subprocess.run(base + ["--work", straight], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     checks.less("tradeoff.py --checkpoint-every, uninterrupted: exit status", result.returncode, 0.5)
-    process = subprocess.Popen(base + ["--work", killed], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
-                               start_new_session=True)
     reference = os.path.join(killed, "reference")
-    deadline = time.time() + 300
-    while process.poll() is None and time.time() < deadline and not glob.glob(
-            os.path.join(reference, "checkpoint_*.h5")):
-        time.sleep(0.05)
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
-    stopped_early = not os.path.isfile(os.path.join(reference, "tradeoff_command.txt"))
+    stopped_early, spent = kill_after_first_checkpoint(base + ["--work", killed], reference)
     checks.less("the sweep was killed before its reference finished (0 = it was)", 0.0 if stopped_early else 1.0, 0.5)
-    newest = sorted(glob.glob(os.path.join(reference, "checkpoint_*.h5")))
-    spent = 0.0
-    if newest:
-        with h5py.File(newest[-1], "r") as f:
-            spent = float(np.array(f["run/cost"])[1])
     result = subprocess.run(base + ["--work", killed], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     print("\n".join("    " + line for line in result.stdout.splitlines()[:3]))
     checks.less("tradeoff.py run again: exit status", result.returncode, 0.5)
@@ -319,22 +326,10 @@ def started_sweep(args, checks, base, straight):
     checks.less("--start-from with the grid knob: refused before any run (0 = exit status 1 with the reason, "
                 "no run folder)", 0.0 if refused.returncode == 1 and "cannot act from a checkpoint" in refused.stdout
                 and not os.path.isdir(work) else 1.0, 0.5)
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True)
     reference = os.path.join(work, "reference")
-    deadline = time.time() + 300
-    while process.poll() is None and time.time() < deadline and not glob.glob(
-            os.path.join(reference, "checkpoint_*.h5")):
-        time.sleep(0.05)
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    stopped_early, spent = kill_after_first_checkpoint(command, reference)
     checks.less("the started sweep was killed before its reference finished (0 = it was)",
-                0.0 if not os.path.isfile(os.path.join(reference, "tradeoff_command.txt")) else 1.0, 0.5)
-    own = sorted(glob.glob(os.path.join(reference, "checkpoint_*.h5")))
-    spent = 0.0
-    if own:
-        with h5py.File(own[-1], "r") as f:
-            spent = float(np.ravel(f["run/cost"])[1])
+                0.0 if stopped_early else 1.0, 0.5)
     result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     print("\n".join("    " + line for line in result.stdout.splitlines()[:3]))
     checks.less("tradeoff.py --start-from run again: exit status", result.returncode, 0.5)
