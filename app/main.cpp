@@ -642,10 +642,21 @@ bool optionsFilesReadable(int argc, char **argv) {
 
 int main(int argc, char **argv) {
   if (!optionsFilesReadable(argc, argv)) return 1;
+  // Open MPI's own MPI-IO (ompio) prints a line for each failed write and leaves an HDF5
+  // file it failed to write unclosable, so that a full disk ends in a crash at exit; ROMIO
+  // reports the error to HDF5 and closes cleanly. A choice given in the environment stands.
+  setenv("OMPI_MCA_io", "romio321", 0);
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr,
                                         "tsunagi: coupled DEM-CFD simulation (see README.md)\n");
   if (ierr) return 1;
   ierr = run();
+  if (ierr) {
+    // The failure has been reported. What the libraries print while closing after it is
+    // noise: HDF5 1.10 cannot free a file whose metadata flush failed (a full disk) and
+    // says "infinite loop closing library" at MPI_Finalize.
+    std::fflush(stderr);
+    if (std::freopen("/dev/null", "w", stderr) == nullptr) std::fclose(stderr);
+  }
   PetscFinalize();
   return ierr ? 1 : 0;
 }

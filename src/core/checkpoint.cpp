@@ -1,21 +1,28 @@
 #include "core/checkpoint.h"
 
+#include "core/checkpoint_verify.h"
+
+#include <petscdmda.h>
+#include <petsclayouthdf5.h>
 #include <petscviewerhdf5.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace tsunagi {
 
 namespace {
 
-constexpr const char *kFormat = "tsunagi-checkpoint";
-constexpr PetscInt kVersion = 1;
+#ifndef TSUNAGI_CODE_VERSION
+#define TSUNAGI_CODE_VERSION "unknown"
+#endif
 
 // Names the vector for the viewer (the dataset takes the object's name) and gives it its
 // old name back afterwards: output code names the same vectors for ParaView.
@@ -27,6 +34,33 @@ template <class Io> PetscErrorCode withName(Vec v, const std::string &name, Io &
   PetscCall(PetscObjectSetName((PetscObject)v, name.c_str()));
   PetscCall(io(v));
   PetscCall(PetscObjectSetName((PetscObject)v, previous.c_str()));
+  PetscFunctionReturn(0);
+}
+
+// The checksum (checkpoint_verify.h) of a vector's values in natural order: a grid field's
+// through its natural vector, any other vector's in its own order. Collective.
+PetscErrorCode naturalChecksum(Vec v, std::uint64_t *checksum) {
+  DM dm = nullptr;
+  PetscBool is_grid = PETSC_FALSE;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetDM(v, &dm));
+  if (dm) PetscCall(PetscObjectTypeCompare((PetscObject)dm, DMDA, &is_grid));
+  Vec natural = v;
+  if (is_grid) {
+    PetscCall(DMDACreateNaturalVector(dm, &natural));
+    PetscCall(DMDAGlobalToNaturalBegin(dm, v, INSERT_VALUES, natural));
+    PetscCall(DMDAGlobalToNaturalEnd(dm, v, INSERT_VALUES, natural));
+  }
+  PetscInt first, end;
+  PetscCall(VecGetOwnershipRange(natural, &first, &end));
+  const PetscScalar *a;
+  PetscCall(VecGetArrayRead(natural, &a));
+  std::uint64_t mine = checksumOfValues((std::uint64_t)first, a, (size_t)(end - first));
+  PetscCall(VecRestoreArrayRead(natural, &a));
+  if (is_grid) PetscCall(VecDestroy(&natural));
+  MPI_Comm comm;
+  PetscCall(PetscObjectGetComm((PetscObject)v, &comm));
+  PetscCallMPI(MPI_Allreduce(&mine, checksum, 1, MPI_UINT64_T, MPI_SUM, comm));
   PetscFunctionReturn(0);
 }
 
@@ -45,27 +79,68 @@ CheckpointWriter::~CheckpointWriter() {
   if (viewer_) PetscViewerDestroy(&viewer_);
 }
 
-PetscErrorCode CheckpointWriter::open(MPI_Comm comm, const std::string &path) {
+PetscErrorCode CheckpointWriter::open(MPI_Comm comm, const std::string &path, const std::string &case_text) {
   PetscMPIInt ranks;
   PetscFunctionBeginUser;
   comm_ = comm;
   path_ = path;
   PetscCall(PetscViewerHDF5Open(comm, (path + ".tmp").c_str(), FILE_MODE_WRITE, &viewer_));
   PetscCallMPI(MPI_Comm_size(comm, &ranks));
-  const PetscInt ranks_written = ranks;
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "format", PETSC_STRING, kFormat));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "version", PETSC_INT, &kVersion));
+  const PetscInt ranks_written = ranks, version = kCheckpointVersion;
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "format", PETSC_STRING, kCheckpointFormat));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "version", PETSC_INT, &version));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "ranks", PETSC_INT, &ranks_written));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "code_version", PETSC_STRING, TSUNAGI_CODE_VERSION));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "case", PETSC_STRING, case_text.c_str()));
+  const std::string digest = headerDigest(kCheckpointVersion, ranks, TSUNAGI_CODE_VERSION, case_text);
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer_, "/", "header_digest", PETSC_STRING, digest.c_str()));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode CheckpointWriter::pushGroup(const std::string &group) {
-  return PetscViewerHDF5PushGroup(viewer_, group.c_str());
+void CheckpointWriter::abandon() {
+  if (!viewer_) return;
+  hid_t id = -1;
+  PetscViewerHDF5GetFileId(viewer_, &id);
+  // A write that failed half-way leaves its datasets and groups open, and HDF5 refuses to
+  // close a file with open objects.
+  closeOpenObjects((std::int64_t)id);
+  PetscViewerDestroy(&viewer_);
+  if (H5Iis_valid(id) > 0) H5Fclose(id);
+  viewer_ = nullptr;
 }
-PetscErrorCode CheckpointWriter::popGroup() { return PetscViewerHDF5PopGroup(viewer_); }
 
-PetscErrorCode CheckpointWriter::writeVec(const std::string &name, Vec v) {
-  return withName(v, name, [&](Vec w) { return VecView(w, viewer_); });
+PetscErrorCode CheckpointWriter::openCounting(MPI_Comm comm) {
+  comm_ = comm;
+  counting_ = true;
+  return 0;
+}
+
+PetscErrorCode CheckpointWriter::pushGroup(const std::string &group) {
+  return counting_ ? 0 : PetscViewerHDF5PushGroup(viewer_, group.c_str());
+}
+PetscErrorCode CheckpointWriter::popGroup() { return counting_ ? 0 : PetscViewerHDF5PopGroup(viewer_); }
+
+PetscErrorCode CheckpointWriter::writeVec(const std::string &name, Vec v) { return writeData(name, v, "field"); }
+
+PetscErrorCode CheckpointWriter::writeData(const std::string &name, Vec v, const char *kind) {
+  std::uint64_t checksum;
+  PetscFunctionBeginUser;
+  if (counting_) {
+    PetscInt size;
+    PetscCall(VecGetSize(v, &size));
+    bytes_ += 8.0 * (double)size + kDatasetOverhead;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(naturalChecksum(v, &checksum));
+  const std::string text = checksumText(kind, checksum);
+  PetscCall(withName(v, name, [&](Vec w) {
+    PetscFunctionBeginUser;
+    PetscCall(VecView(w, viewer_));
+    PetscCall(PetscViewerHDF5WriteObjectAttribute(viewer_, (PetscObject)w, kChecksumAttribute, PETSC_STRING,
+                                                  text.c_str()));
+    PetscFunctionReturn(0);
+  }));
+  PetscFunctionReturn(0);
 }
 
 PetscErrorCode CheckpointWriter::writeValues(const std::string &name, const std::vector<double> &values) {
@@ -81,7 +156,7 @@ PetscErrorCode CheckpointWriter::writeValues(const std::string &name, const std:
   }
   Vec v;
   PetscCall(VecCreateMPIWithArray(comm_, 1, (PetscInt)data.size(), PETSC_DECIDE, data.data(), &v));
-  PetscCall(writeVec(name, v));
+  PetscCall(writeData(name, v, "values"));
   PetscCall(VecDestroy(&v));
   PetscFunctionReturn(0);
 }
@@ -98,7 +173,7 @@ PetscErrorCode CheckpointWriter::writeRankValues(const std::string &name, const 
   if (total == 0) PetscFunctionReturn(0);
   Vec v;
   PetscCall(VecCreateMPIWithArray(comm_, 1, (PetscInt)local.size(), PETSC_DECIDE, local.data(), &v));
-  PetscCall(writeVec(name, v));
+  PetscCall(writeData(name, v, "rank_values"));
   PetscCall(VecDestroy(&v));
   PetscFunctionReturn(0);
 }
@@ -135,6 +210,7 @@ PetscErrorCode CheckpointWriter::commit() {
     if (!error) error = syncPath(folderOf(path_)); // the rename itself
   }
   PetscCallMPI(MPI_Bcast(&error, 1, MPI_INT, 0, comm_));
+  if (error) errno = error; // for writeCheckpointFile's message
   PetscCheck(!error, comm_, PETSC_ERR_FILE_WRITE, "Cannot complete the checkpoint %s (%s)", path_.c_str(),
              std::strerror(error));
   PetscFunctionReturn(0);
@@ -163,21 +239,20 @@ PetscErrorCode CheckpointReader::open(MPI_Comm comm, const std::string &path) {
              "Cannot read the checkpoint '%s' given to -restart; give a checkpoint_*.h5 file, or the output folder "
              "that holds them",
              path.c_str());
+  // The whole file is checked before PETSc's viewer reads any of it: what the reads below
+  // find is complete, undamaged and of this format.
+  PetscCall(verifyCheckpointFile(comm, path));
   PetscCall(PetscViewerHDF5Open(comm, path.c_str(), FILE_MODE_READ, &viewer_));
-  PetscBool has_format;
-  PetscCall(PetscViewerHDF5HasAttribute(viewer_, "/", "format", &has_format));
-  char *format = nullptr;
-  if (has_format) PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "format", PETSC_STRING, nullptr, &format));
-  const bool ours = format && std::strcmp(format, kFormat) == 0;
-  PetscCall(PetscFree(format));
-  PetscCheck(ours, comm, PETSC_ERR_FILE_UNEXPECTED, "%s is not a Tsunagi checkpoint (no format attribute '%s')",
-             path.c_str(), kFormat);
-  PetscInt version = 0, written = 0;
-  PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "version", PETSC_INT, nullptr, &version));
-  PetscCheck(version == kVersion, comm, PETSC_ERR_FILE_UNEXPECTED,
-             "%s is a checkpoint of format version %d; this build reads version %d", path.c_str(), (int)version,
-             (int)kVersion);
+  PetscInt written = 0;
   PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "ranks", PETSC_INT, nullptr, &written));
+  PetscBool has_case;
+  PetscCall(PetscViewerHDF5HasAttribute(viewer_, "/", "case", &has_case));
+  if (has_case) {
+    char *text = nullptr;
+    PetscCall(PetscViewerHDF5ReadAttribute(viewer_, "/", "case", PETSC_STRING, nullptr, &text));
+    case_ = text;
+    PetscCall(PetscFree(text));
+  }
   PetscCallMPI(MPI_Comm_size(comm, &ranks));
   written_ranks_ = (PetscMPIInt)written;
   same_ranks_ = written_ranks_ == ranks;
@@ -201,7 +276,7 @@ PetscErrorCode CheckpointReader::require(const std::string &name) {
   bool present;
   PetscFunctionBeginUser;
   PetscCall(has(name, &present));
-  PetscCheck(present, comm_, PETSC_ERR_FILE_UNEXPECTED,
+  PetscCheck(present, comm_, PETSC_ERR_USER_INPUT,
              "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
              "version); restart with the options of the run that wrote it",
              path_.c_str(), name.c_str());
@@ -244,10 +319,10 @@ PetscErrorCode CheckpointReader::readValues(const std::string &name, std::vector
     PetscCall(VecDestroy(&whole));
   }
   PetscCall(VecDestroy(&v));
-  PetscCheck(size >= 1 && all[0] == (double)(size - 1), comm_, PETSC_ERR_FILE_UNEXPECTED,
+  PetscCheck(size >= 1 && all[0] == (double)(size - 1), comm_, PETSC_ERR_FILE_READ,
              "The checkpoint %s is damaged: dataset '%s' has %d values for a stated count of %g", path_.c_str(),
              name.c_str(), (int)size - 1, size >= 1 ? all[0] : -1.0);
-  PetscCheck(expected < 0 || expected == size - 1, comm_, PETSC_ERR_FILE_UNEXPECTED,
+  PetscCheck(expected < 0 || expected == size - 1, comm_, PETSC_ERR_USER_INPUT,
              "The checkpoint %s holds %d values of '%s' where this scene has %d: it was written by a scene with other "
              "settings; restart with the options of the run that wrote it",
              path_.c_str(), (int)size - 1, name.c_str(), (int)expected);
@@ -269,6 +344,16 @@ PetscErrorCode CheckpointReader::readRankValues(const std::string &name, std::ve
   PetscCallMPI(MPI_Comm_rank(comm_, &rank));
   std::vector<double> counts;
   PetscCall(readValues(name + "_counts", &counts, written_ranks_));
+  // The counts are checked before anything is allocated by them (the file's check did it
+  // too; this one keeps the reader safe on its own).
+  PetscInt stored = 0, block = 1;
+  bool present = false;
+  PetscCall(has(name, &present));
+  if (present) PetscCall(PetscViewerHDF5ReadSizes(viewer_, name.c_str(), &block, &stored));
+  std::vector<double> with_count = {(double)counts.size()};
+  with_count.insert(with_count.end(), counts.begin(), counts.end());
+  const std::string problem = checkRankCounts(name, with_count, written_ranks_, (double)stored);
+  PetscCheck(problem.empty(), comm_, PETSC_ERR_FILE_READ, "the checkpoint %s %s", path_.c_str(), problem.c_str());
   double total = 0;
   for (double c : counts) total += c;
   PetscInt mine = 0;
@@ -293,7 +378,7 @@ PetscErrorCode CheckpointReader::readSeries(const std::string &name, OutputSerie
   std::vector<double> values;
   PetscFunctionBeginUser;
   PetscCall(readValues(name, &values));
-  PetscCheck(values.size() % 4 == 0, comm_, PETSC_ERR_FILE_UNEXPECTED, "The checkpoint %s is damaged: '%s' has %d values",
+  PetscCheck(values.size() % 4 == 0, comm_, PETSC_ERR_FILE_READ, "The checkpoint %s is damaged: '%s' has %d values",
              path_.c_str(), name.c_str(), (int)values.size());
   std::vector<OutputEntry> entries(values.size() / 4);
   for (size_t e = 0; e < entries.size(); ++e) {

@@ -11,12 +11,14 @@
 //     caller redistributes them.
 // A checkpoint is written to <path>.tmp, closed, flushed to disk (fsync) and only then
 // renamed to <path>: a file with the final name is always complete, and a run killed while
-// writing leaves the previous checkpoints as they were.
+// writing leaves the previous checkpoints as they were. Every dataset carries a checksum,
+// and a file is checked whole before a restart reads it (checkpoint_verify.h).
 #include "core/output.h"
 
 #include <petscvec.h>
 #include <petscviewer.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,11 @@ public:
   CheckpointWriter(const CheckpointWriter &) = delete;
   CheckpointWriter &operator=(const CheckpointWriter &) = delete;
   ~CheckpointWriter();
-  PetscErrorCode open(MPI_Comm comm, const std::string &path);
+  // case_text: the options a restart must give the same (checkpoint_case.h).
+  PetscErrorCode open(MPI_Comm comm, const std::string &path, const std::string &case_text);
+  // Instead of open: writes nothing, counts the bytes the datasets would take.
+  PetscErrorCode openCounting(MPI_Comm comm);
+  double bytesCounted() const { return bytes_; }
   // Datasets that follow go into this group (e.g. "/fluid") until popGroup.
   PetscErrorCode pushGroup(const std::string &group);
   PetscErrorCode popGroup();
@@ -41,12 +47,30 @@ public:
   PetscErrorCode writeSeries(const std::string &name, const OutputSeries &series);
   // Closes the file, flushes it to disk and gives it its final name (collective).
   PetscErrorCode commit();
+  // After a failure: closes the file, whatever the errors (collective).
+  void abandon();
 
 private:
+  // A dataset of v's values with its checksum; kind: "field", "values" or "rank_values".
+  PetscErrorCode writeData(const std::string &name, Vec v, const char *kind);
+
+  // HDF5's bytes for one dataset besides its values (measured: about 2 kB on 2026-12-24).
+  static constexpr double kDatasetOverhead = 1024;
+
   MPI_Comm comm_ = MPI_COMM_NULL;
   PetscViewer viewer_ = nullptr;
   std::string path_;
+  bool counting_ = false;
+  double bytes_ = 0;
 };
+
+// Writes the checkpoint `path` of the case `case_text` through `fill` (open and commit
+// around it). If anything fails
+// (a full disk, a file-size limit), the partial <path>.tmp is removed and the run stops
+// with one line: "cannot write <path>: <reason>; the last complete checkpoint is
+// <last_complete>" ("none written yet" if empty). Collective.
+PetscErrorCode writeCheckpointFile(MPI_Comm comm, const std::string &path, const std::string &case_text,
+                                   const std::string &last_complete, const std::function<PetscErrorCode(CheckpointWriter &)> &fill);
 
 class CheckpointReader {
 public:
@@ -68,6 +92,8 @@ public:
   PetscErrorCode readRankValues(const std::string &name, std::vector<double> *local);
   PetscErrorCode readSeries(const std::string &name, OutputSeries *series);
   PetscMPIInt writtenRanks() const { return written_ranks_; }
+  const std::string &caseText() const { return case_; } // the writer's case_text
+
   bool sameRanks() const { return same_ranks_; }
   const std::string &path() const { return path_; }
 
@@ -76,7 +102,7 @@ private:
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   PetscViewer viewer_ = nullptr;
-  std::string path_;
+  std::string path_, case_;
   PetscMPIInt written_ranks_ = 0;
   bool same_ranks_ = false;
 };

@@ -1,5 +1,6 @@
 #include "core/run_loop.h"
 
+#include "core/checkpoint_case.h"
 #include "core/log_stage.h"
 #include "core/progress.h"
 
@@ -241,6 +242,9 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   std::deque<std::string> checkpoints; // this run's, oldest first
   std::string restart_path;
   bool continue_series = false;
+  // The options a checkpoint records and a restart must match (main writes case.opts first).
+  std::string case_text;
+  PetscCall(readCheckpointCase(comm, dir + "/case.opts", &case_text));
   if (!settings.restart.empty()) {
     // Rank 0 decides whether it is a folder; every rank follows.
     int folder = rank == 0 ? (int)isFolder(settings.restart) : 0;
@@ -256,6 +260,11 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(sameFolder(comm, folderOf(restart_path), dir, &continue_series));
     CheckpointReader file;
     PetscCall(file.open(comm, restart_path));
+    const std::string difference = checkpointCaseDifference(file.caseText(), case_text);
+    PetscCheck(difference.empty(), comm, PETSC_ERR_USER_INPUT,
+               "the checkpoint %s was written by another case: %s; restart with the options of the run that wrote "
+               "it (a restart may change only -end_time, the step and output options and the decomposition)",
+               restart_path.c_str(), difference.c_str());
     std::vector<double> values;
     PetscCall(file.pushGroup("/run"));
     PetscCall(file.readValues("loop", &values, LoopState::kValues));
@@ -328,18 +337,20 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     char name[64];
     std::snprintf(name, sizeof name, "checkpoint_%09d.h5", (int)s.step);
     const std::string path = dir + "/" + name;
-    CheckpointWriter file;
-    PetscCall(file.open(comm, path));
-    s.monitor_rows = monitor.rows();
-    PetscCall(file.pushGroup("/run"));
-    PetscCall(file.writeValues("loop", s.values()));
-    PetscCall(file.writeValues("exact", {simulation.checkpointReady() ? 1.0 : 0.0}));
-    double cpu = 0, wall = 0;
-    PetscCall(cost.now(comm, &cpu, &wall));
-    PetscCall(file.writeValues("cost", {cost.cpu_before + cpu, cost.wall_before + wall}));
-    PetscCall(file.popGroup());
-    PetscCall(simulation.writeCheckpoint(file));
-    PetscCall(file.commit());
+    const std::string last_complete = checkpoints.empty() ? restart_path : checkpoints.back();
+    PetscCall(writeCheckpointFile(comm, path, case_text, last_complete, [&](CheckpointWriter &file) {
+      PetscFunctionBeginUser;
+      s.monitor_rows = monitor.rows();
+      PetscCall(file.pushGroup("/run"));
+      PetscCall(file.writeValues("loop", s.values()));
+      PetscCall(file.writeValues("exact", {simulation.checkpointReady() ? 1.0 : 0.0}));
+      double cpu = 0, wall = 0;
+      PetscCall(cost.now(comm, &cpu, &wall));
+      PetscCall(file.writeValues("cost", {cost.cpu_before + cpu, cost.wall_before + wall}));
+      PetscCall(file.popGroup());
+      PetscCall(simulation.writeCheckpoint(file));
+      PetscFunctionReturn(0);
+    }));
     ++checkpoints_written;
     last_checkpoint_step = s.step;
     checkpoints.push_back(path);

@@ -161,7 +161,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   std::vector<double> values;
   if (external_forcing_) {
     PetscCall(read("external_force", &values));
-    PetscCheck(values.size() == kExternalUsed * n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+    PetscCheck(values.size() == kExternalUsed * n, PETSC_COMM_SELF, PETSC_ERR_FILE_READ,
                "The checkpoint %s has %zu external-force values for %zu particles, not %zu each", file.path().c_str(),
                values.size(), n, kExternalUsed);
     a.external_force.assign(kExternalWidth * n, 0.0);
@@ -186,7 +186,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     PetscCall(read("history_state", &state));
     for (size_t u = 0; u < where.size(); ++u) {
       const PetscInt64 q = (PetscInt64)where[u] - (PetscInt64)K * offset;
-      PetscCheck(q >= 0 && q < (PetscInt64)(K * (PetscInt)n), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+      PetscCheck(q >= 0 && q < (PetscInt64)(K * (PetscInt)n), PETSC_COMM_SELF, PETSC_ERR_FILE_READ,
                  "The checkpoint %s is damaged: a contact-history slot lies outside its particles", file.path().c_str());
       a.history_key[(size_t)q] = realToKey(keys[u]);
       std::copy_n(state.begin() + (std::ptrdiff_t)(W * u), W, a.history_state.begin() + (std::ptrdiff_t)(W * q));

@@ -1,0 +1,108 @@
+#include "core/checkpoint.h"
+
+#include "core/checkpoint_verify.h"
+
+#include <petscviewerhdf5.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+namespace tsunagi {
+
+namespace {
+
+// Why writing `path` failed, when the failing call left no errno: a full file system, or the
+// process's file-size limit reached (ulimit -f).
+int writeFailureCause(const std::string &path) {
+  struct statvfs disk;
+  if (::statvfs(folderOf(path).c_str(), &disk) == 0 && disk.f_bavail == 0) return ENOSPC;
+  struct rlimit limit;
+  struct stat info;
+  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && ::stat(path.c_str(), &info) == 0 &&
+      (rlim_t)info.st_size >= limit.rlim_cur)
+    return EFBIG;
+  return 0;
+}
+
+// Whether a file of `bytes` fits in `folder` (free space, file-size limit): 0 or the errno
+// writing it would end in.
+int roomFor(const std::string &folder, double bytes) {
+  struct statvfs disk;
+  if (::statvfs(folder.c_str(), &disk) == 0 && (double)disk.f_bavail * (double)disk.f_frsize < bytes) return ENOSPC;
+  struct rlimit limit;
+  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && (double)limit.rlim_cur < bytes)
+    return EFBIG;
+  return 0;
+}
+
+PetscErrorCode refuseWrite(MPI_Comm comm, const std::string &path, int cause, const std::string &last_complete) {
+  const std::string reason = cause ? std::strerror(cause) : "the HDF5 library could not write it";
+  SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot write %s: %s; the last complete checkpoint is %s", path.c_str(),
+          reason.c_str(), last_complete.empty() ? "none written yet" : last_complete.c_str());
+}
+
+} // namespace
+
+PetscErrorCode writeCheckpointFile(MPI_Comm comm, const std::string &path, const std::string &case_text,
+                                   const std::string &last_complete,
+                                   const std::function<PetscErrorCode(CheckpointWriter &)> &fill) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  // Room for it first: HDF5 cannot tell the other ranks that one of them failed to write, so
+  // a disk that fills while a checkpoint of several ranks is written may stop the run in a
+  // collective write; a full disk is found here instead, before anything is written.
+  double bytes = 0;
+  {
+    CheckpointWriter sizing;
+    PetscCall(sizing.openCounting(comm));
+    PetscCall(fill(sizing));
+    bytes = sizing.bytesCounted();
+  }
+  int cause = rank == 0 ? roomFor(folderOf(path), bytes) : 0;
+  PetscCallMPI(MPI_Bcast(&cause, 1, MPI_INT, 0, comm));
+  if (cause) PetscCall(refuseWrite(comm, path, cause, last_complete));
+
+  const std::string temporary = path + ".tmp";
+  PetscErrorCode failed = 0;
+  int any_failed = 0;
+  {
+    // A failure below is reported once, after the file is cleaned up: neither PETSc's
+    // traceback nor HDF5's error stack is printed on the way.
+    QuietHdf5 quiet;
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+    CheckpointWriter file;
+    errno = 0;
+    failed = file.open(comm, path, case_text);
+    if (!failed) failed = fill(file);
+    if (!failed) failed = file.commit();
+    cause = errno;
+    any_failed = failed != 0;
+    MPI_Allreduce(MPI_IN_PLACE, &any_failed, 1, MPI_INT, MPI_MAX, comm);
+    if (any_failed) {
+      // The file's space is given back first, so that closing it (which writes HDF5's
+      // metadata) has room even on a full disk.
+      if (rank == 0 && ::truncate(temporary.c_str(), 0) != 0 && !cause) cause = errno;
+      MPI_Barrier(comm);
+      file.abandon();
+    }
+    PetscCall(PetscPopErrorHandler());
+  }
+  if (!any_failed) PetscFunctionReturn(0);
+  if (!failed || cause == EINTR || cause == EAGAIN) cause = 0;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cause, 1, MPI_INT, MPI_MAX, comm));
+  if (rank == 0) {
+    if (!cause) cause = writeFailureCause(temporary);
+    std::remove(temporary.c_str());
+  }
+  PetscCallMPI(MPI_Bcast(&cause, 1, MPI_INT, 0, comm));
+  PetscCall(refuseWrite(comm, path, cause, last_complete));
+  PetscFunctionReturn(0);
+}
+
+} // namespace tsunagi
