@@ -149,6 +149,9 @@ tsunagi_regression(muller2008 muller2008.py 600)
 set_tests_properties(muller2008 PROPERTIES PROCESSORS 2)
 tsunagi_regression(restart restart.py 600)
 set_tests_properties(restart PROPERTIES PROCESSORS 2)
+# Damaged, edited and foreign checkpoints refused in one line, their checksums, a full disk.
+tsunagi_regression(bad_checkpoint bad_checkpoint.py 300)
+set_tests_properties(bad_checkpoint PROPERTIES PROCESSORS 2)
 # -average_from: averages.h5 against closed forms, a hand computation, a coupled bed, restarts.
 tsunagi_regression(averages averages.py 300)
 set_tests_properties(averages PROPERTIES PROCESSORS 2)

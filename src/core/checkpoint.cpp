@@ -277,8 +277,8 @@ PetscErrorCode CheckpointReader::require(const std::string &name) {
   PetscFunctionBeginUser;
   PetscCall(has(name, &present));
   PetscCheck(present, comm_, PETSC_ERR_USER_INPUT,
-             "The checkpoint %s has no dataset '%s': it was written by a scene with other models (or another "
-             "version); restart with the options of the run that wrote it",
+             "The checkpoint %s has no dataset '%s' that this case reads: it was edited, or written by another "
+             "version of Tsunagi with the same options",
              path_.c_str(), name.c_str());
   PetscFunctionReturn(0);
 }

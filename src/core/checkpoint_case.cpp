@@ -17,7 +17,7 @@ const std::set<std::string> &mayChange() {
   static const std::set<std::string> names = {
       "-end_time", "-max_steps", "-dt", "-dt_max", "-dt_guard", "-quiet", "-output_dir", "-output_every",
       "-monitor_every", "-checkpoint_every", "-checkpoint_every_steps", "-checkpoint_keep", "-dem_contact_output",
-      "-probe_line", "-fluid_processors", "-dem_processors", "-average_from", "-restart"};
+      "-probe_line", "-fluid_processors", "-dem_processors", "-average_from", "-restart", "-help_format"};
   return names;
 }
 

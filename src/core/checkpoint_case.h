@@ -6,7 +6,7 @@
 // A restart may change: how long and how it steps (-end_time, -max_steps, -dt, -dt_max,
 // -dt_guard), what it writes and where (-output_dir, -output_every, -monitor_every,
 // -checkpoint_every, -checkpoint_every_steps, -checkpoint_keep, -dem_contact_output,
-// -probe_line, -quiet), how it is split over ranks (-fluid_processors, -dem_processors),
+// -probe_line, -quiet, -help_format), how it is split over ranks (-fluid_processors, -dem_processors),
 // -average_from (checked by the averages themselves), -restart, and the PETSc solver and
 // logging options. Everything else (the scene, grid, models, materials, boundary
 // conditions, seeds) must be the same.

@@ -212,7 +212,7 @@ def refusals(args, checks, options, checkpoint_dir):
     cases = [
         ("missing file", [("-restart", os.path.join(args.work, "no_such_checkpoint.h5"))], "Cannot read the checkpoint"),
         ("folder without checkpoints", [("-restart", args.work)], "holds no complete checkpoint"),
-        ("another grid", [("-fluid_grid", "16,90"), ("-restart", checkpoint_dir)], "this scene's -fluid_grid has 16 x 90"),
+        ("another grid", [("-fluid_grid", "16,90"), ("-restart", checkpoint_dir)], "was written by another case: -fluid_grid is 16,90 here"),
     ]
     for label, extra, expected in cases:
         status, text = common.run_tsunagi_refused(args.tsunagi, args.work, "refused", options + extra)
