@@ -72,6 +72,12 @@ private:
 PetscErrorCode writeCheckpointFile(MPI_Comm comm, const std::string &path, const std::string &case_text,
                                    const std::string &last_complete, const std::function<PetscErrorCode(CheckpointWriter &)> &fill);
 
+// Runs `write`, the writing of a run's outputs (`what`, e.g. "the outputs of t = 0.5 s"),
+// into `folder`; if it fails, the run stops with one line on the same terms as
+// writeCheckpointFile.
+PetscErrorCode writeOutputFiles(MPI_Comm comm, const std::string &what, const std::string &folder,
+                                const std::string &last_complete, const std::function<PetscErrorCode()> &write);
+
 class CheckpointReader {
 public:
   CheckpointReader() = default;

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <map>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace tsunagi {
 
@@ -133,6 +134,26 @@ void closeOpenObjects(std::int64_t file) {
     default: break;
     }
   }
+}
+
+std::vector<std::string> closeOpenFiles() {
+  std::vector<std::string> names;
+  const ssize_t count = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  if (count <= 0) return names;
+  std::vector<hid_t> files((size_t)count);
+  const ssize_t found = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, (size_t)count, files.data());
+  for (ssize_t i = 0; i < found; ++i) {
+    const hid_t file = files[(size_t)i];
+    char name[4096] = "";
+    if (H5Fget_name(file, name, sizeof name) > 0) {
+      names.push_back(name);
+      // Its space given back first: closing writes HDF5's metadata, which needs room.
+      if (::truncate(name, 0) != 0) names.back() = name;
+    }
+    closeOpenObjects((std::int64_t)file);
+    H5Fclose(file);
+  }
+  return names;
 }
 
 QuietHdf5::QuietHdf5() {

@@ -70,6 +70,9 @@ std::string checkpointFileProblem(const std::string &path);
 
 // Closes the datasets, groups, types and attributes still open in an HDF5 file.
 void closeOpenObjects(std::int64_t file);
+// After a failed write, before the run stops: empties and closes every HDF5 file still open
+// (what it holds is incomplete), with its objects; returns their names.
+std::vector<std::string> closeOpenFiles();
 
 // Turns HDF5's printing of its error stack off while it lives (it is restored after): a
 // failure is reported once, in Tsunagi's words.

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
+#include <vector>
 
 namespace tsunagi {
 
@@ -47,6 +48,46 @@ PetscErrorCode refuseWrite(MPI_Comm comm, const std::string &path, int cause, co
 }
 
 } // namespace
+
+PetscErrorCode writeOutputFiles(MPI_Comm comm, const std::string &what, const std::string &folder,
+                                const std::string &last_complete, const std::function<PetscErrorCode()> &write) {
+  PetscFunctionBeginUser;
+  PetscErrorCode failed = 0;
+  int cause = 0;
+  std::string message;
+  std::vector<std::string> unfinished;
+  {
+    QuietHdf5 quiet;
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+    errno = 0;
+    failed = write();
+    cause = errno;
+    if (failed) {
+      const char *text = nullptr;
+      char *specific = nullptr;
+      PetscErrorMessage(failed, &text, &specific);
+      message = specific ? specific : text ? text : "";
+      unfinished = closeOpenFiles(); // what the failed write left open (the run stops here)
+    }
+    PetscCall(PetscPopErrorHandler());
+  }
+  int any_failed = failed != 0;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &any_failed, 1, MPI_INT, MPI_MAX, comm));
+  if (!any_failed) PetscFunctionReturn(0);
+  if (!failed || cause == EINTR || cause == EAGAIN) cause = 0;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cause, 1, MPI_INT, MPI_MAX, comm));
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0 && !cause) cause = writeFailureCause(folder + "/.");
+  PetscCallMPI(MPI_Barrier(comm));
+  if (rank == 0)
+    for (const std::string &name : unfinished) std::remove(name.c_str());
+  PetscCallMPI(MPI_Bcast(&cause, 1, MPI_INT, 0, comm));
+  // Not a file-system error: the first rank's own message (a failure elsewhere says so).
+  const std::string reason = cause ? std::strerror(cause) : message.empty() ? "an error on another rank" : message;
+  SETERRQ(comm, PETSC_ERR_FILE_WRITE, "cannot write %s in %s: %s; the last complete checkpoint is %s", what.c_str(),
+          folder.c_str(), reason.c_str(), last_complete.empty() ? "none written yet" : last_complete.c_str());
+}
 
 PetscErrorCode writeCheckpointFile(MPI_Comm comm, const std::string &path, const std::string &case_text,
                                    const std::string &last_complete,

@@ -317,7 +317,11 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   auto output = [&]() {
     PetscFunctionBeginUser;
     PetscCall(PetscLogStagePush(output_stage));
-    PetscCall(simulation.writeFields(s.output_index++, s.time));
+    const std::string what = "the outputs of t = " + formatReal(s.time) + " s";
+    const std::string last_complete = checkpoints.empty() ? restart_path : checkpoints.back();
+    PetscCall(writeOutputFiles(comm, what, dir, last_complete,
+                               [&]() { return simulation.writeFields(s.output_index, s.time); }));
+    ++s.output_index;
     PetscCall(PetscLogStagePop());
     PetscCall(writeMonitorRow(monitor, simulation, meter, s.time, s.step, s.dt));
     s.last_output_time = s.time;

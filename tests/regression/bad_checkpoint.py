@@ -15,8 +15,9 @@ Each must end with a nonzero exit status (not a signal), the expected words afte
 
 A full disk: the cavity writes into a 100 kB tmpfs (mounted in a user and mount namespace
 by `unshare -rm`, no root needed), which its first checkpoint overflows; on 2 ranks into a
-130 kB one, which holds the first checkpoint but not the second. The message names the
-file, "No space left on device" and the last complete checkpoint, and no .tmp is left.
+130 kB one, which holds the first checkpoint but not the second; and into a 24 kB one, which
+its first field output overflows. The message names the file (or the outputs' time and
+folder), "No space left on device" and the last complete checkpoint, and no .tmp is left.
 
 Restarts that are accepted still continue: from a 1-rank checkpoint on 1 rank bit for bit,
 and on 2 ranks to round-off (the 2-rank pressure solve sums in another order).
@@ -237,6 +238,8 @@ def main():
 
     full_disk(args, checks, "1 rank", "100k", 1, "cannot write %(out)s/checkpoint_000000005.h5: No space left on "
               "device; the last complete checkpoint is none written yet")
+    full_disk(args, checks, "outputs, 1 rank", "24k", 1, "cannot write the outputs of t = 0 s in %(out)s: No space "
+              "left on device; the last complete checkpoint is none written yet")
     full_disk(args, checks, "2 ranks", "130k", 2, "cannot write %(out)s/checkpoint_000000010.h5: No space left on "
               "device; the last complete checkpoint is %(out)s/checkpoint_000000005.h5")
     return checks.finish("Bad checkpoints", started)
