@@ -646,6 +646,7 @@ int main(int argc, char **argv) {
                                         "tsunagi: coupled DEM-CFD simulation (see README.md)\n");
   if (ierr) return 1;
   ierr = run();
+  if (ierr) tsunagi::reportInternalError();
   PetscFinalize();
   return ierr ? 1 : 0;
 }
