@@ -1,6 +1,7 @@
 # Fluid: locally volume-averaged incompressible Navier-Stokes on a MAC grid (DMDA).
 add_library(tsunagi_fluid
   mac_grid.cpp
+  grid_size.cpp
   boundary.cpp
   advection.cpp
   pressure.cpp

@@ -2,6 +2,8 @@
 
 #include "core/log_stage.h"
 
+#include "fluid/grid_size.h"
+
 #include "fluid/stencil.h"
 
 #include <algorithm>
@@ -122,6 +124,7 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   comm_ = comm;
   GridSpec spec;
   PetscCall(readParameters(options, &spec));
+  PetscCall(checkGridSize(comm, spec));
   PetscCall(grid_.create(comm, spec));
   for (int s = 0; s < 6; ++s) fixes_normal_[s] = bc_.sides[s].fixesNormalVelocity();
 

@@ -1,0 +1,20 @@
+#pragma once
+// Refuses a gas grid too large to be made, before PETSc tries: one whose index counts do not
+// fit PetscInt, or whose data would not fit in this machine's memory.
+#include "fluid/mac_grid.h"
+
+namespace tsunagi::fluid {
+
+// Bytes a gas cell takes at least: measured on 2026-12-24 (peak resident set against the cell
+// count, lid-driven cavity with the default pressure solver), 1.2 kB a cell in 2D and 1.9 kB
+// in 3D; heat, LES and particles add more. A lower bound, so that only a grid that surely
+// does not fit is refused.
+constexpr double kMinBytesPerCell = 1000;
+
+// Collective. Refuses (PETSC_ERR_USER_INPUT, naming -fluid_grid, the count and the limit) a
+// grid whose largest PETSc count, the pressure matrix's (2 dim + 1) entries per cell (faces
+// included), exceeds PetscInt, or whose kMinBytesPerCell per cell on the ranks of one machine
+// exceeds that machine's physical memory.
+PetscErrorCode checkGridSize(MPI_Comm comm, const GridSpec &spec);
+
+} // namespace tsunagi::fluid
