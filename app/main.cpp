@@ -15,6 +15,7 @@
 #include "fluid/probe.h"
 #include "fluid/time_averages.h"
 #include "dem/dem_solver.h"
+#include "dem/particle_finite.h"
 #include "coupling/coupled_solver.h"
 
 #include <petscsys.h>
@@ -158,6 +159,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const RunSettings &settings) {
     PetscFunctionBeginUser;
     dir_ = settings.output_dir;
+    comm_ = comm;
     PetscCall(fluid_.setUp(comm, options));
     PetscCall(fluid::readProbeLines(options, fluid_.grid().spec(), &probes_));
     PetscCall(averages_.setUp(comm, options, settings.end_time, fluid_.grid(),
@@ -215,6 +217,13 @@ public:
     use.cells = ownedCellCount(fluid_.grid());
     return use;
   }
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    PetscFunctionBeginUser;
+    PetscCall(fluid_.proposeNonFinite(0, &search));
+    PetscCall(search.agree(comm_, found));
+    PetscFunctionReturn(0);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override {
     PetscFunctionBeginUser;
     PetscCall(fluid_.writeCheckpoint(file));
@@ -252,6 +261,7 @@ private:
   fluid::FluidSolver fluid_;
   fluid::TimeAverages averages_; // -average_from
   std::vector<fluid::ProbeLine> probes_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   double output_time_ = 0;
 };
@@ -278,6 +288,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const std::string &dir) {
     PetscFunctionBeginUser;
     dir_ = dir;
+    comm_ = comm;
     PetscBool averages;
     PetscCall(PetscOptionsHasName(nullptr, nullptr, "-average_from", &averages));
     PetscCheck(!averages, comm, PETSC_ERR_USER_INPUT,
@@ -357,6 +368,11 @@ public:
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
     return dem_.writeParticles(dir_, index, time);
   }
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    dem::proposeNonFiniteParticles(dem_, 0, &search);
+    return search.agree(comm_, found);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return dem_.writeCheckpoint(file); }
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
     return dem_.readCheckpoint(file, continue_series);
@@ -387,6 +403,7 @@ public:
 
 private:
   dem::DemSolver dem_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   StepClock clock_;
 };
@@ -398,6 +415,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const RunSettings &settings) {
     PetscFunctionBeginUser;
     dir_ = settings.output_dir;
+    comm_ = comm;
     PetscCall(solver_.setUp(comm, options));
     // The gas's fields and the particles' on the grid, as in fields_NNNNNN.h5.
     PetscCall(averages_.setUp(comm, options, settings.end_time, solver_.fluid().grid(),
@@ -494,6 +512,15 @@ public:
     output_time_ += t1 - t0;
     PetscFunctionReturn(0);
   }
+  // The particles first: they come before the gas in the order of the report.
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    PetscFunctionBeginUser;
+    dem::proposeNonFiniteParticles(solver_.dem(), 0, &search);
+    PetscCall(solver_.fluid().proposeNonFinite(1, &search));
+    PetscCall(search.agree(comm_, found));
+    PetscFunctionReturn(0);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override {
     PetscFunctionBeginUser;
     PetscCall(solver_.writeCheckpoint(file));
@@ -551,6 +578,7 @@ private:
   }
   coupling::CoupledSolver solver_;
   fluid::TimeAverages averages_; // -average_from
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   StepClock clock_;
   double output_time_ = 0;       // s, in writeFields
@@ -642,6 +670,10 @@ bool optionsFilesReadable(int argc, char **argv) {
 
 int main(int argc, char **argv) {
   if (!optionsFilesReadable(argc, argv)) return 1;
+  // Open MPI's shared-memory shared-file-pointer component keeps a named semaphore per file
+  // name in /dev/shm; one left locked by a killed run hangs every later open of a file of
+  // that name (found: a checkpoint write waiting forever). HDF5 uses no shared file pointers.
+  setenv("OMPI_MCA_sharedfp", "^sm", 0);
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr,
                                         "tsunagi: coupled DEM-CFD simulation (see README.md)\n");
   if (ierr) return 1;

@@ -209,6 +209,25 @@ PetscErrorCode sameFolder(MPI_Comm comm, const std::string &a, const std::string
   PetscFunctionReturn(0);
 }
 
+// Stops the run at the first step whose state holds a NaN or an infinity, before anything of
+// that step is written, so that the outputs and checkpoints so far stay as they were.
+PetscErrorCode stopIfNotFinite(MPI_Comm comm, Simulation &simulation, double time, PetscInt step,
+                               double last_output_time, const std::string &last_checkpoint) {
+  NonFinite bad;
+  PetscFunctionBeginUser;
+  PetscCall(simulation.findNonFinite(&bad));
+  if (!bad.found) PetscFunctionReturn(0);
+  const std::string checkpoint = last_checkpoint.empty()
+                                     ? "no checkpoint was written (-checkpoint_every, -checkpoint_every_steps)"
+                                     : "the last complete checkpoint is " + last_checkpoint;
+  SETERRQ(comm, PETSC_ERR_NOT_CONVERGED,
+          "%s became %s %s at t=%.6g s, step %d; %s, and the outputs up to t=%.6g s are intact. A state that "
+          "blows up most often had too large a time step: use a smaller -dt, or leave -dt out for the adaptive "
+          "step",
+          bad.quantity.c_str(), nonFiniteName(bad.value).c_str(), bad.where.c_str(), time, (int)step,
+          checkpoint.c_str(), last_output_time);
+}
+
 bool isFolder(const std::string &path) {
   struct stat info;
   return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
@@ -389,6 +408,8 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
     PetscCall(simulation.advance(s.time, s.dt));
     ++s.step;
     s.time = (std::fabs(s.time + s.dt - s.next_output) <= time_tolerance) ? s.next_output : s.time + s.dt;
+    PetscCall(stopIfNotFinite(comm, simulation, s.time, s.step, s.last_output_time,
+                              checkpoints.empty() ? restart_path : checkpoints.back()));
     progress.update(s.step, s.time, s.dt, simulation.progressNote());
 
     if (s.time >= s.next_output - time_tolerance) {

@@ -2,6 +2,7 @@
 // The time loop shared by every scene: adaptive or fixed step, output at fixed simulated-time
 // intervals, the monitor table, the progress line, the end-of-run summary.
 #include "core/checkpoint.h"
+#include "core/finite_check.h"
 #include "core/memory.h"
 #include "core/options.h"
 #include "core/output.h"
@@ -49,6 +50,10 @@ public:
   // Values for the columns after time, step and dt (collective; same on every rank).
   virtual PetscErrorCode monitorValues(std::vector<double> *values) = 0;
   virtual PetscErrorCode writeFields(PetscInt index, PetscReal time) = 0;
+  // The first value of the state that is not finite (NaN or ±inf), in an order that does not
+  // depend on the rank count (finite_check.h); found = false when there is none. The loop
+  // asks after every step, so it must cost about one pass over the state. Collective.
+  virtual PetscErrorCode findNonFinite(NonFinite *found) = 0;
   // Checkpoint/restart: the scene's whole state, so that a restarted run continues
   // bit-for-bit on the same ranks. readCheckpoint is called after the scene was set up from
   // the same options; `continue_series` says that the run goes on in the folder of the

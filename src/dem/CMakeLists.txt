@@ -13,6 +13,7 @@ add_library(tsunagi_dem
   dem_friction.cpp
   agglomerates.cpp
   bed_height.cpp
+  particle_finite.cpp
   contact_output.cpp
   dem_heat.cpp
   wall_heat.cpp

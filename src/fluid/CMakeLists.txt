@@ -11,6 +11,7 @@ add_library(tsunagi_fluid
   equation_of_state.cpp
   fluid_checkpoint.cpp
   fluid_output.cpp
+  fluid_finite.cpp
   time_averages.cpp
   probe.cpp
   particle_drag.cpp

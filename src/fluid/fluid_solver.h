@@ -21,6 +21,7 @@
 // of Zhou et al. 2010, J. Fluid Mech. 661: the particles then feel no pressure gradient and
 // the drag divided by ε), chosen by setMomentumModel; B's -∇p/(ερ) scales the predictor's
 // pressure gradient and the projection's mobility by 1/ε_f.
+#include "core/finite_check.h"
 #include "core/options.h"
 #include "core/output.h"
 #include "fluid/advection.h"
@@ -180,6 +181,11 @@ public:
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series);
   // Whether the state now restarts bit-for-bit (the pressure preconditioner, pressure.h).
   bool checkpointReady() const { return pressure_.preconditionerReproducible(); }
+  // The run loop's check for a state that is not finite (core/finite_check.h, fluid_finite.cpp):
+  // proposes to `search` this rank's non-finite value of the velocity, pressure, temperature,
+  // vapour and density (those the scene has) with the lowest (grid point, quantity), under
+  // `category`. One pass over the fields when all are finite; local.
+  PetscErrorCode proposeNonFinite(int category, NonFiniteSearch *search) const;
 
   const MacGrid &grid() const { return grid_; }
   const BoundaryConditions &boundaryConditions() const { return bc_; }

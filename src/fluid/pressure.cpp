@@ -1,5 +1,7 @@
 #include "fluid/pressure.h"
 
+#include "core/finite_check.h"
+
 #include "fluid/stencil.h"
 
 #include <cmath>
@@ -240,11 +242,17 @@ PetscErrorCode PressureSolver::project(double dt, double density, const ArrayVie
   KSPConvergedReason reason;
   PetscCall(KSPGetConvergedReason(ksp_, &reason));
   PetscCall(KSPGetIterationNumber(ksp_, &stats_.iterations));
-  PetscCheck(reason > 0, PetscObjectComm((PetscObject)ksp_), PETSC_ERR_NOT_CONVERGED,
+  // A right-hand side that is not finite comes from a velocity that is not (or is about to
+  // overflow): the pressure is left as it was, the velocity keeps the values where they
+  // began, and the run loop stops the run after this step, saying where (unsolvable()).
+  unsolvable_ = {};
+  if (reason == KSP_DIVERGED_NANORINF) PetscCall(recordUnsolvable());
+  PetscCheck(reason > 0 || unsolvable_.anywhere, PetscObjectComm((PetscObject)ksp_), PETSC_ERR_NOT_CONVERGED,
              "The pressure solver did not converge (%s after %d iterations). Try "
              "-fluid_pressure_ksp_max_it, another -fluid_pressure_pc_type, or a smaller time "
              "step (-fluid_cfl).",
              KSPConvergedReasons[reason], (int)stats_.iterations);
+  if (unsolvable_.anywhere) PetscCall(VecSet(phi_, 0.0));
   PetscCall(KSPGetResidualNorm(ksp_, &stats_.residual));
   stats_.total_iterations += stats_.iterations;
   stats_.solves += 1;
@@ -299,6 +307,18 @@ PetscErrorCode PressureSolver::readCheckpoint(CheckpointReader &file) {
   stats_.total_iterations = (PetscInt)v[2];
   stats_.solves = (PetscInt)v[3];
   stats_.residual = v[4];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PressureSolver::recordUnsolvable() {
+  PetscInt first, start[3], size[3];
+  PetscFunctionBeginUser;
+  PetscCall(findUnsolvableEntry(rhs_, &first, &unsolvable_.value, &unsolvable_.anywhere));
+  unsolvable_.here = first >= 0;
+  if (!unsolvable_.here) PetscFunctionReturn(0);
+  PetscCall(DMDAGetCorners(dm_, &start[0], &start[1], &start[2], &size[0], &size[1], &size[2]));
+  unsolvable_.cell = {start[0] + first % size[0], start[1] + (first / size[0]) % size[1],
+                      start[2] + first / (size[0] * size[1])};
   PetscFunctionReturn(0);
 }
 

@@ -31,6 +31,8 @@
 
 #include <petscksp.h>
 
+#include <array>
+
 namespace tsunagi::fluid {
 
 struct PressureStats {
@@ -61,6 +63,14 @@ public:
                          Vec velocity[3], Vec eps_rate, Vec pressure, bool increment,
                          const ArrayView *mobility = nullptr);
   const PressureStats &stats() const { return stats_; }
+  // After a projection whose right-hand side held a value that is not finite (or about to
+  // overflow; the projection then left the velocity and pressure as they were): where.
+  struct Unsolvable {
+    bool anywhere = false, here = false; // on some rank; on this one, at `cell`
+    std::array<PetscInt, 3> cell = {0, 0, 0};
+    double value = 0; // the right-hand side there, 1/s²
+  };
+  const Unsolvable &unsolvable() const { return unsolvable_; }
   KSP ksp() const { return ksp_; }
   // Whether a restart can rebuild the preconditioner now in use exactly: it is set up again
   // at the next assemble() (so the one in use does not matter), or it is the one built from
@@ -85,6 +95,8 @@ private:
   MatNullSpace null_space_ = nullptr;
   KSP ksp_ = nullptr;
   Vec rhs_ = nullptr, phi_ = nullptr, work_ = nullptr; // on dm_
+  Unsolvable unsolvable_;
+  PetscErrorCode recordUnsolvable();
   PetscReal rtol_ = 1e-8, atol_ = 1e-50;              // as the user set them
   PetscInt rebuild_every_ = 1, assemblies_ = 0; // preconditioner set-up every so many operators
   Vec phi_cell_ = nullptr, phi_local_ = nullptr; // the same φ on the cell DMDA, for ghosts

@@ -1,5 +1,7 @@
 #include "fluid/viscous.h"
 
+#include "core/finite_check.h"
+
 #include "fluid/advection.h"
 #include "fluid/stencil.h"
 
@@ -176,7 +178,13 @@ PetscErrorCode ImplicitViscousSolver::solve(int d, double c, double time, const 
   KSPConvergedReason reason;
   PetscCall(KSPGetConvergedReason(ksp_[d], &reason));
   PetscCall(KSPGetIterationNumber(ksp_[d], &iterations_));
-  PetscCheck(reason > 0, PetscObjectComm((PetscObject)ksp_[d]), PETSC_ERR_NOT_CONVERGED,
+  // A right-hand side that is not finite comes from a velocity that is not: the pressure
+  // projection then finds it too and says where (pressure.h, unsolvable()).
+  PetscInt first;
+  double value;
+  bool unsolvable = false;
+  if (reason == KSP_DIVERGED_NANORINF) PetscCall(findUnsolvableEntry(rhs_[d], &first, &value, &unsolvable));
+  PetscCheck(reason > 0 || unsolvable, PetscObjectComm((PetscObject)ksp_[d]), PETSC_ERR_NOT_CONVERGED,
              "The implicit viscous solve did not converge (%s after %d iterations); try "
              "-fluid_momentum_pc_type hypre or a smaller time step",
              KSPConvergedReasons[reason], (int)iterations_);
