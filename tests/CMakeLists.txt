@@ -57,6 +57,10 @@ set_tests_properties(options_doc PROPERTIES TIMEOUT 120 ENVIRONMENT "${TSUNAGI_T
 tsunagi_regression(cavity_re100 cavity.py 900 --re 100)
 tsunagi_regression(cavity_re1000 cavity.py 1200 --re 1000)
 tsunagi_regression(bad_input bad_input.py 300)
+# PETSc solver options, HDF5 files and grid sizes refused in one line; a signal's bug-report
+# line; gas and particle blow-ups stopped at their first non-finite value, on 1 and 2 ranks.
+tsunagi_regression(bad_state bad_state.py 300)
+set_tests_properties(bad_state PROPERTIES PROCESSORS 2)
 tsunagi_regression(output_files output_files.py 300)
 tsunagi_regression(taylor_green taylor_green.py 300)
 tsunagi_regression(poiseuille poiseuille.py 300)

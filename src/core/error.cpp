@@ -140,8 +140,9 @@ void printOnFirstRank(MPI_Comm comm, const std::string &text) {
   PetscMPIInt rank = 0;
   if (comm != MPI_COMM_NULL) MPI_Comm_rank(comm, &rank);
   if (rank != 0) return;
-  // One line: PETSc breaks some messages with a newline and an indent.
-  const std::string line = std::regex_replace(text, std::regex("\\s*\n\\s*"), " ");
+  // One line where PETSc breaks a sentence with a newline and a deep indent (a list of
+  // Tsunagi's own, indented by two, stays a list).
+  const std::string line = std::regex_replace(text, std::regex("\n {4,}"), " ");
   std::fprintf(stderr, "tsunagi: error: %s\n", line.c_str());
   std::fflush(stderr);
 }
@@ -181,9 +182,15 @@ PetscErrorCode handleError(MPI_Comm comm, int line, const char *function, const 
     reported = {false, true, code, function ? function : "?"};
     if (message && std::strstr(message, "HDF5")) H5Eprint2(H5E_DEFAULT, stderr);
   }
-  const PetscErrorCode result = PetscTraceBackErrorHandler(comm, line, function, file, code, kind, message, context);
-  if (code == PETSC_ERR_SIG) reportInternalError(); // PETSc's signal handler aborts right after
-  return result;
+  return PetscTraceBackErrorHandler(comm, line, function, file, code, kind, message, context);
+}
+
+// A crash (SIGSEGV, SIGFPE, ...): PETSc's handler reports it and aborts the run without
+// returning, so the bug-report line comes first.
+PetscErrorCode handleSignal(int signal, void *context) {
+  reported = {false, true, PETSC_ERR_SIG, "signal " + std::to_string(signal)};
+  reportInternalError();
+  return PetscSignalHandlerDefault(signal, context);
 }
 
 } // namespace
@@ -194,15 +201,18 @@ PetscErrorCode installErrorHandler() {
   // the handler prints it for internal errors only.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   PetscCall(PetscPushErrorHandler(handleError, nullptr));
+  PetscCall(PetscPushSignalHandler(handleSignal, nullptr));
   PetscFunctionReturn(0);
 }
 
 void reportInternalError() {
   if (!reported.internal) return;
+  const bool signal = reported.code == PETSC_ERR_SIG;
   std::fprintf(stderr,
-               "tsunagi: internal error (PETSc error %d in %s()): this is a bug; please report it with the "
-               "command line, the messages above and the case.opts of the run\n",
-               (int)reported.code, reported.function.c_str());
+               "tsunagi: internal error (%s %s%s): this is a bug; please report it with the command line, the "
+               "messages %s and the case.opts of the run\n",
+               signal ? "caught" : "PETSc error", signal ? "" : (std::to_string(reported.code) + " in ").c_str(),
+               signal ? reported.function.c_str() : (reported.function + "()").c_str(), signal ? "below" : "above");
   std::fflush(stderr);
   reported.internal = false;
 }
