@@ -37,7 +37,8 @@ that their monitor.csv are identical. Sweeps:
 Each run without the guard (and each accepted one) is judged bounded, blown up or failed.
 Blown up means any of:
 - it stopped with the loop's "diverged" (no finite stable step: a NaN or infinite velocity),
-  a solver's DIVERGED_NANORINF (non-finite values), or more contacts at one sphere than the
+  its "... became NaN" (or +inf, -inf: a value of the state that is not finite), a solver's
+  DIVERGED_NANORINF (non-finite values), or more contacts at one sphere than the
   12 that equal spheres can touch (particles driven into each other);
 - the energy in the particles (kinetic + elastic for the DEM scene; particle + gas kinetic
   for the coupled one) at any monitor row exceeds 2 x the energy available: the initial
@@ -241,7 +242,7 @@ def evaluate(run, kind, box, periodic):
         reasons.append("energy %.3g x available" % energy_ratio)
     if overlap > OVERLAP_LIMIT:
         reasons.append("overlap %.3g r" % overlap)
-    blown_error = bool(re.search(r"diverged|NANORINF|contacts with history", error))
+    blown_error = bool(re.search(r"diverged|became (NaN|[+-]inf)|NANORINF|contacts with history", error))
     verdict = "blown up" if (reasons or blown_error) else ("failed" if error else "bounded")
     if error:
         reasons.insert(0, "stopped: " + error[:90])
