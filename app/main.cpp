@@ -8,7 +8,9 @@
 // Nothing is written before the whole input has been checked, and summary.json (written
 // last) marks a completed run.
 #include "core/error.h"
+#include "core/option_repeats.h"
 #include "core/options.h"
+#include "core/options_files.h"
 #include "core/output.h"
 #include "core/run_loop.h"
 #include "fluid/fluid_solver.h"
@@ -23,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -618,30 +621,32 @@ PetscErrorCode run() {
   PetscFunctionReturn(0);
 }
 
-// PETSc reports an unreadable -options_file with a long traceback from inside
-// PetscInitialize; check first and say it plainly.
-bool optionsFilesReadable(int argc, char **argv) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag != "-options_file" && flag != "-options_file_yaml") continue;
-    if (FILE *file = std::fopen(argv[i + 1], "r")) {
-      std::fclose(file);
-      continue;
-    }
-    const char *rank = std::getenv("OMPI_COMM_WORLD_RANK");
-    if (!rank || std::string(rank) == "0")
-      std::fprintf(stderr, "tsunagi: error: cannot read the options file '%s' given to %s; check "
-                           "the path (relative paths start from the current folder)\n",
-                   argv[i + 1], flag.c_str());
-    return false;
+// PETSc reads options files without a guard (a file that includes itself overflows the
+// stack; a folder or binary bytes end in a traceback) and keeps the last of a repeated option
+// without a word. Check first and say it plainly: before PetscInitialize, so the rank comes
+// from the launcher's environment.
+bool startupOptionsSafe(int argc, char **argv) {
+  const auto env = [](const char *name) {
+    const char *value = std::getenv(name);
+    return std::string(value ? value : "");
+  };
+  const OptionsScan scan = scanStartupOptions(std::vector<std::string>(argv, argv + argc), env("PETSC_OPTIONS"),
+                                              env("PETSC_OPTIONS_YAML"), env("HOME"));
+  const RepeatReport repeats = reportRepeats(scan.given);
+  const std::string error = scan.error.empty() ? repeats.error : scan.error;
+  const std::string rank = env("OMPI_COMM_WORLD_RANK").empty() ? env("PMI_RANK") : env("OMPI_COMM_WORLD_RANK");
+  if (rank.empty() || rank == "0") {
+    if (!error.empty()) std::fprintf(stderr, "tsunagi: error: %s\n", error.c_str());
+    else
+      for (const std::string &note : repeats.notes) std::fprintf(stderr, "tsunagi: note: %s\n", note.c_str());
   }
-  return true;
+  return error.empty();
 }
 
 } // namespace
 
 int main(int argc, char **argv) {
-  if (!optionsFilesReadable(argc, argv)) return 1;
+  if (!startupOptionsSafe(argc, argv)) return 1;
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr,
                                         "tsunagi: coupled DEM-CFD simulation (see README.md)\n");
   if (ierr) return 1;

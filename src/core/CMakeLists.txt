@@ -2,6 +2,9 @@
 add_library(tsunagi_core
   checkpoint.cpp
   options.cpp
+  options_files.cpp
+  options_yaml.cpp
+  option_repeats.cpp
   error.cpp
   expression.cpp
   heat_patches.cpp
@@ -10,4 +13,4 @@ add_library(tsunagi_core
   progress.cpp
   run_loop.cpp)
 target_include_directories(tsunagi_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(tsunagi_core PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_CXX)
+target_link_libraries(tsunagi_core PUBLIC PkgConfig::PETSC PkgConfig::HDF5 PkgConfig::YAML MPI::MPI_CXX)

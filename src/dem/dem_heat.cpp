@@ -126,7 +126,7 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
   wall_temperature_.assign(names.size(), wall_given ? every : kNoTemperature);
   std::vector<std::string> own;
   PetscCall(options.getStringArray("-dem_wall_temperatures",
-                                   "walls with a temperature of their own, NAME:T (K) each: NAME a box face "
+                                   "walls with a temperature of their own, NAME:T (K) each, all in this one option: NAME a box face "
                                    "(xlo, xhi, ylo, yhi, zlo, zhi, if not periodic) or planeN, boxN, cylinderN, "
                                    "numbered from 1 in the order of -dem_wall_planes, -dem_wall_boxes, "
                                    "-dem_wall_cylinders; the other walls take -dem_wall_temperature if given, else do "

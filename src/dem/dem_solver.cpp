@@ -61,7 +61,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                "-dem_domain: the upper corner must exceed the lower one along every axis (axis %d)", a);
   }
   std::vector<std::string> periodic;
-  PetscCall(options.getStringArray("-dem_periodic", "periodic axes of the particle box, e.g. x,z", &periodic));
+  PetscCall(options.getStringArray("-dem_periodic", "periodic axes of the particle box, all in this one option, e.g. x,z", &periodic));
   for (const std::string &axis : periodic) {
     PetscCheck(axis == "x" || axis == "y" || (axis == "z" && dim_ == 3), comm_, PETSC_ERR_USER_INPUT,
                "-dem_periodic: '%s' is not an axis (x, y%s)", axis.c_str(), dim_ == 3 ? ", z" : "");
@@ -612,8 +612,8 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
   box_faces_ = planes_.size();
   std::vector<PetscReal> values;
   PetscCall(options.getRealArray("-dem_wall_planes", {}, "m",
-                                 "more plane walls, 6 numbers each: a point x,y,z and a normal towards the "
-                                 "particles nx,ny,nz",
+                                 "more plane walls, 6 numbers each, all planes in this one option: a point x,y,z and a normal "
+                                 "towards the particles nx,ny,nz",
                                  0, 6 * 64, &values));
   PetscCheck(values.size() % 6 == 0, comm_, PETSC_ERR_USER_INPUT,
              "-dem_wall_planes takes 6 numbers per plane (point x,y,z, normal nx,ny,nz); %d given",
@@ -634,7 +634,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     planes_.push_back(w);
   }
   PetscCall(options.getRealArray("-dem_wall_boxes", {}, "m",
-                                 "solid box obstacles, 6 numbers each: corners x0,y0,z0,x1,y1,z1", 0, 6 * 64,
+                                 "solid box obstacles, 6 numbers each, all boxes in this one option: corners x0,y0,z0,x1,y1,z1", 0, 6 * 64,
                                  &values));
   PetscCheck(values.size() % 6 == 0, comm_, PETSC_ERR_USER_INPUT,
              "-dem_wall_boxes takes 6 numbers per box (x0,y0,z0,x1,y1,z1); %d given", (int)values.size());
@@ -650,7 +650,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     boxes_.push_back(b);
   }
   PetscCall(options.getRealArray("-dem_wall_cylinders", {}, "",
-                                 "cylinder walls, 10 numbers each: a point on the axis (where it starts) px,py,pz "
+                                 "cylinder walls, 10 numbers each, all cylinders in this one option: a point on the axis (where it starts) px,py,pz "
                                  "(m), the axis ax,ay,az, radius R (m), length L (m) along the axis, 1 for particles "
                                  "inside (a drum, ends open) or 0 outside (a rod, ends closed), and its rotation rate "
                                  "about the axis (rad/s, right-handed)",

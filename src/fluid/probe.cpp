@@ -13,7 +13,7 @@ PetscErrorCode readProbeLines(OptionRegistry &options, const GridSpec &grid, std
   std::vector<std::string> items;
   PetscFunctionBeginUser;
   PetscCall(options.getStringArray("-probe_line",
-                                   "line probes name,x0,y0,z0,x1,y1,z1,n (groups of eight) sampled "
+                                   "line probes name,x0,y0,z0,x1,y1,z1,n (groups of eight, all probes in this one option) sampled "
                                    "at the end of the run into probe_<name>.csv",
                                    &items));
   PetscCheck(items.size() % 8 == 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,

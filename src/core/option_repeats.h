@@ -1,0 +1,23 @@
+#pragma once
+// Options given more than once. PETSc keeps the last value of an option (that is how a
+// command line overrides an options file) and says nothing; Tsunagi says which value is
+// used, and refuses a second occurrence of an option whose one value carries a list of
+// separate items (probes, walls): the second would drop the first's items in silence.
+#include "core/options_files.h"
+
+#include <string>
+#include <vector>
+
+namespace tsunagi {
+
+struct RepeatReport {
+  std::vector<std::string> notes; // one line each, without the "tsunagi: note: " prefix
+  std::string error;              // the first list option given twice, "" if none
+};
+
+RepeatReport reportRepeats(const std::vector<OptionGiven> &given);
+
+// Is `name` an option whose value is a list of separate items (all in one option)?
+bool isItemListOption(const std::string &name);
+
+} // namespace tsunagi
