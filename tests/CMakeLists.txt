@@ -3,7 +3,7 @@
 set(TSUNAGI_TEST_ENV
   "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
-add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp
+add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp unit/test_options_files.cpp
                           unit/test_limiters.cpp unit/test_contact.cpp unit/test_sources.cpp
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
