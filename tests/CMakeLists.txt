@@ -57,6 +57,7 @@ set_tests_properties(options_doc PROPERTIES TIMEOUT 120 ENVIRONMENT "${TSUNAGI_T
 tsunagi_regression(cavity_re100 cavity.py 900 --re 100)
 tsunagi_regression(cavity_re1000 cavity.py 1200 --re 1000)
 tsunagi_regression(bad_input bad_input.py 300)
+tsunagi_regression(bad_options_files bad_options_files.py 300)
 tsunagi_regression(output_files output_files.py 300)
 tsunagi_regression(taylor_green taylor_green.py 300)
 tsunagi_regression(poiseuille poiseuille.py 300)

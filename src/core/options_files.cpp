@@ -63,12 +63,12 @@ std::string textProblem(const std::string &bytes) {
   for (size_t i = 0; i < bytes.size();) {
     const unsigned char c = (unsigned char)bytes[i];
     if (c == 0)
-      return "has a NUL byte at " + placeOf(bytes, i) + ": it is UTF-16 or binary, not plain text; save it as "
-             "UTF-8 or plain ASCII";
+      return "is not plain text: it has a NUL byte at " + placeOf(bytes, i) + " (UTF-16, or a binary file): save "
+             "it as UTF-8 or plain ASCII";
     if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
       std::snprintf(hex, sizeof hex, "0x%02X", c);
-      return "has the control byte " + std::string(hex) + " at " + placeOf(bytes, i) +
-             ": an options file is plain text";
+      return "is not plain text: it has the control byte " + std::string(hex) + " at " + placeOf(bytes, i) +
+             " (a binary file?)";
     }
     const size_t n = utf8Length(bytes, i);
     if (n == 0) {
@@ -249,7 +249,7 @@ void Scanner::textFile(const std::string &path, const std::string &bytes) {
       continue;
     }
     if (!isOptionName(w[0]))
-      return fail("options file " + where + " starts with '" + w[0] +
+      return fail("options file " + where + " starts with '" + w[0].substr(0, 40) + (w[0].size() > 40 ? "..." : "") +
                   "', not an option name: each line is '-name value' (a comment starts with '#')");
     const auto second = std::find_if(w.begin() + 1, w.end(), isOptionName);
     if (second != w.end())

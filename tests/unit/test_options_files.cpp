@@ -44,7 +44,7 @@ TEST_CASE("textProblem: plain UTF-8 text only", "[unit]") {
   CHECK(has(textProblem("-a 1\n-b \xC3\x28\n"), "0xC3 at line 2, byte offset 8 is not UTF-8"));
   CHECK(has(textProblem("-a \xC0\xAF"), "0xC0"));     // overlong '/'
   CHECK(has(textProblem("-a \xED\xA0\x80"), "0xED")); // a UTF-16 surrogate
-  CHECK(has(textProblem("-a \x1B[1m"), "control byte 0x1B at line 1"));
+  CHECK(has(textProblem("-a \x1B[1m"), "not plain text: it has the control byte 0x1B at line 1"));
 }
 
 TEST_CASE("isOptionName follows PetscOptionsValidKey", "[unit]") {
