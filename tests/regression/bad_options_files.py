@@ -43,7 +43,7 @@ REFUSED = [
     ("file including itself", ["-options_file", "{w}/self.opts"],
      "options files include each other: {w}/self.opts \u2192 {w}/self.opts", None),
     ("two files including each other", ["-options_file", "{w}/a.opts"],
-     "{w}/a.opts \u2192 {w}/b.opts \u2192 {w}/a.opts", None),
+     "options files include each other: {w}/a.opts \u2192 {w}/b.opts \u2192 {w}/a.opts", None),
     ("a folder", ["-options_file", "{w}"], "options file '{w}' given to -options_file is a folder", None),
     ("UTF-8 byte-order mark", ["-options_file", "{w}/bom.opts"], "remove the byte-order mark", None),
     ("UTF-16", ["-options_file", "{w}/utf16.opts"], "utf16.opts' is UTF-16 text", None),
@@ -53,10 +53,11 @@ REFUSED = [
     ("YAML nested 30 deep", ["-options_file_yaml", "{w}/deep.yaml"], "nests more than 16 levels deep", None),
     ("YAML billion laughs", ["-options_file_yaml", "{w}/laughs.yaml"], "billion laughs", None),
     ("YAML files including each other", ["-options_file_yaml", "{w}/loop_a.yaml"],
-     "{w}/loop_a.yaml \u2192 {w}/loop_b.yaml \u2192 {w}/loop_a.yaml", None),
+     "include each other: {w}/loop_a.yaml \u2192 {w}/loop_b.yaml \u2192 {w}/loop_a.yaml", None),
     ("a probe line given twice", ["-options_file", "{w}/probe.opts", "-probe_line", "b,0.5,0,0,0.5,1,0,5"],
      "-probe_line is given twice ({w}/probe.opts line 1, then command line)", None),
-    ("2 ranks: file including itself", ["-options_file", "{w}/self.opts"], "include each other", 2),
+    ("2 ranks: file including itself", ["-options_file", "{w}/self.opts"],
+     "options files include each other: {w}/self.opts \u2192 {w}/self.opts", 2),
     ("2 ranks: binary garbage", ["-options_file", "{w}/garbage.opts"], "garbage.opts' is not ", 2),
 ]
 
