@@ -1,5 +1,6 @@
 #include "core/option_repeats.h"
 
+#include <algorithm>
 #include <map>
 
 namespace tsunagi {
@@ -7,18 +8,26 @@ namespace {
 
 // The options whose one value lists separate items, and what the items are. Their help
 // texts say that all the items go in the one option.
-const std::map<std::string, std::string> kItemLists = {
-    {"-probe_line", "line probes"},       {"-dem_wall_planes", "plane walls"},
-    {"-dem_wall_boxes", "box obstacles"}, {"-dem_wall_cylinders", "cylinder walls"},
-    {"-dem_wall_temperatures", "wall temperatures"}, {"-dem_periodic", "periodic axes"}};
+const std::map<std::string, std::string> kItemLists = {{"-probe_line", "line probes"},
+                                                       {"-dem_wall_planes", "plane walls"},
+                                                       {"-dem_wall_boxes", "box obstacles"},
+                                                       {"-dem_wall_cylinders", "cylinder walls"},
+                                                       {"-dem_wall_temperatures", "wall temperatures"},
+                                                       {"-dem_periodic", "periodic axes"}};
 
-std::string timesText(size_t n) { return n == 2 ? "twice" : std::to_string(n) + " times"; }
+std::string timesText(size_t n) {
+  return n == 2 ? "twice" : std::to_string(n) + " times";
+}
 
-std::string valueText(const std::string &value) { return value.empty() ? "no value" : value; }
+std::string valueText(const std::string &value) {
+  return value.empty() ? "no value" : value;
+}
 
 } // namespace
 
-bool isItemListOption(const std::string &name) { return kItemLists.count(name) > 0; }
+bool isItemListOption(const std::string &name) {
+  return kItemLists.count(name) > 0;
+}
 
 RepeatReport reportRepeats(const std::vector<OptionGiven> &given) {
   std::vector<std::string> order; // names in the order of their first occurrence
@@ -32,7 +41,9 @@ RepeatReport reportRepeats(const std::vector<OptionGiven> &given) {
   for (const std::string &name : order) {
     const auto &list = by_name[name];
     if (list.size() < 2) continue;
-    if (isItemListOption(name)) {
+    // The same items again lose nothing: that is a plain repeat.
+    const auto differs = [&](const OptionGiven *g) { return g->value != list[0]->value; };
+    if (isItemListOption(name) && std::any_of(list.begin(), list.end(), differs)) {
       if (report.error.empty())
         report.error = name + " is given " + timesText(list.size()) + " (" + list[0]->source + ", then " +
                        list[1]->source + "); one " + name + " carries all the " + kItemLists.at(name) +
@@ -41,9 +52,10 @@ RepeatReport reportRepeats(const std::vector<OptionGiven> &given) {
       continue;
     }
     std::string note = name + " given " + timesText(list.size()) + ": ";
-    for (size_t k = 0; k < list.size(); ++k)
-      note += (k == 0 ? "" : k + 1 == list.size() ? " then " : ", ") + valueText(list[k]->value) + " (" +
-              list[k]->source + ")";
+    for (size_t k = 0; k < list.size(); ++k) {
+      const char *joint = k == 0 ? "" : k + 1 == list.size() ? " then " : ", ";
+      note += joint + valueText(list[k]->value) + " (" + list[k]->source + ")";
+    }
     report.notes.push_back(note + "; using " + valueText(list.back()->value));
   }
   return report;

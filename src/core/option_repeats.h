@@ -2,7 +2,7 @@
 // Options given more than once. PETSc keeps the last value of an option (that is how a
 // command line overrides an options file) and says nothing; Tsunagi says which value is
 // used, and refuses a second occurrence of an option whose one value carries a list of
-// separate items (probes, walls): the second would drop the first's items in silence.
+// separate items (probes, walls) with other items: it would drop the first's in silence.
 #include "core/options_files.h"
 
 #include <string>

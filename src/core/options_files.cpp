@@ -36,10 +36,14 @@ size_t utf8Length(const std::string &s, size_t i) {
   size_t n = 0;
   unsigned min = 0;
   unsigned code = 0;
-  if ((c & 0xE0) == 0xC0) n = 2, min = 0x80, code = c & 0x1F;
-  else if ((c & 0xF0) == 0xE0) n = 3, min = 0x800, code = c & 0x0F;
-  else if ((c & 0xF8) == 0xF0) n = 4, min = 0x10000, code = c & 0x07;
-  else return 0;
+  if ((c & 0xE0) == 0xC0)
+    n = 2, min = 0x80, code = c & 0x1F;
+  else if ((c & 0xF0) == 0xE0)
+    n = 3, min = 0x800, code = c & 0x0F;
+  else if ((c & 0xF8) == 0xF0)
+    n = 4, min = 0x10000, code = c & 0x07;
+  else
+    return 0;
   if (i + n > s.size()) return 0;
   for (size_t k = 1; k < n; ++k) {
     const unsigned char d = (unsigned char)s[i + k];
@@ -63,7 +67,8 @@ std::string textProblem(const std::string &bytes) {
   for (size_t i = 0; i < bytes.size();) {
     const unsigned char c = (unsigned char)bytes[i];
     if (c == 0)
-      return "is not plain text: it has a NUL byte at " + placeOf(bytes, i) + " (UTF-16, or a binary file): save "
+      return "is not plain text: it has a NUL byte at " + placeOf(bytes, i) +
+             " (UTF-16, or a binary file): save "
              "it as UTF-8 or plain ASCII";
     if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
       std::snprintf(hex, sizeof hex, "0x%02X", c);
@@ -149,8 +154,8 @@ void Scanner::words(const std::vector<std::string> &w, const std::string &source
       continue;
     }
     i += has_value ? 2 : 1;
-    const bool takes_text = key == "-options_file" || key == "-options_file_yaml" ||
-                            key == "-options_string_yaml" || key == "-prefix_push";
+    const bool takes_text =
+        key == "-options_file" || key == "-options_file_yaml" || key == "-options_string_yaml" || key == "-prefix_push";
     if (takes_text && (!has_value || value.empty() || value[0] == '-')) {
       fail(w[i - 1] + " (" + source + ") needs a " + (key == "-prefix_push" ? "prefix" : "file name") + " after it");
     } else if (key == "-options_file") {
@@ -162,12 +167,15 @@ void Scanner::words(const std::vector<std::string> &w, const std::string &source
     } else if (key == "-prefix_push") {
       prefixes_.push_back(lower(value));
     } else if (key == "-prefix_pop") {
-      if (prefixes_.empty()) fail("-prefix_pop (" + source + ") without a -prefix_push before it");
-      else prefixes_.pop_back();
+      if (prefixes_.empty())
+        fail("-prefix_pop (" + source + ") without a -prefix_push before it");
+      else
+        prefixes_.pop_back();
     } else {
       std::string prefix;
       for (const std::string &p : prefixes_) prefix += p;
-      result.given.push_back({"-" + prefix + key.substr(key.find_first_not_of('-')), value, source});
+      // PETSc stores the name without its first '-' ("--a" is not "-a"), and -h as -help.
+      result.given.push_back({key == "-h" ? "-help" : "-" + prefix + key.substr(1), value, source});
     }
   }
 }
@@ -216,20 +224,27 @@ void Scanner::file(std::string path, const std::string &flag, bool yaml, bool re
   if (by_name) yaml = yaml || bytes.compare(0, 6, "%YAML ") == 0 || bytes.compare(0, 3, "---") == 0;
   chain_.push_back(path);
   ids_.push_back(id);
-  if (yaml) yamlText(bytes, "YAML options file '" + path + "'");
-  else textFile(path, bytes);
+  if (yaml)
+    yamlText(bytes, "YAML options file '" + path + "'");
+  else
+    textFile(path, bytes);
   chain_.pop_back();
   ids_.pop_back();
 }
 
 void Scanner::yamlText(const std::string &text, const std::string &what) {
   if (failed()) return;
-  std::vector<std::pair<std::string, int>> includes;
-  const std::string problem = yamlProblem(text, &includes);
+  std::vector<YamlItem> items;
+  const std::string problem = yamlProblem(text, &items);
   if (!problem.empty()) return fail(what + ", " + problem);
   const std::string from = chain_.empty() ? what : chain_.back();
-  for (const auto &include : includes)
-    file(include.first, "!include", true, true, from + " line " + std::to_string(include.second));
+  for (const YamlItem &item : items) {
+    const std::string where = from + " line " + std::to_string(item.line);
+    if (item.name.empty())
+      file(item.value, "!include", true, true, where);
+    else
+      result.given.push_back({"-" + lower(item.name), item.value, where});
+  }
 }
 
 // PETSc's rules for a line (PetscOptionsInsertFilePetsc): '#' starts a comment; an option
@@ -239,7 +254,8 @@ void Scanner::textFile(const std::string &path, const std::string &bytes) {
   std::string line;
   for (int number = 1; std::getline(lines, line) && !failed(); ++number) {
     line = line.substr(0, line.find('#'));
-    std::replace_if(line.begin(), line.end(), [](char c) { return c == '\t' || c == '\r'; }, ' ');
+    std::replace_if(
+        line.begin(), line.end(), [](char c) { return c == '\t' || c == '\r'; }, ' ');
     const std::vector<std::string> w = optionsFileWords(line);
     const std::string where = path + " line " + std::to_string(number);
     if (w.empty()) continue;
@@ -253,7 +269,8 @@ void Scanner::textFile(const std::string &path, const std::string &bytes) {
                   "', not an option name: each line is '-name value' (a comment starts with '#')");
     const auto second = std::find_if(w.begin() + 1, w.end(), isOptionName);
     if (second != w.end())
-      return fail("options file " + where + " has two options (" + w[0] + ", " + *second + "): put each on its own line");
+      return fail("options file " + where + " has two options (" + w[0] + ", " + *second +
+                  "): put each on its own line");
     if (w.size() > 2)
       return fail("options file " + where + " has more than one value after " + w[0] + " ('" + w[2] +
                   "'): quote a value that holds blanks, \"like this\"");
@@ -273,7 +290,8 @@ bool flagSet(const std::vector<std::string> &args, const std::string &flag) {
 
 std::vector<std::string> blankSeparated(const std::string &text) {
   std::string spaced = text;
-  std::replace_if(spaced.begin(), spaced.end(), [](char c) { return c == '\t' || c == '\n' || c == '\r'; }, ' ');
+  std::replace_if(
+      spaced.begin(), spaced.end(), [](char c) { return c == '\t' || c == '\n' || c == '\r'; }, ' ');
   return optionsFileWords(spaced);
 }
 

@@ -26,12 +26,12 @@ struct OptionsScan {
 };
 
 // Limits of what the scan accepts.
-constexpr int kMaxOptionsFileDepth = 16;               // files including files
-constexpr int kMaxOptionsFiles = 64;                   // files read in all
-constexpr long kMaxOptionsFileBytes = 16L << 20;       // a plain options file
-constexpr long kMaxYamlFileBytes = 1L << 20;           // a YAML options file
-constexpr int kMaxYamlNesting = 16;                    // PETSc's prefix stack holds 25
-constexpr double kMaxYamlEntries = 100000;             // after alias expansion
+constexpr int kMaxOptionsFileDepth = 16;         // files including files
+constexpr int kMaxOptionsFiles = 64;             // files read in all
+constexpr long kMaxOptionsFileBytes = 16L << 20; // a plain options file
+constexpr long kMaxYamlFileBytes = 1L << 20;     // a YAML options file
+constexpr int kMaxYamlNesting = 16;              // PETSc's prefix stack holds 25
+constexpr double kMaxYamlEntries = 100000;       // after alias expansion
 
 // args: the command line, args[0] the program. petsc_options, petsc_options_yaml: the
 // environment variables ("" if unset); home: the folder of ~/.petscrc ("" for none).
@@ -41,9 +41,15 @@ OptionsScan scanStartupOptions(const std::vector<std::string> &args, const std::
 // Why these bytes cannot be read as an options file, "" if they can: a byte-order mark,
 // UTF-16, a NUL or other control byte, or bytes that are not UTF-8 (with the place).
 std::string textProblem(const std::string &bytes);
-// Why PETSc cannot read this YAML (syntax, nesting, alias expansion, shape), "" if it can;
-// `includes` gets each `$$name: !include file` as (file, line).
-std::string yamlProblem(const std::string &text, std::vector<std::pair<std::string, int>> *includes);
+// What a YAML options file holds, in PETSc's order: an option (name without its '-', value)
+// or, with an empty name, an include (`$$name: !include file`, the file in `value`). Options
+// reached through a list or an alias are left out (the repeat report misses them).
+struct YamlItem {
+  std::string name, value;
+  int line;
+};
+// Why PETSc cannot read this YAML (syntax, nesting, alias expansion, shape), "" if it can.
+std::string yamlProblem(const std::string &text, std::vector<YamlItem> *items);
 // PETSc's rule for an option name (PetscOptionsValidKey): '-' or "--", then a letter, and
 // not a number ("-inf" is one).
 bool isOptionName(const std::string &word);

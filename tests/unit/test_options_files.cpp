@@ -32,7 +32,9 @@ OptionsScan scan(const std::vector<std::string> &args, const std::string &petsc_
   return scanStartupOptions(all, petsc_options, "", "");
 }
 
-bool has(const std::string &text, const std::string &part) { return text.find(part) != std::string::npos; }
+bool has(const std::string &text, const std::string &part) {
+  return text.find(part) != std::string::npos;
+}
 
 } // namespace
 
@@ -140,7 +142,7 @@ TEST_CASE("scan: ~/.petscrc is read unless -skip_petscrc", "[unit]") {
 }
 
 TEST_CASE("yamlProblem: nesting, aliases, shape, includes", "[unit]") {
-  std::vector<std::pair<std::string, int>> includes;
+  std::vector<YamlItem> includes;
   // The top-level mapping is one level, each {a: ...} one more.
   const auto nested = [](int levels) {
     std::string text = "x: ";
@@ -161,10 +163,20 @@ TEST_CASE("yamlProblem: nesting, aliases, shape, includes", "[unit]") {
   CHECK(has(yamlProblem("- a\n- b\n", &includes), "top level is a list"));
   CHECK(has(yamlProblem("a: [[1, 2]]\n", &includes), "a list inside a list"));
   CHECK(has(yamlProblem("a: [1, 2\nb: 3\n", &includes), "line 2, column 2: YAML syntax error"));
-  includes.clear();
-  CHECK(yamlProblem("max_steps: 1\n$$i: !include more.yaml\n", &includes) == "");
-  REQUIRE(includes.size() == 1);
-  CHECK(includes[0] == std::make_pair(std::string("more.yaml"), 2));
+  CHECK(has(yamlProblem("a:\n  <<: 1\n", &includes), "merge key"));
+}
+
+TEST_CASE("yamlProblem: the options and includes, in PETSc's order and names", "[unit]") {
+  std::vector<YamlItem> items;
+  REQUIRE(yamlProblem("max_steps: 1\n$$i: !include more.yaml\nfluid:\n  grid: [16, 8]\n  les:\n    cs: 0.1\n"
+                      "$$d: &d {cfl: 0.5}\ndem:\n  <<: *d\n  walls: [{a: 1}]\nquiet:\n",
+                      &items) == "");
+  REQUIRE(items.size() == 5);
+  CHECK((items[0].name == "max_steps" && items[0].value == "1" && items[0].line == 1));
+  CHECK((items[1].name == "" && items[1].value == "more.yaml" && items[1].line == 2));
+  CHECK((items[2].name == "fluid_grid" && items[2].value == "16,8"));
+  CHECK((items[3].name == "fluid_les_cs" && items[3].value == "0.1" && items[3].line == 6));
+  CHECK((items[4].name == "quiet" && items[4].value == ""));
 }
 
 TEST_CASE("scan: YAML files and their includes", "[unit]") {
@@ -175,6 +187,10 @@ TEST_CASE("scan: YAML files and their includes", "[unit]") {
   // -options_file reads a .yaml name, or a file that starts as YAML, as YAML.
   CHECK(has(scan({"-options_file", f.write("c.yml", "- a\n")}).error, "top level is a list"));
   CHECK(has(scan({"-options_file", f.write("c.opts", "---\n- a\n")}).error, "top level is a list"));
+  const OptionsScan s =
+      scan({"-options_file_yaml", f.write("v.yaml", "fluid:\n  Viscosity: 0.01\n"), "-fluid_viscosity", "1e-3"});
+  REQUIRE(s.given.size() == 2);
+  CHECK((s.given[0].name == "-fluid_viscosity" && s.given[0].source == f.path + "/v.yaml line 2"));
 }
 
 TEST_CASE("reportRepeats: a note for a value replaced, an error for a list of items", "[unit]") {
@@ -185,17 +201,20 @@ TEST_CASE("reportRepeats: a note for a value replaced, an error for a list of it
   CHECK(twice.notes[0] ==
         "-fluid_viscosity given twice: 0.01 (cavity.opts line 4) then 1e-3 (command line); using 1e-3");
   CHECK(twice.error == "");
-  const RepeatReport thrice = reportRepeats({{"-quiet", "", "a.opts line 1"},
-                                             {"-quiet", "false", "PETSC_OPTIONS"},
-                                             {"-quiet", "true", "command line"}});
+  const RepeatReport thrice = reportRepeats(
+      {{"-quiet", "", "a.opts line 1"}, {"-quiet", "false", "PETSC_OPTIONS"}, {"-quiet", "true", "command line"}});
   REQUIRE(thrice.notes.size() == 1);
   CHECK(thrice.notes[0] == "-quiet given 3 times: no value (a.opts line 1), false (PETSC_OPTIONS) then true "
                            "(command line); using true");
-  const RepeatReport probes = reportRepeats({{"-probe_line", "a,0,0,0,1,1,0,5", "p.opts line 2"},
-                                             {"-probe_line", "b,0,0,0,1,1,0,5", "command line"}});
+  const RepeatReport probes = reportRepeats(
+      {{"-probe_line", "a,0,0,0,1,1,0,5", "p.opts line 2"}, {"-probe_line", "b,0,0,0,1,1,0,5", "command line"}});
   CHECK(probes.notes.empty());
   CHECK(has(probes.error, "-probe_line is given twice (p.opts line 2, then command line)"));
   CHECK(has(probes.error, "put them all in one -probe_line"));
+  const RepeatReport same =
+      reportRepeats({{"-dem_periodic", "x", "a.opts line 1"}, {"-dem_periodic", "x", "a.opts line 1"}});
+  CHECK(same.error == "");
+  CHECK(same.notes.size() == 1);
 }
 
 TEST_CASE("scan: -prefix_push names the options PETSc stores", "[unit]") {
@@ -204,4 +223,8 @@ TEST_CASE("scan: -prefix_push names the options PETSc stores", "[unit]") {
   CHECK(s.given[0].name == "-fluid_viscosity");
   CHECK(reportRepeats(s.given).notes.size() == 1);
   CHECK(has(scan({"-prefix_pop"}).error, "without a -prefix_push"));
+  const OptionsScan dashes = scan({"--quiet", "-quiet", "-h"});
+  REQUIRE(dashes.given.size() == 3);
+  CHECK(dashes.given[0].name != dashes.given[1].name);
+  CHECK(dashes.given[2].name == "-help");
 }
