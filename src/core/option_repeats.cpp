@@ -56,7 +56,8 @@ RepeatReport reportRepeats(const std::vector<OptionGiven> &given) {
       const char *joint = k == 0 ? "" : k + 1 == list.size() ? " then " : ", ";
       note += joint + valueText(list[k]->value) + " (" + list[k]->source + ")";
     }
-    report.notes.push_back(note + "; using " + valueText(list.back()->value));
+    const std::string &last = list.back()->value;
+    report.notes.push_back(note + (last.empty() ? "; using the last, without a value" : "; using " + last));
   }
   return report;
 }

@@ -188,19 +188,19 @@ void Scanner::file(std::string path, const std::string &flag, bool yaml, bool re
   const bool by_name = !yaml;
   if (by_name && endsWith(path, ":yaml")) path.resize(path.size() - 5), yaml = true;
   if (by_name) yaml = yaml || endsWith(path, ".yaml") || endsWith(path, ".yml") || endsWith(path, ".json");
-  const std::string given = "the options file '" + path + "' given to " + flag + (from.empty() ? "" : " in " + from);
+  const std::string named = "options file '" + path + "' given to " + flag + (from.empty() ? "" : " in " + from);
   struct stat info;
   if (stat(path.c_str(), &info) != 0 || access(path.c_str(), R_OK) != 0) {
     if (required)
-      fail("cannot read " + given + "; check the path (relative paths start from the current folder" +
+      fail("cannot read the " + named + "; check the path (relative paths start from the current folder" +
            (from.empty() ? "" : ", not from the including file's folder") + ")");
     return;
   }
   if (S_ISDIR(info.st_mode)) {
-    if (required) fail(given.substr(4) + " is a folder; give an options file");
+    if (required) fail(named + " is a folder; give an options file");
     return;
   }
-  if (!S_ISREG(info.st_mode)) return fail(given.substr(4) + " is not a regular file; give an options file");
+  if (!S_ISREG(info.st_mode)) return fail(named + " is not a regular file; give an options file");
   char resolved[PATH_MAX];
   const std::string id = realpath(path.c_str(), resolved) ? resolved : path;
   if (std::find(ids_.begin(), ids_.end(), id) != ids_.end())
@@ -208,11 +208,11 @@ void Scanner::file(std::string path, const std::string &flag, bool yaml, bool re
   if ((int)chain_.size() >= kMaxOptionsFileDepth)
     return fail("options files nest more than " + std::to_string(kMaxOptionsFileDepth) + " deep: " + chainTo(path));
   if (++files_read_ > kMaxOptionsFiles)
-    return fail("more than " + std::to_string(kMaxOptionsFiles) + " options files to read in all (the last " +
-                given.substr(4) + "); include each file once");
+    return fail("more than " + std::to_string(kMaxOptionsFiles) + " options files to read in all (the last " + named +
+                "); include each file once");
   const long limit = yaml ? kMaxYamlFileBytes : kMaxOptionsFileBytes;
   if ((long)info.st_size > limit)
-    return fail(given.substr(4) + " has " + std::to_string((long)info.st_size) + " bytes, more than the " +
+    return fail(named + " has " + std::to_string((long)info.st_size) + " bytes, more than the " +
                 std::to_string(limit >> 20) + " MiB an options file may have");
   std::ifstream in(path, std::ios::binary);
   std::ostringstream content;
