@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -308,6 +309,13 @@ OptionsScan scanStartupOptions(const std::vector<std::string> &args, const std::
   scan.words(blankSeparated(petsc_options), "PETSC_OPTIONS");
   if (!petsc_options_yaml.empty()) scan.yamlText(petsc_options_yaml, "PETSC_OPTIONS_YAML");
   scan.words(std::vector<std::string>(args.begin() + (args.empty() ? 0 : 1), args.end()), "command line");
+  std::set<std::string> names;
+  for (const OptionGiven &g : scan.result.given) {
+    names.insert(g.name);
+    if ((int)names.size() > kMaxOptions && scan.result.error.empty())
+      scan.result.error = "more than " + std::to_string(kMaxOptions) + " different options (the next: " + g.name +
+                          ", " + g.source + "); PETSc holds at most 512";
+  }
   return scan.result;
 }
 

@@ -30,8 +30,9 @@ constexpr int kMaxOptionsFileDepth = 16;         // files including files
 constexpr int kMaxOptionsFiles = 64;             // files read in all
 constexpr long kMaxOptionsFileBytes = 16L << 20; // a plain options file
 constexpr long kMaxYamlFileBytes = 1L << 20;     // a YAML options file
+constexpr int kMaxOptions = 500;                 // PETSc 3.18 holds 512, a few its own
 constexpr int kMaxYamlNesting = 16;              // PETSc's prefix stack holds 25
-constexpr double kMaxYamlEntries = 100000;       // after alias expansion
+constexpr double kMaxYamlEntries = 4096;         // names, values and mappings, aliases expanded
 
 // args: the command line, args[0] the program. petsc_options, petsc_options_yaml: the
 // environment variables ("" if unset); home: the folder of ~/.petscrc ("" for none).

@@ -26,8 +26,9 @@ FILES = {
     "viscosity.opts": "-fluid_viscosity 0.01\n-max_steps 1\n",
     "probe.opts": "-probe_line a,0,0.5,0,1,0.5,0,5\n-max_steps 1\n",
     "deep.yaml": "".join("  " * k + "level%d:\n" % k for k in range(30)) + "  " * 30 + "x: 1\n",
-    "laughs.yaml": "$$l0: &l0 [lol]\n" + "".join(
-        "$$l%d: &l%d [%s]\n" % (k, k, ",".join(["*l%d" % (k - 1)] * 9)) for k in range(1, 10)),
+    # Each level a mapping of nine aliases of the one before: 9^9 options for PETSc to set.
+    "laughs.yaml": "l0: &l0 {x: lol}\n" + "".join(
+        "l%d: &l%d {%s}\n" % (k, k, ", ".join("%s: *l%d" % (c, k - 1) for c in "abcdefghi")) for k in range(1, 10)),
     "loop_a.yaml": "$$more: !include {w}/loop_b.yaml\n",
     "loop_b.yaml": "$$more: !include {w}/loop_a.yaml\n",
     "steps.yaml": "max_steps: 1\nfluid:\n  viscosity: 0.01\n",

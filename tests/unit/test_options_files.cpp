@@ -124,6 +124,9 @@ TEST_CASE("scan: depth, count, size, folders and missing files", "[unit]") {
   CHECK(has(scan({"-options_file", f.path}).error, "is a folder"));
   CHECK(has(scan({"-options_file", f.path + "/none.opts"}).error, "cannot read the options file"));
   CHECK(has(scan({"-options_file"}).error, "-options_file (command line) needs a file name"));
+  std::string options;
+  for (int k = 0; k <= kMaxOptions; ++k) options += "-option" + std::to_string(k) + " 1\n";
+  CHECK(has(scan({"-options_file", f.write("all.opts", options)}).error, "more than 500 different options"));
 }
 
 TEST_CASE("scan: lines PETSc would refuse", "[unit]") {
