@@ -24,6 +24,7 @@ private:
     std::string anchor;
     std::string values; // a list's scalars, comma-separated, as PETSc joins them
     bool plain = true;  // a list of scalars only
+    int line = 0;       // where it starts
   };
   void event(const yaml_event_t &e);
   void begin(bool mapping, const yaml_char_t *anchor);
@@ -112,6 +113,7 @@ void YamlCheck::begin(bool mapping, const yaml_char_t *anchor) {
   Node node;
   node.mapping = mapping;
   node.list_item = mapping && value_list;
+  node.line = line_;
   if (anchor) node.anchor = (const char *)anchor;
   open_.push_back(node);
   if ((int)open_.size() > kMaxYamlNesting)
@@ -124,6 +126,7 @@ void YamlCheck::end() {
   if (open_.empty()) return;
   const Node node = open_.back();
   open_.pop_back();
+  line_ = node.line; // messages and a list's option name the line where it starts
   if (node.list_item && node.pairs > 1)
     return fail("a mapping of " + std::to_string(node.pairs) +
                 " entries in a list of values: PETSc takes one "
