@@ -1,6 +1,5 @@
 #include "core/option_repeats.h"
 
-#include <algorithm>
 #include <map>
 
 namespace tsunagi {
@@ -23,6 +22,14 @@ std::string valueText(const std::string &value) {
   return value.empty() ? "no value" : value;
 }
 
+// Two occurrences in one layer with different values (the same again loses nothing), or nulls.
+std::pair<const OptionGiven *, const OptionGiven *> sameLayerChange(const std::vector<const OptionGiven *> &list) {
+  for (size_t j = 1; j < list.size(); ++j)
+    for (size_t i = 0; i < j; ++i)
+      if (list[i]->layer == list[j]->layer && list[i]->value != list[j]->value) return {list[i], list[j]};
+  return {nullptr, nullptr};
+}
+
 } // namespace
 
 bool isItemListOption(const std::string &name) {
@@ -41,14 +48,13 @@ RepeatReport reportRepeats(const std::vector<OptionGiven> &given) {
   for (const std::string &name : order) {
     const auto &list = by_name[name];
     if (list.size() < 2) continue;
-    // The same items again lose nothing: that is a plain repeat.
-    const auto differs = [&](const OptionGiven *g) { return g->value != list[0]->value; };
-    if (isItemListOption(name) && std::any_of(list.begin(), list.end(), differs)) {
+    const auto [first, second] = sameLayerChange(list);
+    if (isItemListOption(name) && first) {
       if (report.error.empty())
-        report.error = name + " is given " + timesText(list.size()) + " (" + list[0]->source + ", then " +
-                       list[1]->source + "); one " + name + " carries all the " + kItemLists.at(name) +
-                       " and a later one would replace the earlier: put them all in one " + name +
-                       ", separated by commas";
+        report.error =
+            name + " is given twice " + (first->layer == "command line" ? "on" : "in") + " the " + first->layer + " (" +
+            first->source + ", then " + second->source + "); one " + name + " carries all the " + kItemLists.at(name) +
+            " and the later would replace the earlier: put them all in one " + name + ", separated by commas";
       continue;
     }
     std::string note = name + " given " + timesText(list.size()) + ": ";

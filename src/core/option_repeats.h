@@ -1,8 +1,10 @@
 #pragma once
 // Options given more than once. PETSc keeps the last value of an option (that is how a
 // command line overrides an options file) and says nothing; Tsunagi says which value is
-// used, and refuses a second occurrence of an option whose one value carries a list of
-// separate items (probes, walls) with other items: it would drop the first's in silence.
+// used. An option whose one value lists separate items (probes, walls) given twice in one
+// layer (two files, or twice on the command line) with other items is refused: the user
+// meant to add items, and the second would drop the first's in silence. A later layer
+// replacing a list (the command line over a file) is the usual override: a note.
 #include "core/options_files.h"
 
 #include <string>

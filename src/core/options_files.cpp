@@ -119,6 +119,7 @@ namespace {
 class Scanner {
 public:
   OptionsScan result;
+  std::string layer = "options files"; // of the words and YAML outside any file
 
   void words(const std::vector<std::string> &w, const std::string &source);
   // flag: what named the file (-options_file, a YAML !include); from: where that was
@@ -133,6 +134,7 @@ private:
   }
   void textFile(const std::string &path, const std::string &bytes);
   std::string chainTo(const std::string &path) const;
+  std::string currentLayer() const { return chain_.empty() ? layer : "options files"; }
 
   std::vector<std::string> chain_, ids_; // the files being read, as given and as resolved
   std::vector<std::string> prefixes_;    // -prefix_push
@@ -176,7 +178,7 @@ void Scanner::words(const std::vector<std::string> &w, const std::string &source
       std::string prefix;
       for (const std::string &p : prefixes_) prefix += p;
       // PETSc stores the name without its first '-' ("--a" is not "-a"), and -h as -help.
-      result.given.push_back({key == "-h" ? "-help" : "-" + prefix + key.substr(1), value, source});
+      result.given.push_back({key == "-h" ? "-help" : "-" + prefix + key.substr(1), value, source, currentLayer()});
     }
   }
 }
@@ -244,7 +246,7 @@ void Scanner::yamlText(const std::string &text, const std::string &what) {
     if (item.name.empty())
       file(item.value, "!include", true, true, where);
     else
-      result.given.push_back({"-" + lower(item.name), item.value, where});
+      result.given.push_back({"-" + lower(item.name), item.value, where, currentLayer()});
   }
 }
 
@@ -306,8 +308,10 @@ OptionsScan scanStartupOptions(const std::vector<std::string> &args, const std::
     scan.file(".petscrc", "PETSc at start-up", false, false, "");
     scan.file("petscrc", "PETSc at start-up", false, false, "");
   }
+  scan.layer = "environment";
   scan.words(blankSeparated(petsc_options), "PETSC_OPTIONS");
   if (!petsc_options_yaml.empty()) scan.yamlText(petsc_options_yaml, "PETSC_OPTIONS_YAML");
+  scan.layer = "command line";
   scan.words(std::vector<std::string>(args.begin() + (args.empty() ? 0 : 1), args.end()), "command line");
   std::set<std::string> names;
   for (const OptionGiven &g : scan.result.given) {

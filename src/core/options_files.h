@@ -15,9 +15,11 @@
 namespace tsunagi {
 
 // One option as given: its name in lower case with one leading '-' (PETSc's names ignore
-// case), its value ("" for a bare flag) and where ("command line", "cavity.opts line 3").
+// case), its value ("" for a bare flag), where ("command line", "cavity.opts line 3") and
+// in which of PETSc's layers, each overriding the one before: "options files" (~/.petscrc
+// and every file), "environment" (PETSC_OPTIONS), "command line".
 struct OptionGiven {
-  std::string name, value, source;
+  std::string name, value, source, layer;
 };
 
 struct OptionsScan {

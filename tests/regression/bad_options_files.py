@@ -5,9 +5,12 @@ PETSc traceback. A file that includes itself used to overflow the stack; a folde
 byte-order mark, UTF-16, binary bytes, YAML nested too deep or multiplied by its aliases
 ended in a traceback from inside PetscInitialize.
 
+A list option (probes, walls) given twice in one layer, two files or twice on the command
+line, is refused: the second would drop the first's items.
+
 Then what must keep working: a file that includes another (no cycle), an option given twice
-(the later value used, with one note saying so), a list option given twice refused (the
-second would drop the first's items), and two of the examples for one step.
+(the later value used, with one note saying so), the command line's probe line replacing a
+file's (the usual override, with a note), and two of the examples for one step.
 """
 import os
 import random
@@ -25,6 +28,7 @@ FILES = {
     "inner.opts": "-max_steps 1  # included from nested.opts\n",
     "viscosity.opts": "-fluid_viscosity 0.01\n-max_steps 1\n",
     "probe.opts": "-probe_line a,0,0.5,0,1,0.5,0,5\n-max_steps 1\n",
+    "probes.opts": "-probe_line a,0,0.5,0,1,0.5,0,5\n-probe_line b,0.5,0,0,0.5,1,0,5\n",
     "deep.yaml": "".join("  " * k + "level%d:\n" % k for k in range(30)) + "  " * 30 + "x: 1\n",
     # Each level a mapping of nine aliases of the one before: 9^9 options for PETSc to set.
     "laughs.yaml": "l0: &l0 {x: lol}\n" + "".join(
@@ -55,8 +59,10 @@ REFUSED = [
     ("YAML billion laughs", ["-options_file_yaml", "{w}/laughs.yaml"], "billion laughs", None),
     ("YAML files including each other", ["-options_file_yaml", "{w}/loop_a.yaml"],
      "include each other: {w}/loop_a.yaml \u2192 {w}/loop_b.yaml \u2192 {w}/loop_a.yaml", None),
-    ("a probe line given twice", ["-options_file", "{w}/probe.opts", "-probe_line", "b,0.5,0,0,0.5,1,0,5"],
-     "-probe_line is given twice ({w}/probe.opts line 1, then command line)", None),
+    ("two probe lines in a file", ["-options_file", "{w}/probes.opts"],
+     "-probe_line is given twice in the options files ({w}/probes.opts line 1, then {w}/probes.opts line 2)", None),
+    ("two probe lines on the command line", ["-probe_line", "a,0,0.5,0,1,0.5,0,5", "-probe_line", "b,0.5,0,0,0.5,1,0,5"],
+     "-probe_line is given twice on the command line", None),
     ("2 ranks: file including itself", ["-options_file", "{w}/self.opts"],
      "options files include each other: {w}/self.opts \u2192 {w}/self.opts", 2),
     ("2 ranks: binary garbage", ["-options_file", "{w}/garbage.opts"], "garbage.opts' is not ", 2),
@@ -69,6 +75,10 @@ ACCEPTED = [
     ("an option given twice", ["-options_file", "{w}/viscosity.opts", "-fluid_viscosity", "1e-3"],
      "tsunagi: note: -fluid_viscosity given twice: 0.01 ({w}/viscosity.opts line 1) then 1e-3 (command line); "
      "using 1e-3", None),
+    ("the command line's probe line over a file's", ["-options_file", "{w}/probe.opts", "-probe_line",
+                                                      "b,0.5,0,0,0.5,1,0,5"],
+     "tsunagi: note: -probe_line given twice: a,0,0.5,0,1,0.5,0,5 ({w}/probe.opts line 1) then b,0.5,0,0,0.5,1,0,5 "
+     "(command line); using b,0.5,0,0,0.5,1,0,5", None),
     ("2 ranks: an option given twice", ["-options_file", "{w}/viscosity.opts", "-fluid_viscosity", "1e-3"],
      "tsunagi: note: -fluid_viscosity given twice", 2),
     ("example cavity.opts", ["-options_file", "{examples}/cavity.opts", "-max_steps", "1"], "", None),

@@ -92,6 +92,9 @@ TEST_CASE("scan: nested files are followed in PETSc's order", "[unit]") {
   CHECK(s.given[3].value == "");
   CHECK(s.given[4].name == "-fluid_viscosity");
   CHECK(s.given[4].source == "command line");
+  CHECK(s.given[0].layer == "environment");
+  CHECK(s.given[2].layer == "options files");
+  CHECK(s.given[4].layer == "command line");
 }
 
 TEST_CASE("scan: relative paths start from the current folder", "[unit]") {
@@ -197,25 +200,31 @@ TEST_CASE("scan: YAML files and their includes", "[unit]") {
 }
 
 TEST_CASE("reportRepeats: a note for a value replaced, an error for a list of items", "[unit]") {
-  const RepeatReport twice = reportRepeats({{"-fluid_viscosity", "0.01", "cavity.opts line 4"},
-                                            {"-max_steps", "5", "command line"},
-                                            {"-fluid_viscosity", "1e-3", "command line"}});
+  const RepeatReport twice = reportRepeats({{"-fluid_viscosity", "0.01", "cavity.opts line 4", "options files"},
+                                            {"-max_steps", "5", "command line", "command line"},
+                                            {"-fluid_viscosity", "1e-3", "command line", "command line"}});
   REQUIRE(twice.notes.size() == 1);
   CHECK(twice.notes[0] ==
         "-fluid_viscosity given twice: 0.01 (cavity.opts line 4) then 1e-3 (command line); using 1e-3");
   CHECK(twice.error == "");
-  const RepeatReport thrice = reportRepeats(
-      {{"-quiet", "", "a.opts line 1"}, {"-quiet", "false", "PETSC_OPTIONS"}, {"-quiet", "true", "command line"}});
+  const RepeatReport thrice = reportRepeats({{"-quiet", "", "a.opts line 1", "options files"},
+                                             {"-quiet", "false", "PETSC_OPTIONS", "environment"},
+                                             {"-quiet", "true", "command line", "command line"}});
   REQUIRE(thrice.notes.size() == 1);
   CHECK(thrice.notes[0] == "-quiet given 3 times: no value (a.opts line 1), false (PETSC_OPTIONS) then true "
                            "(command line); using true");
-  const RepeatReport probes = reportRepeats(
-      {{"-probe_line", "a,0,0,0,1,1,0,5", "p.opts line 2"}, {"-probe_line", "b,0,0,0,1,1,0,5", "command line"}});
+  const RepeatReport probes = reportRepeats({{"-probe_line", "a,0,0,0,1,1,0,5", "p.opts line 2", "options files"},
+                                             {"-probe_line", "b,0,0,0,1,1,0,5", "q.opts line 1", "options files"}});
   CHECK(probes.notes.empty());
-  CHECK(has(probes.error, "-probe_line is given twice (p.opts line 2, then command line)"));
+  CHECK(has(probes.error, "-probe_line is given twice in the options files (p.opts line 2, then q.opts line 1)"));
   CHECK(has(probes.error, "put them all in one -probe_line"));
-  const RepeatReport same =
-      reportRepeats({{"-dem_periodic", "x", "a.opts line 1"}, {"-dem_periodic", "x", "a.opts line 1"}});
+  // The command line replacing a file's list is the usual override.
+  const RepeatReport replaced = reportRepeats({{"-probe_line", "a,0,0,0,1,1,0,5", "p.opts line 2", "options files"},
+                                               {"-probe_line", "b,0,0,0,1,1,0,5", "command line", "command line"}});
+  CHECK(replaced.error == "");
+  CHECK(replaced.notes.size() == 1);
+  const RepeatReport same = reportRepeats({{"-dem_periodic", "x", "a.opts line 1", "options files"},
+                                           {"-dem_periodic", "x", "a.opts line 1", "options files"}});
   CHECK(same.error == "");
   CHECK(same.notes.size() == 1);
 }
