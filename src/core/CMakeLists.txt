@@ -7,6 +7,7 @@ add_library(tsunagi_core
   option_repeats.cpp
   error.cpp
   expression.cpp
+  finite_check.cpp
   heat_patches.cpp
   memory.cpp
   output.cpp
