@@ -8,13 +8,16 @@
 // Nothing is written before the whole input has been checked, and summary.json (written
 // last) marks a completed run.
 #include "core/error.h"
+#include "core/option_repeats.h"
 #include "core/options.h"
+#include "core/options_files.h"
 #include "core/output.h"
 #include "core/run_loop.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/probe.h"
 #include "fluid/time_averages.h"
 #include "dem/dem_solver.h"
+#include "dem/particle_finite.h"
 #include "coupling/coupled_solver.h"
 
 #include <petscsys.h>
@@ -23,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -158,6 +162,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const RunSettings &settings) {
     PetscFunctionBeginUser;
     dir_ = settings.output_dir;
+    comm_ = comm;
     PetscCall(fluid_.setUp(comm, options));
     PetscCall(fluid::readProbeLines(options, fluid_.grid().spec(), &probes_));
     PetscCall(averages_.setUp(comm, options, settings.end_time, fluid_.grid(),
@@ -215,6 +220,13 @@ public:
     use.cells = ownedCellCount(fluid_.grid());
     return use;
   }
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    PetscFunctionBeginUser;
+    PetscCall(fluid_.proposeNonFinite(0, &search));
+    PetscCall(search.agree(comm_, found));
+    PetscFunctionReturn(0);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override {
     PetscFunctionBeginUser;
     PetscCall(fluid_.writeCheckpoint(file));
@@ -252,6 +264,7 @@ private:
   fluid::FluidSolver fluid_;
   fluid::TimeAverages averages_; // -average_from
   std::vector<fluid::ProbeLine> probes_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   double output_time_ = 0;
 };
@@ -278,6 +291,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const std::string &dir) {
     PetscFunctionBeginUser;
     dir_ = dir;
+    comm_ = comm;
     PetscBool averages;
     PetscCall(PetscOptionsHasName(nullptr, nullptr, "-average_from", &averages));
     PetscCheck(!averages, comm, PETSC_ERR_USER_INPUT,
@@ -357,6 +371,11 @@ public:
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
     return dem_.writeParticles(dir_, index, time);
   }
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    dem::proposeNonFiniteParticles(dem_, 0, &search);
+    return search.agree(comm_, found);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override { return dem_.writeCheckpoint(file); }
   PetscErrorCode readCheckpoint(CheckpointReader &file, bool continue_series) override {
     return dem_.readCheckpoint(file, continue_series);
@@ -387,6 +406,7 @@ public:
 
 private:
   dem::DemSolver dem_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   StepClock clock_;
 };
@@ -398,6 +418,7 @@ public:
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options, const RunSettings &settings) {
     PetscFunctionBeginUser;
     dir_ = settings.output_dir;
+    comm_ = comm;
     PetscCall(solver_.setUp(comm, options));
     // The gas's fields and the particles' on the grid, as in fields_NNNNNN.h5.
     PetscCall(averages_.setUp(comm, options, settings.end_time, solver_.fluid().grid(),
@@ -494,6 +515,15 @@ public:
     output_time_ += t1 - t0;
     PetscFunctionReturn(0);
   }
+  // The particles first: they come before the gas in the order of the report.
+  PetscErrorCode findNonFinite(NonFinite *found) override {
+    NonFiniteSearch search;
+    PetscFunctionBeginUser;
+    dem::proposeNonFiniteParticles(solver_.dem(), 0, &search);
+    PetscCall(solver_.fluid().proposeNonFinite(1, &search));
+    PetscCall(search.agree(comm_, found));
+    PetscFunctionReturn(0);
+  }
   PetscErrorCode writeCheckpoint(CheckpointWriter &file) override {
     PetscFunctionBeginUser;
     PetscCall(solver_.writeCheckpoint(file));
@@ -551,6 +581,7 @@ private:
   }
   coupling::CoupledSolver solver_;
   fluid::TimeAverages averages_; // -average_from
+  MPI_Comm comm_ = MPI_COMM_NULL;
   std::string dir_;
   StepClock clock_;
   double output_time_ = 0;       // s, in writeFields
@@ -618,30 +649,36 @@ PetscErrorCode run() {
   PetscFunctionReturn(0);
 }
 
-// PETSc reports an unreadable -options_file with a long traceback from inside
-// PetscInitialize; check first and say it plainly.
-bool optionsFilesReadable(int argc, char **argv) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag != "-options_file" && flag != "-options_file_yaml") continue;
-    if (FILE *file = std::fopen(argv[i + 1], "r")) {
-      std::fclose(file);
-      continue;
-    }
-    const char *rank = std::getenv("OMPI_COMM_WORLD_RANK");
-    if (!rank || std::string(rank) == "0")
-      std::fprintf(stderr, "tsunagi: error: cannot read the options file '%s' given to %s; check "
-                           "the path (relative paths start from the current folder)\n",
-                   argv[i + 1], flag.c_str());
-    return false;
+// PETSc reads options files without a guard (a file that includes itself overflows the
+// stack; a folder or binary bytes end in a traceback) and keeps the last of a repeated option
+// without a word. Check first and say it plainly: before PetscInitialize, so the rank comes
+// from the launcher's environment.
+bool startupOptionsSafe(int argc, char **argv) {
+  const auto env = [](const char *name) {
+    const char *value = std::getenv(name);
+    return std::string(value ? value : "");
+  };
+  const OptionsScan scan = scanStartupOptions(std::vector<std::string>(argv, argv + argc), env("PETSC_OPTIONS"),
+                                              env("PETSC_OPTIONS_YAML"), env("HOME"));
+  const RepeatReport repeats = reportRepeats(scan.given);
+  const std::string error = scan.error.empty() ? repeats.error : scan.error;
+  const std::string rank = env("OMPI_COMM_WORLD_RANK").empty() ? env("PMI_RANK") : env("OMPI_COMM_WORLD_RANK");
+  if (rank.empty() || rank == "0") {
+    if (!error.empty()) std::fprintf(stderr, "tsunagi: error: %s\n", error.c_str());
+    else
+      for (const std::string &note : repeats.notes) std::fprintf(stderr, "tsunagi: note: %s\n", note.c_str());
   }
-  return true;
+  return error.empty();
 }
 
 } // namespace
 
 int main(int argc, char **argv) {
-  if (!optionsFilesReadable(argc, argv)) return 1;
+  if (!startupOptionsSafe(argc, argv)) return 1;
+  // Open MPI's shared-memory shared-file-pointer component keeps a named semaphore per file
+  // name in /dev/shm; one left locked by a killed run hangs every later open of a file of
+  // that name (found: a checkpoint write waiting forever). HDF5 uses no shared file pointers.
+  setenv("OMPI_MCA_sharedfp", "^sm", 0);
   // Open MPI's own MPI-IO (ompio) prints a line for each failed write and leaves an HDF5
   // file it failed to write unclosable, so that a full disk ends in a crash at exit; ROMIO
   // reports the error to HDF5 and closes cleanly. A choice given in the environment stands.
@@ -651,6 +688,7 @@ int main(int argc, char **argv) {
   if (ierr) return 1;
   ierr = run();
   if (ierr) {
+    tsunagi::reportInternalError();
     // The failure has been reported. What the libraries print while closing after it is
     // noise: HDF5 1.10 cannot free a file whose metadata flush failed (a full disk) and
     // says "infinite loop closing library" at MPI_Finalize.

@@ -3,7 +3,7 @@
 set(TSUNAGI_TEST_ENV
   "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
-add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp
+add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_options.cpp unit/test_options_files.cpp
                           unit/test_limiters.cpp unit/test_contact.cpp unit/test_sources.cpp
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
@@ -58,6 +58,11 @@ set_tests_properties(options_doc PROPERTIES TIMEOUT 120 ENVIRONMENT "${TSUNAGI_T
 tsunagi_regression(cavity_re100 cavity.py 900 --re 100)
 tsunagi_regression(cavity_re1000 cavity.py 1200 --re 1000)
 tsunagi_regression(bad_input bad_input.py 300)
+# PETSc solver options, HDF5 files and grid sizes refused in one line; a signal's bug-report
+# line; gas and particle blow-ups stopped at their first non-finite value, on 1 and 2 ranks.
+tsunagi_regression(bad_state bad_state.py 300)
+set_tests_properties(bad_state PROPERTIES PROCESSORS 2)
+tsunagi_regression(bad_options_files bad_options_files.py 300)
 tsunagi_regression(output_files output_files.py 300)
 tsunagi_regression(taylor_green taylor_green.py 300)
 tsunagi_regression(poiseuille poiseuille.py 300)

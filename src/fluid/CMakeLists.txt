@@ -1,6 +1,7 @@
 # Fluid: locally volume-averaged incompressible Navier-Stokes on a MAC grid (DMDA).
 add_library(tsunagi_fluid
   mac_grid.cpp
+  grid_size.cpp
   boundary.cpp
   advection.cpp
   pressure.cpp
@@ -10,6 +11,7 @@ add_library(tsunagi_fluid
   equation_of_state.cpp
   fluid_checkpoint.cpp
   fluid_output.cpp
+  fluid_finite.cpp
   time_averages.cpp
   probe.cpp
   particle_drag.cpp
