@@ -8,7 +8,8 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
                           unit/test_liquid_bridge.cpp unit/test_walls.cpp
-                          unit/test_tangential_linear.cpp unit/test_gas_gap.cpp)
+                          unit/test_tangential_linear.cpp unit/test_gas_gap.cpp
+                          unit/test_checkpoint_checks.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
@@ -154,6 +155,9 @@ tsunagi_regression(muller2008 muller2008.py 600)
 set_tests_properties(muller2008 PROPERTIES PROCESSORS 2)
 tsunagi_regression(restart restart.py 600)
 set_tests_properties(restart PROPERTIES PROCESSORS 2)
+# Damaged, edited and foreign checkpoints refused in one line, their checksums, a full disk.
+tsunagi_regression(bad_checkpoint bad_checkpoint.py 300)
+set_tests_properties(bad_checkpoint PROPERTIES PROCESSORS 2)
 # -average_from: averages.h5 against closed forms, a hand computation, a coupled bed, restarts.
 tsunagi_regression(averages averages.py 300)
 set_tests_properties(averages PROPERTIES PROCESSORS 2)
