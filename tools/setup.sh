@@ -4,7 +4,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages="cmake g++ make pkg-config petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
-          libeigen3-dev catch2 python3-numpy python3-h5py python3-matplotlib"
+          libeigen3-dev catch2 python3-numpy python3-h5py python3-matplotlib
+          clang libclang-rt-14-dev"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -718,13 +718,17 @@ bool detail::placeLargestFirst(const Region &region, const std::vector<double> &
 }
 
 bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::string *error) {
-  if (!out) {
-    setError(error, "particle file: no output vector given");
-    return false;
-  }
   std::ifstream in(path);
   if (!in) {
     setError(error, "particle file '" + path + "' cannot be opened; check the path");
+    return false;
+  }
+  return csvSource(in, path, out, error);
+}
+
+bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSeed> *out, std::string *error) {
+  if (!out) {
+    setError(error, "particle file: no output vector given");
     return false;
   }
   const std::vector<std::string> known = {"x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "species"};

@@ -25,6 +25,7 @@
 // checked against the diameters). A solid fraction in 2D is the area fraction of the circles
 // (the spheres' equatorial sections) in the x-y rectangle: sum(pi r^2) / (Lx Ly).
 #include <cstdint>
+#include <iosfwd>
 #include <random>
 #include <string>
 #include <vector>
@@ -140,6 +141,9 @@ bool randomPackingCount(const Region &region, const SizeDistribution &sizes, lon
 // A row with the wrong number of fields, a field that is not a finite number, or r <= 0 is an
 // error naming the file and line number; so is a file without a header or without rows.
 bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::string *error);
+// The same, read from a stream; `path` only names it in the messages (fileSource opens the
+// file and calls this; the fuzz harness in tests/fuzz feeds it bytes).
+bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSeed> *out, std::string *error);
 
 // Checks a set against a box: every particle inside it (along x, y, z in 3D; along x, y in 2D,
 // where its centre must also lie in the plane z = (lo[2] + hi[2]) / 2), and no pair
