@@ -742,6 +742,9 @@ bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSe
   long number = 0;
   while (std::getline(in, line)) {
     ++number;
+    // Spreadsheets save "CSV UTF-8" with a byte-order mark, which would hide in the first name.
+    if (number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+      line.erase(0, 3);
     const std::string text = trim(line);
     if (text.empty() || text[0] == '#')
       continue;

@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -581,6 +582,16 @@ TEST_CASE("File source", "[unit]") {
     CHECK_FALSE(fileSource(writeFile("spin_twice.csv", "x,y,z,r,wx,wx\n0,0,0,1,0,0\n"), &out, &error));
     CHECK_THAT(error, Contains("twice"));
     CHECK(same(out, kept)); // unchanged on failure
+  }
+  SECTION("from a stream, with a spreadsheet's UTF-8 byte-order mark") {
+    std::istringstream in("\xEF\xBB\xBFx,y,z,r\n0.1,0.2,0.3,1e-3\n");
+    INFO(error);
+    REQUIRE(csvSource(in, "bom.csv", &out, &error));
+    REQUIRE(out.size() == 1);
+    CHECK(out[0].x[0] == 0.1);
+    std::istringstream late("x,y,z,r\n\xEF\xBB\xBF0,0,0,1\n"); // only the first line may start with one
+    CHECK_FALSE(csvSource(late, "late.csv", &out, &error));
+    CHECK_THAT(error, Contains("late.csv") && Contains("line 2"));
   }
   SECTION("missing column") {
     const std::string path = writeFile("missing.csv", "# header next\nx,y,r\n0,0,1\n");
