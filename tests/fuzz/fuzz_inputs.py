@@ -145,9 +145,10 @@ def mutate_groups(groups, rng, case, options):
         note(case, "%s dropped" % groups[k][0], groups[k][0])
         del groups[k]
     elif kind == "duplicate":
+        name = groups[k][0]
         v = edge(rng) if rng.random() < 0.7 else " ".join(groups[k][1:])
-        groups.insert(rng.randrange(len(groups) + 1), [groups[k][0]] + ([v] if v else []))
-        note(case, "%s duplicated as %r" % (groups[k][0], v), groups[k][0], v, True)
+        groups.insert(rng.randrange(len(groups) + 1), [name] + ([v] if v else []))
+        note(case, "%s duplicated as %r" % (name, v), name, v, True)
     elif kind == "misspell":
         name = groups[k][0]
         i = rng.randrange(2, len(name)) if len(name) > 2 else 1
@@ -176,7 +177,7 @@ def note(case, text, touched, value=None, is_edge=False):
     case["mutations"].append(text)
     case["touched"].append(touched)
     if value is not None and not re.search(r"name|dir|file|restart", touched):
-        case["values"].append(value)
+        case["values"].append((touched, value))
     case["edge"] = case["edge"] or is_edge
 
 
@@ -318,7 +319,7 @@ def edit_checkpoint(data, rng, case, kind):
 def mutated_case(seeds, rng):
     """A new case: a seed drawn by rng, with 1-3 mutations of the kinds its seed allows."""
     seed = rng.choice(seeds)
-    case = {"seed": seed["seed"], "argv": list(seed["argv"]), "tail": list(seed["tail"]),
+    case = {"seed": seed["seed"], "kind": seed["kind"], "argv": list(seed["argv"]), "tail": list(seed["tail"]),
             "files": dict(seed["files"]), "mutations": [], "touched": [], "values": [], "edge": False}
     options = KNOWN_OPTIONS
     steps = [rng.random() for _ in range(rng.choice([1, 1, 2, 3]))]
@@ -345,6 +346,27 @@ def mutated_case(seeds, rng):
             mutate_groups(groups, rng, case, options)
             case["argv"] = [w for g in groups for w in g]
     return case
+
+
+def effective_values(case):
+    """The values given by mutations that the run reads: PETSc takes an option's last
+    occurrence, so one overridden by a later copy on the command line does not count."""
+    words = []
+    for name, data in case["files"].items():  # an options file is read where -options_file stands:
+        text = data.decode("latin-1")          # before the command line's later words
+        if name == "case.opts":
+            words += text.split()
+        elif name == "case.yaml":
+            for line in text.split("\n"):
+                key, _, value = line.partition(":")
+                words += ["-" + key.strip()] + value.split()
+    groups = option_groups(words + case["argv"])
+    found = []
+    for name, value in case["values"]:
+        last = [g for g in groups if g[0] == name]
+        if not last or value in last[-1][1:] or value in ",".join(last[-1][1:]).split(","):
+            found.append(value)
+    return found
 
 
 def size(case):

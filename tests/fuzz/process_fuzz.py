@@ -14,7 +14,7 @@ whatever the number of workers. Every outcome gets one class:
 
   refused-clean   exit status != 0, exactly one 'tsunagi: error:' line, no PETSc/HDF5 trace
   ran-ok          exit status 0, summary.json written, no NaN/inf in the output
-  crash           killed by a signal, or PETSc's 'Caught signal'
+  crash           killed by a signal, PETSc's 'Caught signal', or a sanitizer's report
   hang            no exit within --timeout seconds
   traceback       'PETSC ERROR', 'HDF5-DIAG' or a Python traceback in the output
   silent-accept   exit status 0 although a non-finite value was given, or NaN/inf in the output
@@ -23,8 +23,9 @@ whatever the number of workers. Every outcome gets one class:
                   that holds an edge value a check should have named
   messy-refusal   refused with no, or more than one, 'tsunagi: error:' line
 
-All but refused-clean and ran-ok are findings. A finding's signature is its class, seed, the
-options (or file) its mutations touched and its first message line with the numbers blanked;
+All but refused-clean and ran-ok are findings. A finding's signature is its class, the kind
+of input (command line, options file, YAML, CSV, checkpoint), its first message line with the
+numbers and quoted words blanked, and for crash, hang and silent-accept the options it touched;
 per signature the smallest input is kept, reduced further (--minimize) by dropping the options
 the mutations did not touch while the signature stays, and saved under <work>/reproducers/
 with a run.sh. The table goes to <work>/fuzz_report.json and <work>/fuzz_report.md; the exit
@@ -53,7 +54,7 @@ CLASSES = ("refused-clean", "ran-ok") + FINDINGS
 ERROR_LINE = "tsunagi: error:"
 NONCONVERGENCE = re.compile(r"diverged|did not converge|not converge|DIVERGED|no finite stable", re.I)
 NON_FINITE_TEXT = re.compile(r"^(?:[-+]?(?:inf|infinity|nan)|.*t/0.*|.*sqrt\(-1\).*|.*log\(0\).*)$", re.I)
-MEMORY_LIMIT = 4 << 30  # bytes of address space per run: a huge grid must not take the machine
+SANITIZER_MARKERS = ("ERROR: AddressSanitizer", "runtime error:", "ERROR: LeakSanitizer")
 
 
 def parse_arguments():
@@ -70,16 +71,24 @@ def parse_arguments():
     parser.add_argument("--minimize", type=float, default=600,
                         help="seconds in all for reducing the findings' reproducers by dropping the "
                              "options their mutations did not touch (0: none; default 600)")
+    parser.add_argument("--memory-gb", type=float, default=4,
+                        help="address space a run may take, GiB (default 4: a huge grid must not take "
+                             "the machine); 0 for no limit, as an AddressSanitizer build needs")
     parser.add_argument("--ignore", default="",
                         help="comma-separated classes not to count as findings (for the exit status)")
     args = parser.parse_args()
     args.tsunagi = os.path.abspath(args.tsunagi)
     args.work = os.path.abspath(args.work)
+    MEMORY_LIMIT[0] = int(args.memory_gb * (1 << 30))
     return args
 
 
+MEMORY_LIMIT = [4 << 30]  # bytes of address space per run (--memory-gb)
+
+
 def limit_memory():
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+    if MEMORY_LIMIT[0] > 0:
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT[0], MEMORY_LIMIT[0]))
 
 
 def execute(tsunagi, case, run_dir, timeout):
@@ -146,6 +155,9 @@ def classify(case, outcome, run_dir):
         return "hang", "no exit within the timeout"
     if rc < 0 or "Caught signal" in output:
         return "crash", first_line(output, "Caught signal") or "signal %d" % -rc
+    for marker in SANITIZER_MARKERS:  # a sanitized build (build-sanitize/) under the fuzzer
+        if marker in output:
+            return "crash", first_line(output, marker)
     for marker in ("PETSC ERROR", "HDF5-DIAG", "Traceback (most recent call last)"):
         if marker in output:
             return "traceback", trace_message(output, marker)
@@ -159,15 +171,19 @@ def classify(case, outcome, run_dir):
     bad = non_finite_output(run_dir)
     if bad:
         return "silent-accept", bad
-    given = [v for v in case["values"] if NON_FINITE_TEXT.match(v.strip())]
+    given = [v for v in fuzz_inputs.effective_values(case) if NON_FINITE_TEXT.match(v.strip())]
     if given:
         return "silent-accept", "ran with the value %r" % given[0]
     return "ran-ok", ""
 
 
 def signature(case, cls, message):
-    blanked = re.sub(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?|'[^']*'", "#", message)[:160]
-    return "%s | %s | %s | %s" % (cls, case["seed"], ",".join(sorted(set(case["touched"]))), blanked)
+    """What tells one finding from another: the class, the kind of input (command line, options
+    file, YAML, CSV, checkpoint), the message with its numbers and quoted words blanked, and for
+    classes whose messages say little (a signal, a value run with) the options touched."""
+    blanked = re.sub(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?|'[^']*'|[^ -~]+", "#", message)[:160]
+    touched = ",".join(sorted(set(case["touched"]))) if cls in ("crash", "hang", "silent-accept") else ""
+    return "%s | %s | %s | %s" % (cls, case["kind"], touched, blanked)
 
 
 def run_one(args, case, slot):
