@@ -173,3 +173,13 @@ tsunagi_regression(scene_cost scene_cost.py 600)
 tsunagi_regression(low_mach low_mach.py 300)
 set_tests_properties(low_mach PROPERTIES PROCESSORS 2)
 tsunagi_regression(low_mach_bed low_mach_bed.py 300)
+# Fuzz findings kept as cases: particle files with a byte-order mark, in UTF-16, with control bytes.
+tsunagi_regression(fuzz_findings fuzz_findings.py 120)
+# Fuzzing, briefly (tests/fuzz/README.md): the libFuzzer harnesses of the expression parser and
+# the particle CSV reader for 20 s, then bad command lines and files for tsunagi for 60 s; any
+# crash, hang, sanitizer report, PETSc/HDF5 trace or silently accepted bad value fails it.
+# Labelled fuzz: `ctest -L fuzz` runs it, tools/run_tests.sh leaves it out (-LE fuzz).
+add_test(NAME fuzz_brief COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_brief.sh $<TARGET_FILE:tsunagi>
+                                 ${CMAKE_BINARY_DIR}/fuzz 20 60)
+set_tests_properties(fuzz_brief PROPERTIES LABELS fuzz TIMEOUT 240 PROCESSORS 2 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "${TSUNAGI_TEST_ENV};PYTHON=${SYSTEM_PYTHON}")

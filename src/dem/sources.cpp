@@ -212,6 +212,21 @@ std::vector<std::string> splitCommas(const std::string &line) {
   }
 }
 
+// `text` with control bytes written as \xNN, for a message that quotes what a file holds.
+std::string printable(const std::string &text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7f) {
+      out += c;
+    } else {
+      const char *hex = "0123456789abcdef";
+      out += {'\\', 'x', hex[byte >> 4], hex[byte & 15]};
+    }
+  }
+  return out;
+}
+
 // Parses the whole of `text` as a finite double (locale-independent); false otherwise.
 bool parseNumber(const std::string &text, double *value) {
   const char *b = text.data();
@@ -745,6 +760,10 @@ bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSe
     // Spreadsheets save "CSV UTF-8" with a byte-order mark, which would hide in the first name.
     if (number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
       line.erase(0, 3);
+    // A NUL would cut the message short where it is printed as a C string.
+    if (line.find('\0') != std::string::npos)
+      return fail(number, "holds a NUL byte: the file is not plain text (saved as UTF-16, or binary?); "
+                          "save it as CSV in ASCII or UTF-8");
     const std::string text = trim(line);
     if (text.empty() || text[0] == '#')
       continue;
@@ -754,7 +773,7 @@ bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSe
       for (const std::string &f : fields) {
         const auto it = std::find(known.begin(), known.end(), f);
         if (it == known.end())
-          return fail(number, "unknown column '" + f +
+          return fail(number, "unknown column '" + printable(f) +
                                   "' in the header; columns are x, y, z, r (required) and vx, "
                                   "vy, vz, wx, wy, wz, species (optional); remove any other column");
         const int k = static_cast<int>(it - known.begin());
@@ -776,7 +795,7 @@ bool csvSource(std::istream &in, const std::string &path, std::vector<ParticleSe
     for (size_t c = 0; c < fields.size(); ++c) {
       double value = 0;
       if (!parseNumber(fields[c], &value))
-        return fail(number, "column '" + known[column_of[c]] + "': '" + fields[c] +
+        return fail(number, "column '" + known[column_of[c]] + "': '" + printable(fields[c]) +
                                 "' is not a finite number");
       const int k = column_of[c];
       if (k < 3)

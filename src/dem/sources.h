@@ -140,7 +140,8 @@ bool randomPackingCount(const Region &region, const SizeDistribution &sizes, lon
 // exactly one number per column (C-locale syntax, e.g. 1.5e-3; surrounding spaces allowed).
 // A row with the wrong number of fields, a field that is not a finite number, or r <= 0 is an
 // error naming the file and line number; so is a file without a header or without rows.
-// A UTF-8 byte-order mark before the header (as spreadsheets write) is skipped.
+// A UTF-8 byte-order mark before the header (as spreadsheets write) is skipped; a line with a
+// NUL byte (a UTF-16 or binary file) is an error; control bytes in a quoted field show as \xNN.
 bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::string *error);
 // The same, read from a stream; `path` only names it in the messages (fileSource opens the
 // file and calls this; the fuzz harness in tests/fuzz feeds it bytes).

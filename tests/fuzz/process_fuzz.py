@@ -68,6 +68,9 @@ def parse_arguments():
     parser.add_argument("--workers", type=int, default=2, help="parallel runs (default 2)")
     parser.add_argument("--timeout", type=float, default=20.0,
                         help="seconds after which a run is a hang (default 20)")
+    parser.add_argument("--seeds", default="",
+                        help="only the seeds whose name matches this regular expression (names: the "
+                             "examples, NAME.opts, NAME.yaml, NAME.checkpoint, particle_csv)")
     parser.add_argument("--minimize", type=float, default=600,
                         help="seconds in all for reducing the findings' reproducers by dropping the "
                              "options their mutations did not touch (0: none; default 600)")
@@ -261,7 +264,10 @@ def main():
         shutil.rmtree(args.work)
     os.makedirs(os.path.join(args.work, "reproducers"))
     start = time.monotonic()
-    seeds = fuzz_inputs.make_seeds(args.tsunagi, os.path.join(args.work, "base"), execute)
+    seeds = [s for s in fuzz_inputs.make_seeds(args.tsunagi, os.path.join(args.work, "base"), execute)
+             if re.search(args.seeds, s["seed"])]
+    if not seeds:
+        raise SystemExit("process fuzz: no seed matches --seeds %r" % args.seeds)
     counts, findings = {}, {}
     slots = list(range(args.workers))
     done = 0

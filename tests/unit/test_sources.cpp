@@ -589,9 +589,17 @@ TEST_CASE("File source", "[unit]") {
     REQUIRE(csvSource(in, "bom.csv", &out, &error));
     REQUIRE(out.size() == 1);
     CHECK(out[0].x[0] == 0.1);
-    std::istringstream late("x,y,z,r\n\xEF\xBB\xBF0,0,0,1\n"); // only the first line may start with one
+    std::istringstream late("x,y,z,r\n\xEF\xBB\xBF" "0,0,0,1\n"); // only the first line may start with one
     CHECK_FALSE(csvSource(late, "late.csv", &out, &error));
     CHECK_THAT(error, Contains("late.csv") && Contains("line 2"));
+  }
+  SECTION("a NUL byte (a UTF-16 file) is named; control bytes in a quoted field are escaped") {
+    std::istringstream utf16(std::string("\xFF\xFEx\0,\0y\0", 9));
+    CHECK_FALSE(csvSource(utf16, "u16.csv", &out, &error));
+    CHECK_THAT(error, Contains("line 1") && Contains("NUL byte") && Contains("UTF-16"));
+    std::istringstream control("x,y,z,r\n0,\x01,0,1\n");
+    CHECK_FALSE(csvSource(control, "control.csv", &out, &error));
+    CHECK_THAT(error, Contains("'\\x01' is not a finite number"));
   }
   SECTION("missing column") {
     const std::string path = writeFile("missing.csv", "# header next\nx,y,r\n0,0,1\n");
