@@ -295,6 +295,9 @@ def main():
                 case, (cls, message, outcome) = future.result()
                 done += 1
                 counts[cls] = counts.get(cls, 0) + 1
+                if done % 100 == 0:
+                    print("process fuzz: %d inputs, %.0f s, %s" % (done, time.monotonic() - start, ", ".join(
+                        "%s %d" % (c, counts[c]) for c in CLASSES if counts.get(c))), flush=True)
                 if cls not in FINDINGS:
                     continue
                 sig = signature(case, cls, message)
