@@ -123,7 +123,9 @@ TEST_CASE("Heat transfer: laws chosen by name", "[unit][heat]") {
   const HeatTransferLaw rm = *createHeatTransferLaw("ranz_marshall", nullptr);
   CHECK(std::get<RanzMarshall>(rm).coefficient == 0.6);
   const HeatTransferLaw gunn = *createHeatTransferLaw("gunn", nullptr);
-  CHECK(nusselt(gunn, 0.6, 50.0, 0.8) == Gunn{}.nusselt(0.6, 50.0, 0.8));
+  // Not ==: the two calls are compiled apart, and the compiler may contract a * b + c into an
+  // FMA in one and not the other (they differ in the last bit in the sanitizer build).
+  CHECK(relativeError(nusselt(gunn, 0.6, 50.0, 0.8), Gunn{}.nusselt(0.6, 50.0, 0.8)) < 1e-14);
 
   std::string message;
   CHECK_FALSE(createHeatTransferLaw("whitaker", &message));
