@@ -259,7 +259,8 @@ def mutate_checkpoint(data, rng, case):
     if kind not in ("flip", "truncate"):
         try:
             return edit_checkpoint(data, rng, case, kind)
-        except OSError:  # an earlier flip or truncation left no HDF5 file to edit
+        except (OSError, RuntimeError, KeyError, ValueError):  # an earlier flip or truncation
+            # left no HDF5 file that h5py can edit
             kind = "flip"
     if kind == "flip":
         b = bytearray(data)
@@ -385,7 +386,7 @@ def non_finite_in_last_h5(out):
                 bad = []
                 f.visititems(lambda n, o: bad.append(n) if isinstance(o, h5py.Dataset) and o.dtype.kind == "f"
                              and not np.all(np.isfinite(o[...])) else None)
-        except OSError as e:
+        except (OSError, RuntimeError, KeyError, ValueError) as e:
             return "%s cannot be read: %s" % (os.path.basename(files[-1]), e)
         if bad:
             return "%s: %s holds NaN/inf" % (os.path.basename(files[-1]), bad[0])
