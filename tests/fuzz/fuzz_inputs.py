@@ -351,7 +351,8 @@ def mutated_case(seeds, rng):
 
 def effective_values(case):
     """The values given by mutations that the run reads: PETSc takes an option's last
-    occurrence, so one overridden by a later copy on the command line does not count."""
+    occurrence, so one overridden by a later copy (or by the fuzzer's own -max_steps), dropped
+    or misspelt does not count."""
     words = []
     for name, data in case["files"].items():  # an options file is read where -options_file stands:
         text = data.decode("latin-1")          # before the command line's later words
@@ -361,11 +362,11 @@ def effective_values(case):
             for line in text.split("\n"):
                 key, _, value = line.partition(":")
                 words += ["-" + key.strip()] + value.split()
-    groups = option_groups(words + case["argv"])
+    groups = option_groups(words + case["argv"] + case["tail"])
     found = []
-    for name, value in case["values"]:
+    for name, value in case["values"]:  # one dropped or misspelt later is not read either
         last = [g for g in groups if g[0] == name]
-        if not last or value in last[-1][1:] or value in ",".join(last[-1][1:]).split(","):
+        if last and (value in last[-1][1:] or value in ",".join(last[-1][1:]).split(",")):
             found.append(value)
     return found
 
