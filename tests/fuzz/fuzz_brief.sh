@@ -27,8 +27,8 @@ done
 for k in "${!names[@]}"; do
   name=${names[$k]}
   if wait "${pids[$k]}"; then
-    echo "fuzz_$name: no finding ($(grep -E 'number_of_executed_units|average_exec_per_sec' \
-      "$work/fuzz_$name.log" | awk '{print $2}' | paste -sd' ') inputs, inputs/s)"
+    echo "fuzz_$name: no finding in $(awk '/number_of_executed_units/ {n = $2} /average_exec_per_sec/ {r = $2}
+      END {print n " inputs (" r "/s)"}' "$work/fuzz_$name.log")"
   else
     failed=1
     echo "fuzz_$name: FINDING (reproducer in $work/artifacts_$name/):"
