@@ -4,6 +4,7 @@ add_library(tsunagi_core
   options.cpp
   error.cpp
   expression.cpp
+  expression_samples.cpp
   heat_patches.cpp
   memory.cpp
   output.cpp

@@ -1,5 +1,8 @@
 #include "core/heat_patches.h"
 
+#include "core/expression_samples.h"
+#include "core/run_loop.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -57,7 +60,7 @@ PetscErrorCode readOne(OptionRegistry &options, MPI_Comm comm, int number, HeatP
                                  "(degrees about the axis, right-handed, from the x axis' direction normal to it, "
                                  "or y's for an axis along x). A particle belongs to the patch when the foot of its "
                                  "centre on the wall lies in it",
-                                 0, 6, &p.bounds));
+                                 0, 6, &p.bounds, Bound::coordinate()));
   std::string temperature, flux;
   PetscBool has_temperature = PETSC_FALSE, has_flux = PETSC_FALSE;
   PetscCall(options.getString(p.option("temperature"), "",
@@ -95,11 +98,15 @@ PetscErrorCode readOne(OptionRegistry &options, MPI_Comm comm, int number, HeatP
              "%s '%s': the patch's value is one for the whole patch, an expression of t alone (not of x, y, z); "
              "split an uneven wall into several patches",
              option.c_str(), text.c_str());
-  if (!p.flux) {
-    const double t0 = p.value.evaluate(0, 0, 0, 0);
-    PetscCheck(t0 > 0 && std::isfinite(t0), comm, PETSC_ERR_USER_INPUT,
-               "%s '%s' gives %g K at t = 0: temperatures are absolute, > 0 K", option.c_str(), text.c_str(), t0);
-  }
+  // Temperatures are absolute; the value must hold over the whole run.
+  PetscReal end_time;
+  PetscCall(readEndTime(options, &end_time));
+  const ExpressionCheck check = {option, &p.value, p.flux ? "a heat flux" : "a temperature", p.flux ? "W/m^2" : "K",
+                                 p.flux ? Bound::closed(-1e9, 1e9) : Bound::temperature(), 0};
+  BadSample bad;
+  const double origin[3] = {0, 0, 0};
+  for (double t : sampleTimes(p.value, end_time)) noteSample(check, origin, t, p.value.evaluate(0, 0, 0, t), &bad);
+  PetscCall(refuseBadSample(comm, check, bad));
   const bool label_ok = !p.name.empty() && std::all_of(p.name.begin(), p.name.end(), [](char c) {
     return std::isalnum((unsigned char)c) || c == '_';
   });

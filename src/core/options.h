@@ -29,6 +29,17 @@ struct Bound {
   static Bound nonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Bound closed(double a, double b) { return {a, b, false, false}; }
   static Bound leftOpen(double a, double b) { return {a, b, true, false}; }
+  // Physical ranges wider than any material or apparatus: a value outside is a typing or unit
+  // mistake. Lengths from a nanometre to 10 km; positions within 10 km of the origin.
+  static Bound length() { return closed(1e-9, 1e4); }
+  static Bound lengthOrZero() { return closed(0, 1e4); } // 0: off / chosen by the code
+  static Bound coordinate() { return closed(-1e4, 1e4); }
+  static Bound density() { return leftOpen(0, 1e5); }     // kg/m^3; osmium, the densest, 22.6e3
+  static Bound viscosity() { return closed(0, 1e3); }     // Pa s; air 1.8e-5, glycerol 1.4, pastes 1e3
+  static Bound temperature() { return leftOpen(0, 1e4); } // K, absolute
+  static Bound modulus() { return leftOpen(0, 1e13); }    // Pa; diamond's Young's modulus 1.2e12
+  static Bound velocity() { return closed(-1e4, 1e4); }   // m/s per component; 30 times sound in air
+  static Bound time() { return closed(0, 1e8); }          // s; three years of simulated time
 
   bool contains(double x) const;
   std::string describe() const; // e.g. "> 0", "in (0, 1]"

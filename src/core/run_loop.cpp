@@ -13,25 +13,32 @@
 
 namespace tsunagi {
 
+PetscErrorCode readEndTime(OptionRegistry &options, PetscReal *end_time) {
+  PetscFunctionBeginUser;
+  *end_time = RunSettings{}.end_time;
+  PetscCall(options.getReal("-end_time", *end_time, "s", "simulated time at which the run ends", end_time,
+                            Bound::leftOpen(0, 1e8)));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
   PetscFunctionBeginUser;
-  PetscCall(options.getReal("-end_time", s->end_time, "s", "simulated time at which the run ends",
-                            &s->end_time, Bound::positive()));
+  PetscCall(readEndTime(options, &s->end_time));
   PetscCall(options.getReal("-dt_max", s->dt_max, "s",
                             "largest time step the adaptive step may take (0: no cap)", &s->dt_max,
-                            Bound::nonNegative()));
+                            Bound::time()));
   PetscCall(options.getReal("-dt", s->dt_fixed, "s",
                             "fixed time step (0: adaptive from the stability limits); a fixed step "
                             "above a stability limit is refused",
-                            &s->dt_fixed, Bound::nonNegative()));
+                            &s->dt_fixed, Bound::time()));
   PetscCall(options.getReal("-output_every", s->output_every, "s",
                             "simulated time between field outputs (0: at start and end only)",
-                            &s->output_every, Bound::nonNegative()));
+                            &s->output_every, Bound::time()));
   PetscCall(options.getReal("-monitor_every", s->monitor_every, "s",
                             "simulated time between rows of monitor.csv (0: at the outputs only); the "
                             "row is written at the first step that reaches the time, which is not "
                             "landed on exactly",
-                            &s->monitor_every, Bound::nonNegative()));
+                            &s->monitor_every, Bound::time()));
   PetscCall(options.getInt("-max_steps", s->max_steps,
                            "stop after this many steps even before -end_time (0: no limit)",
                            &s->max_steps, Bound::nonNegative()));
@@ -48,7 +55,7 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
                             "simulated time between checkpoints (0: none); each is written at the first step "
                             "after its time at which the state restarts bit-for-bit (coupled scenes: when the "
                             "pressure preconditioner is next rebuilt, see -fluid_pressure_pc_rebuild_every)",
-                            &s->checkpoint_every, Bound::nonNegative()));
+                            &s->checkpoint_every, Bound::time()));
   PetscCall(options.getInt("-checkpoint_every_steps", s->checkpoint_every_steps,
                            "steps between checkpoints (0: none), on the same terms as -checkpoint_every",
                            &s->checkpoint_every_steps, Bound::nonNegative()));

@@ -34,6 +34,8 @@ struct RunSettings {
 };
 
 PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *settings);
+// -end_time alone, for set-up that checks what happens over the run (boundary profiles).
+PetscErrorCode readEndTime(OptionRegistry &options, PetscReal *end_time);
 // Refuses time intervals too small to move the run's times forward.
 PetscErrorCode checkTimeIntervals(const RunSettings &s);
 

@@ -50,7 +50,7 @@ PetscErrorCode CoupledSolver::checkDomains(OptionRegistry &options) {
   if (g.dim == 2 || options.helpRequested())
     PetscCall(options.getReal("-coupling_depth", 0.0, "m",
                               "2D: depth of the quasi-2D bed, the gas cells' depth and the particles' z range",
-                              &depth_, Bound::nonNegative()));
+                              &depth_, Bound::lengthOrZero()));
   PetscCheck(g.dim == 3 || depth_ > 0 || options.helpRequested(), comm_, PETSC_ERR_USER_INPUT,
              "A 2D scene with particles needs -coupling_depth D (m), the depth of the quasi-2D bed (e.g. one "
              "particle diameter)");
@@ -126,14 +126,14 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
     DryingModel d;
     PetscCall(options.getReal("-coupling_critical_moisture", d.critical_moisture, "kg/kg",
                               "moisture below which drying slows (the falling-rate period)", &d.critical_moisture,
-                              Bound::positive()));
+                              Bound::leftOpen(0, 100)));
     PetscCall(options.getReal("-coupling_equilibrium_moisture", d.equilibrium_moisture, "kg/kg",
-                              "moisture at which drying stops", &d.equilibrium_moisture, Bound::nonNegative()));
+                              "moisture at which drying stops", &d.equilibrium_moisture, Bound::closed(0, 100)));
     PetscCall(options.getReal("-coupling_latent_heat", d.latent_heat, "J/kg", "latent heat of evaporation",
-                              &d.latent_heat, Bound::positive()));
+                              &d.latent_heat, Bound::leftOpen(0, 1e8)));
     PetscCall(options.getReal("-fluid_ambient_pressure", d.ambient_pressure, "Pa",
                               "absolute pressure of the gas, for the saturation mass fraction", &d.ambient_pressure,
-                              Bound::positive()));
+                              Bound::leftOpen(0, 1e9)));
     std::optional<DryingModel> drying =
         DryingModel::create(d.critical_moisture, d.equilibrium_moisture, d.latent_heat, d.ambient_pressure, &message);
     PetscCheck(drying, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
@@ -144,7 +144,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
                               "particle -> gas cell kernel of the solid volume", &name));
   if (name == "gaussian" || options.helpRequested())
     PetscCall(options.getReal("-coupling_gaussian_width", 0.0, "m", "sigma of the gaussian projection kernel",
-                              &sigma, Bound::nonNegative()));
+                              &sigma, Bound::lengthOrZero()));
   cells_ = cellGridOf(grid);
   double r_max = 0;
   for (PetscInt p = 0; p < dem_.particles().local; ++p) r_max = std::max(r_max, (double)dem_.particles().radius[p]);
@@ -199,7 +199,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   std::vector<PetscReal> planes;
   PetscCall(options.getRealArray("-monitor_pressure_drop", {}, "m",
                                  "two heights z0,z1 (along the vertical, against gravity): monitor p(z0) - p(z1)",
-                                 2, 2, &planes));
+                                 2, 2, &planes, Bound::coordinate()));
   PetscCall(readBedSurface(options));
   if (planes.size() == 2) {
     has_pressure_planes_ = true;

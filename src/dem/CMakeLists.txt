@@ -7,6 +7,8 @@ add_library(tsunagi_dem
   halo.cpp
   neighbor_list.cpp
   sources.cpp
+  particle_file_checks.cpp
+  dem_skin.cpp
   source_count.cpp
   dem_checkpoint.cpp
   dem_bridges.cpp

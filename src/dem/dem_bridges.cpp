@@ -41,7 +41,7 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
                               &law));
   PetscReal gamma = 0.072, theta = 0;
   PetscCall(options.getReal("-dem_surface_tension", gamma, "N/m", "surface tension of the bridges' liquid (water: "
-                            "0.072)", &gamma, Bound::positive()));
+                            "0.072)", &gamma, Bound::leftOpen(0, 10)));
   PetscCall(options.getReal("-dem_contact_angle", theta, "degrees", "contact angle of the liquid on the particles",
                             &theta, {0.0, 180.0, false, true}));
   std::string message;
@@ -58,11 +58,11 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
   PetscBool volume_given = PETSC_FALSE, content_given = PETSC_FALSE;
   PetscCall(options.getOptionalReal("-dem_bridge_volume", "m^3",
                                     "liquid volume of every bridge (the particles then carry no liquid)", &volume,
-                                    &volume_given, Bound::positive()));
+                                    &volume_given, Bound::leftOpen(0, 1)));
   PetscCall(options.getOptionalReal("-dem_liquid_content", "",
                                     "initial liquid on every particle, volume per solid volume: the bridges take "
                                     "theirs from it",
-                                    &content, &content_given, Bound::positive()));
+                                    &content, &content_given, Bound::leftOpen(0, 100)));
   PetscCheck(volume_given != content_given || options.helpRequested(), comm_, PETSC_ERR_USER_INPUT,
              "-dem_cohesion liquid_bridge needs the bridges' liquid: give either -dem_bridge_volume (m^3 per "
              "bridge) or -dem_liquid_content (liquid volume per particle volume), %s",
@@ -85,10 +85,10 @@ PetscErrorCode DemSolver::readLiquidBridge(OptionRegistry &options, double attra
     PetscBool shear = newtonian ? PETSC_TRUE : PETSC_FALSE, k_given = PETSC_FALSE, n_given = PETSC_FALSE;
     if (newtonian || options.helpRequested())
       PetscCall(options.getReal("-dem_liquid_viscosity", viscosity, "Pa s", "viscosity of the bridges' liquid "
-                                "(water: 1e-3)", &viscosity, Bound::positive()));
+                                "(water: 1e-3)", &viscosity, Bound::leftOpen(0, 1e3)));
     if (!newtonian) {
       PetscCall(options.getReal("-dem_liquid_consistency", viscosity, "Pa s^n",
-                                "consistency K of a power-law liquid", &viscosity, Bound::positive(), &k_given));
+                                "consistency K of a power-law liquid", &viscosity, Bound::leftOpen(0, 1e6), &k_given));
       PetscCall(options.getReal("-dem_liquid_flow_index", flow_index, "", "flow index n of a power-law liquid",
                                 &flow_index, Bound::any(), &n_given));
       PetscCheck((k_given && n_given) || options.helpRequested(), comm_, PETSC_ERR_USER_INPUT,

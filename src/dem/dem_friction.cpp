@@ -40,7 +40,7 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
   TangentialParameters parameters;
   PetscCall(options.getReal("-dem_friction", parameters.friction, "",
                             "Coulomb friction coefficient of sliding contacts", &parameters.friction,
-                            Bound::nonNegative()));
+                            Bound::closed(0, 10)));
   PetscCall(options.getReal("-dem_tangential_restitution", parameters.restitution, "",
                             "restitution of the tangential dashpot (1: none). mindlin: the Hertz-Mindlin dashpot "
                             "(EDEM and LIGGGHTS use the normal e); linear: gamma_t = 2 zeta sqrt(m* k_t), zeta from "
@@ -51,14 +51,14 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
                               "k_t/k_n of -dem_contact_tangential linear (default 2/7, MFiX's and LAMMPS' for Kt "
                               "NULL: the stuck contact point then oscillates at the normal frequency; LIGGGHTS' "
                               "hooke uses 1). Above 2/7 the DEM step shrinks by sqrt(3.5 k_t/k_n)",
-                              &parameters.stiffness_ratio, Bound::positive()));
+                              &parameters.stiffness_ratio, Bound::leftOpen(0, 10)));
   // Walls are often of another material than the particles (a glass or perspex front of a
   // pseudo-2D bed, a steel drum): their own Coulomb coefficient, the rest of the law the same.
   double wall_friction = parameters.friction;
   PetscCall(options.getReal("-dem_wall_friction", parameters.friction, "",
                             "Coulomb friction coefficient of particle-wall contacts (every wall: box faces, planes, "
                             "boxes, cylinders; default: -dem_friction)",
-                            &wall_friction, Bound::nonNegative()));
+                            &wall_friction, Bound::closed(0, 10)));
   if (name == "none") PetscFunctionReturn(0); // -help only
   std::string message;
   std::optional<TangentialModel> model = createTangentialContact(name, parameters, *contact_, normal, &message);

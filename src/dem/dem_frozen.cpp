@@ -19,7 +19,7 @@ PetscErrorCode DemSolver::readFrozenMechanics(OptionRegistry &options, const Dem
                                     "and gas gaps are kept as they are, and only the heat is stepped, through that "
                                     "fixed network, at its own step (-dem_frozen_conduction; for hours of heating of "
                                     "a settled bed; needs -heat). Default: never",
-                                    &at, &given, Bound::nonNegative()));
+                                    &at, &given, Bound::time()));
   if (!given && !options.helpRequested()) PetscFunctionReturn(0);
   std::string scheme;
   PetscCall(options.getChoice("-dem_frozen_conduction", "backward_euler", frozenSchemeNames(),
@@ -30,7 +30,7 @@ PetscErrorCode DemSolver::readFrozenMechanics(OptionRegistry &options, const Dem
   PetscCall(options.getReal("-dem_conduction_dt", 0.0, "s",
                             "the frozen bed's conduction step with an implicit -dem_frozen_conduction (0: the run's "
                             "-dt, or up to -dt_max or the next output)",
-                            &conduction_dt_, Bound::nonNegative()));
+                            &conduction_dt_, Bound::time()));
   if (!given) PetscFunctionReturn(0);
   PetscCheck(conduction_, comm_, PETSC_ERR_USER_INPUT,
              "-dem_freeze_mechanics_at keeps the particles still to step their heat: it needs -heat and contact "

@@ -40,7 +40,7 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   std::vector<PetscReal> capacity;
   PetscCall(options.getRealArray("-dem_heat_capacity", {840}, "J/(kg K)",
                                  "specific heat capacity of the particles, one per species (840: glass)", 1, 16,
-                                 &capacity, Bound::positive()));
+                                 &capacity, Bound::leftOpen(0, 1e5)));
   PetscCall(perSpecies("-dem_heat_capacity", capacity));
   for (size_t s = 0; s < species; ++s) materials_[s].heat_capacity = capacity[capacity.size() == 1 ? 0 : s];
   std::string text = "293.15", error;
@@ -60,7 +60,7 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
     double moisture = 0;
     PetscCall(options.getReal("-dem_initial_moisture", moisture, "kg/kg",
                               "initial moisture of every particle: kg of water per kg of particle mass", &moisture,
-                              Bound::nonNegative()));
+                              Bound::closed(0, 100)));
     for (NewParticle &p : *particles) p.scalars[(size_t)moisture_field_] = moisture;
   }
   std::string law;
@@ -70,7 +70,7 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   std::vector<PetscReal> conductivity, real_young;
   PetscCall(options.getRealArray("-dem_conductivity", {1.0}, "W/(m K)",
                                  "thermal conductivity of the particles, one per species (1.0: glass)", 1, 16,
-                                 &conductivity, Bound::positive()));
+                                 &conductivity, Bound::leftOpen(0, 1e4)));
   PetscCall(perSpecies("-dem_conductivity", conductivity));
   std::vector<PetscReal> simulated;
   for (const Material &m : materials_) simulated.push_back(m.young / stiffness_scale_); // the unscaled modulus
@@ -78,7 +78,7 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
                                  "Young's modulus of the real particles, one per species, for the contact radius "
                                  "of the conduction when the motion uses a softer -dem_young (default: -dem_young, before "
                                  "-dem_stiffness_scale)",
-                                 1, 16, &real_young, Bound::positive()));
+                                 1, 16, &real_young, Bound::modulus()));
   PetscCall(perSpecies("-dem_real_young", real_young));
   std::string rule;
   PetscCall(options.getChoice("-dem_conduction_radius", "real_stiffness", contactRadiusRuleNames(),
@@ -122,7 +122,7 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
   PetscCall(options.getOptionalReal("-dem_wall_temperature", "K",
                                     "temperature of every wall (plane, box, box face, cylinder), which then conducts "
                                     "heat to the particles touching it (default: walls do not conduct)",
-                                    &every, &wall_given, Bound::positive()));
+                                    &every, &wall_given, Bound::temperature()));
   wall_temperature_.assign(names.size(), wall_given ? every : kNoTemperature);
   std::vector<std::string> own;
   PetscCall(options.getStringArray("-dem_wall_temperatures",
@@ -164,7 +164,7 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
   if (wall_conduction_ || options.helpRequested())
     PetscCall(options.getReal("-dem_wall_conductivity", wall_conductivity_, "W/(m K)",
                               "thermal conductivity of the walls (16: stainless steel)", &wall_conductivity_,
-                              Bound::positive()));
+                              Bound::leftOpen(0, 1e4)));
   PetscFunctionReturn(0);
 }
 
@@ -181,16 +181,16 @@ PetscErrorCode DemSolver::readRoughSpots(OptionRegistry &options) {
   PetscCall(options.getRealArray("-dem_surface_roughness", {1e-6}, "m",
                                  "RMS surface roughness sigma of the particles, one per species (of the original "
                                  "particles when coarse-grained)",
-                                 1, 16, &roughness, Bound::positive()));
+                                 1, 16, &roughness, Bound::leftOpen(0, 0.01)));
   PetscCall(options.getRealArray("-dem_asperity_slope", {}, "",
                                  "mean absolute asperity slope m of the particles' surfaces, one per species "
                                  "(default: m = 0.125 (sigma/1 um)^0.402, Antonetti's correlation for bead-blasted "
                                  "metals, sigma 0.2-10 um)",
-                                 0, 16, &slope, Bound::positive()));
+                                 0, 16, &slope, Bound::leftOpen(0, 10)));
   PetscCall(options.getRealArray("-dem_microhardness", {5.5e9}, "Pa",
                                  "microhardness H_c of the particles' surfaces, one per species (5.5e9: soda-lime "
                                  "glass)",
-                                 1, 16, &hardness, Bound::positive()));
+                                 1, 16, &hardness, Bound::modulus()));
   for (auto [name, list] : {std::pair{"-dem_surface_roughness", &roughness}, std::pair{"-dem_microhardness", &hardness},
                             std::pair{"-dem_asperity_slope", &slope}})
     PetscCheck(list->empty() || list->size() == 1 || list->size() == species, comm_, PETSC_ERR_USER_INPUT,
@@ -232,19 +232,19 @@ PetscErrorCode DemSolver::readGasConduction(OptionRegistry &options, const DemEm
     PetscCall(options.getReal("-dem_gas_conductivity", gas_conductivity_, "W/(m K)",
                               "thermal conductivity k_g of the stagnant gas between the particles, in a scene "
                               "without a gas phase (0.0257: air at 20 C; a coupled scene uses -fluid_conductivity)",
-                              &gas_conductivity_, Bound::positive()));
+                              &gas_conductivity_, Bound::leftOpen(0, 10)));
   }
   PetscCall(options.getReal("-dem_gas_jump_distance", lens.jump, "m",
                             "temperature-jump distance g of the gas at each surface (Smoluchowski): a gap conducts "
                             "as if 2g wider; g = (2-a)/a 2gamma/(gamma+1) Lambda/Pr (Kennard 1938), 1.3e-7 for air "
                             "at 20 C and 1 atm (mean free path Lambda 0.065 um, accommodation a 0.9), growing as "
                             "1/pressure (of the original particles when coarse-grained)",
-                            &lens.jump, Bound::nonNegative()));
+                            &lens.jump, Bound::lengthOrZero()));
   PetscCall(options.getReal("-dem_gas_min_gap", lens.min_gap, "m",
                             "smallest gas gap: surface roughness keeps the surfaces at least this far apart, about "
                             "3 times the combined RMS roughness (0: smooth; of the original particles when "
                             "coarse-grained)",
-                            &lens.min_gap, Bound::nonNegative()));
+                            &lens.min_gap, Bound::lengthOrZero()));
   PetscCall(options.getReal("-dem_gas_cutoff", lens.cutoff, "",
                             "largest surface gap the gas conducts across, in units of the pair's R_e = 2R* (R for "
                             "equal spheres; a particle's radius against a wall); the Voronoi face of the model "

@@ -52,7 +52,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   std::vector<PetscReal> domain;
   PetscCall(options.getRealArray("-dem_domain", {0, 0, 0, 0.1, 0.1, 0.1}, "m",
                                  "box of the particles: x0,y0,z0,x1,y1,z1 (faces that are not periodic are walls)",
-                                 6, 6, &domain));
+                                 6, 6, &domain, Bound::coordinate()));
   box_.dim = dim_;
   for (int a = 0; a < 3; ++a) {
     box_.lo[a] = domain[a];
@@ -70,7 +70,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   PetscCall(options.getReal("-dem_shear_rate", 0.0, "1/s",
                             "Lees-Edwards simple shear u_x = rate (y - y_middle) through the periodic y faces "
                             "(0: none; needs -dem_periodic x,y)",
-                            &shear_rate_, Bound::any()));
+                            &shear_rate_, Bound::closed(-1e6, 1e6)));
   PetscCheck(shear_rate_ == 0 || (box_.periodic[0] && box_.periodic[1]), comm_, PETSC_ERR_USER_INPUT,
              "-dem_shear_rate %g: Lees-Edwards shear slides the images across the y faces along x; make both "
              "periodic (-dem_periodic x,y%s)",
@@ -79,15 +79,15 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   // Materials: each list has one value per species (a single value serves them all).
   std::vector<PetscReal> density, young, poisson, shear;
   PetscCall(options.getRealArray("-dem_density", {2500}, "kg/m^3", "particle density, one per species", 1, 16,
-                                 &density, Bound::positive()));
+                                 &density, Bound::density()));
   PetscCall(options.getRealArray("-dem_young", {5e6}, "Pa", "Young's modulus of the particles, one per species", 1,
-                                 16, &young, Bound::positive()));
+                                 16, &young, Bound::modulus()));
   PetscCall(options.getRealArray("-dem_poisson", {0.45}, "", "Poisson's ratio of the particles, one per species", 1,
                                  16, &poisson, {-1.0, 0.5, true, true}));
   PetscCall(options.getRealArray("-dem_shear_modulus", {0}, "Pa",
                                  "shear modulus G of the particles, one per species, for materials given by E, G and "
                                  "nu (it sets Mindlin's tangential stiffness; 0: the isotropic E / (2 (1 + nu)))",
-                                 1, 16, &shear, Bound::nonNegative()));
+                                 1, 16, &shear, Bound::closed(0, 1e13)));
   // Coarse graining (the scaled-up particle model of Chan & Washino 2018, Washino et al. 2021):
   // a simulated particle of radius R stands for l³ original ones of radius R/l, at the same
   // velocity. Evaluated with the simulated geometry, Hertz-Mindlin with Tsuji damping (E, ν,
@@ -102,7 +102,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   PetscCall(options.getRealArray("-dem_coarse_grain", {1}, "",
                                  "coarse-graining factor l, one per species: each particle stands for l^3 original "
                                  "particles of 1/l its radius (the radii given are the simulated ones)",
-                                 1, 16, &grain, {1.0, INFINITY, false, false}));
+                                 1, 16, &grain, Bound::closed(1, 1000)));
   const size_t species = std::max({density.size(), young.size(), poisson.size(), shear.size(), grain.size()});
   for (const auto &[name, list] : {std::pair<const char *, const std::vector<PetscReal> *>{"-dem_density", &density},
                                    {"-dem_young", &young}, {"-dem_poisson", &poisson},
@@ -149,7 +149,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                               dampingModelNames(), "normal damping law", &input.damping));
   if (input.normal == "linear" || options.helpRequested())
     PetscCall(options.getReal("-dem_stiffness", 1e4, "N/m", "spring constant of the linear contact law",
-                              &input.normal_params.stiffness, Bound::positive()));
+                              &input.normal_params.stiffness, Bound::leftOpen(0, 1e12)));
   input.normal_params.stiffness *= stiffness_scale_;
   if (coarse_grained_) {
     PetscCheck(uniform_grain || input.normal != "linear", comm_, PETSC_ERR_SUP,
@@ -182,7 +182,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   contact_ = std::make_unique<NormalContact>(*contact);
   PetscReal wall_young = 0, wall_poisson = 0.3;
   PetscCall(options.getReal("-dem_wall_young", wall_young, "Pa", "Young's modulus of the walls (0: rigid)",
-                            &wall_young, Bound::nonNegative()));
+                            &wall_young, Bound::closed(0, 1e13)));
   if (wall_young > 0 || options.helpRequested())
     PetscCall(options.getReal("-dem_wall_poisson", wall_poisson, "", "Poisson's ratio of the walls", &wall_poisson,
                               {-1.0, 0.5, true, true}));
@@ -232,13 +232,13 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
     if (cohesion == "constant" || options.helpRequested())
       PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
                                 "adhesion force F_ad of the particles at their original stiffness", &adhesion,
-                                Bound::nonNegative()));
+                                Bound::closed(0, 1e3)));
     if (cohesion == "vdw" || options.helpRequested()) {
       PetscCall(options.getReal("-dem_hamaker", hamaker, "J", "Hamaker constant A of the particles' material",
-                                &hamaker, Bound::nonNegative()));
+                                &hamaker, Bound::closed(0, 1e-17)));
       PetscCall(options.getReal("-dem_vdw_min_separation", h_min, "m",
                                 "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
-                                Bound::positive()));
+                                Bound::leftOpen(0, 1e-6)));
     }
     const double l = coarse_grain_;
     if (cohesion == "liquid_bridge" || options.helpRequested()) PetscCall(readLiquidBridge(options, *factor));
@@ -247,7 +247,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
       PetscCall(options.getReal("-dem_adhesion_range", range, "m",
                               "surface gap up to which the attraction acts (constant: default 0, in contact only; "
                               "vdw: the cut-off, default 100 h_min)",
-                              &range, Bound::nonNegative()));
+                              &range, Bound::lengthOrZero()));
     if (cohesion == "constant" || options.helpRequested()) {
       std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor * l * l, range * l, &message);
       PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
@@ -269,7 +269,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   if (rolling != "none" || options.helpRequested()) {
     PetscReal mu_r = 0.05, eta_r = 0.3;
     PetscCall(options.getReal("-dem_rolling_friction", mu_r, "", "rolling friction coefficient mu_r", &mu_r,
-                              Bound::nonNegative()));
+                              Bound::closed(0, 10)));
     if (rolling == "constant") {
       std::optional<ConstantRollingResistance> r = ConstantRollingResistance::create(mu_r, &message);
       PetscCheck(r, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
@@ -278,7 +278,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
     if (rolling == "epsd" || options.helpRequested()) {
       PetscCall(options.getReal("-dem_rolling_damping", eta_r, "",
                                 "damping ratio of the epsd rolling dashpot (0: none, 1: critical)", &eta_r,
-                                Bound::nonNegative()));
+                                Bound::closed(0, 10)));
       std::optional<ElasticPlasticRolling> r = ElasticPlasticRolling::create(mu_r, eta_r, &message);
       PetscCheck(r, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
       if (rolling == "epsd") epsd_rolling_ = std::make_unique<ElasticPlasticRolling>(*r);
@@ -323,13 +323,13 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             &hold));
   hold_ = hold == PETSC_TRUE;
   std::vector<PetscReal> g;
-  PetscCall(options.getRealArray("-gravity", {0, -9.81, 0}, "m/s^2", "gravitational acceleration", 3, 3, &g));
+  PetscCall(options.getRealArray("-gravity", {0, -9.81, 0}, "m/s^2", "gravitational acceleration", 3, 3, &g, Bound::closed(-1e5, 1e5)));
   for (int a = 0; a < 3; ++a) gravity_[a] = g[a];
   if (dim_ == 2) gravity_[2] = 0;
   PetscCall(options.getReal("-dem_skin", 0.0, "m",
                             "neighbour-list skin (0: chosen at each list build from the fastest particle and the "
                             "step, between a tenth and half of the largest diameter)",
-                            &skin_fixed_, Bound::nonNegative()));
+                            &skin_fixed_, Bound::lengthOrZero()));
   PetscCall(options.getReal("-dem_dt_fraction", dt_fraction_, "",
                             "largest time step as a fraction of the shortest contact time", &dt_fraction_,
                             Bound::leftOpen(0, 0.2)));
@@ -340,7 +340,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             "for a pair, its speed for a wall). Give the fastest impact the run will meet (e.g. a "
                             "jet's particle speed) so that an impact faster than the particles are now is resolved "
                             "too; the step goes as v^(-1/5). No effect with -dem_contact_normal linear",
-                            &impact_speed_, Bound::positive()));
+                            &impact_speed_, Bound::leftOpen(0, 1e4)));
   // Strongly damped Tsuji contacts need a finer step for their restitution than for
   // stability: measured through the executable (Chung & Ooi test 3), e = 0.1 rebounds 6 %
   // high at 1/20 of the contact time, e = 0.2 1.35 % high at 1/100, within 0.4 % at 1/200;
@@ -374,7 +374,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
   } else {
     std::vector<PetscReal> r, parameters;
     PetscCall(options.getRealArray("-dem_source_region", {}, "m",
-                                   "region filled by the source: x0,y0,z0,x1,y1,z1 (default: the box)", 6, 6, &r));
+                                   "region filled by the source: x0,y0,z0,x1,y1,z1 (default: the box)", 6, 6, &r, Bound::coordinate()));
     if (r.size() == 6)
       for (int a = 0; a < 3; ++a) region.lo[a] = r[a], region.hi[a] = r[3 + a];
     std::string distribution;
@@ -398,7 +398,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
     if (kind == "lattice") {
       PetscReal gap = 0.05;
       PetscCall(options.getReal("-dem_lattice_gap", gap, "", "lattice spacing = d_max (1 + gap)", &gap,
-                                Bound::nonNegative()));
+                                Bound::closed(0, 1e3)));
       const bool made = count > 0 ? latticeSourceCount(region, sizes, gap, (uint64_t)seed, (long)count, verticalAxis(),
                                                        upIsHigh(), &seeds, &message)
                                   : latticeSource(region, sizes, gap, (uint64_t)seed, &seeds, &message);
@@ -432,7 +432,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
                (int)q + 1, seeds[q].species, (int)materials_.size());
   std::vector<PetscReal> v0;
   PetscCall(options.getRealArray("-dem_initial_velocity", {0, 0, 0}, "m/s",
-                                 "velocity added to every initial particle", 3, 3, &v0));
+                                 "velocity added to every initial particle", 3, 3, &v0, Bound::velocity()));
   // A particle may straddle a periodic face (its centre must be inside). Overlaps through
   // periodic images are not checked here: they start as contacts.
   double r_max = 0;
@@ -488,6 +488,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
       particles->push_back(p);
     }
   r_max_ = r_max;
+  PetscCall(checkSkin(r_max));
   // The ghost width is fixed at the smallest skin until the decomposition is known; then
   // fitSkinRange() widens it as far as the blocks allow.
   skin_min_ = skin_max_ = skin_ = skin_fixed_ > 0 ? skin_fixed_ : 0.2 * r_max;
@@ -614,7 +615,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
   PetscCall(options.getRealArray("-dem_wall_planes", {}, "m",
                                  "more plane walls, 6 numbers each: a point x,y,z and a normal towards the "
                                  "particles nx,ny,nz",
-                                 0, 6 * 64, &values));
+                                 0, 6 * 64, &values, Bound::coordinate()));
   PetscCheck(values.size() % 6 == 0, comm_, PETSC_ERR_USER_INPUT,
              "-dem_wall_planes takes 6 numbers per plane (point x,y,z, normal nx,ny,nz); %d given",
              (int)values.size());
@@ -635,7 +636,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
   }
   PetscCall(options.getRealArray("-dem_wall_boxes", {}, "m",
                                  "solid box obstacles, 6 numbers each: corners x0,y0,z0,x1,y1,z1", 0, 6 * 64,
-                                 &values));
+                                 &values, Bound::coordinate()));
   PetscCheck(values.size() % 6 == 0, comm_, PETSC_ERR_USER_INPUT,
              "-dem_wall_boxes takes 6 numbers per box (x0,y0,z0,x1,y1,z1); %d given", (int)values.size());
   for (size_t q = 0; q < values.size(); q += 6) {
@@ -654,7 +655,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
                                  "(m), the axis ax,ay,az, radius R (m), length L (m) along the axis, 1 for particles "
                                  "inside (a drum, ends open) or 0 outside (a rod, ends closed), and its rotation rate "
                                  "about the axis (rad/s, right-handed)",
-                                 0, 10 * 64, &values));
+                                 0, 10 * 64, &values, Bound::coordinate()));
   PetscCheck(values.size() % 10 == 0, comm_, PETSC_ERR_USER_INPUT,
              "-dem_wall_cylinders takes 10 numbers per cylinder (px,py,pz,ax,ay,az,R,L,inside,omega); %d given",
              (int)values.size());

@@ -318,6 +318,8 @@ private:
   PetscErrorCode chooseSkin(double dt);
   // The largest adaptive skin the decomposition's blocks allow, and the ghost width with it.
   void fitSkinRange();
+  // Refuses a fixed -dem_skin wider than the largest particle (r_max: its radius).
+  PetscErrorCode checkSkin(double r_max) const;
   // The owned particles (with their history slots) wrapped, migrated and sorted by cell.
   PetscErrorCode migrateAndSort();
   // Ghosts, neighbour list and wall candidates from the current positions, the candidates'

@@ -9,6 +9,8 @@
 #pragma GCC optimize("fp-contract=off")
 #endif
 
+#include "dem/particle_file_checks.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -736,6 +738,8 @@ bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::st
   std::vector<ParticleSeed> seeds;
   std::string line;
   long number = 0;
+  double r_min = 0, r_max = 0;
+  long line_min = 0, line_max = 0;
   while (std::getline(in, line)) {
     ++number;
     const std::string text = trim(line);
@@ -763,8 +767,8 @@ bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::st
       continue;
     }
     if (fields.size() != column_of.size())
-      return fail(number, "has " + std::to_string(fields.size()) + " fields, the header " +
-                              std::to_string(column_of.size()));
+      return fail(number, "has " + std::to_string(fields.size()) + " fields, but the header names " +
+                              std::to_string(column_of.size()) + " columns");
     ParticleSeed p;
     for (size_t c = 0; c < fields.size(); ++c) {
       double value = 0;
@@ -787,6 +791,13 @@ bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::st
     }
     if (!(p.radius > 0))
       return fail(number, "radius r = " + num(p.radius) + " m must be > 0");
+    const std::string out_of_range = particleValueError(p);
+    if (!out_of_range.empty())
+      return fail(number, out_of_range);
+    if (seeds.empty() || p.radius < r_min)
+      r_min = p.radius, line_min = number;
+    if (seeds.empty() || p.radius > r_max)
+      r_max = p.radius, line_max = number;
     seeds.push_back(p);
   }
   if (column_of.empty()) {
@@ -795,6 +806,11 @@ bool fileSource(const std::string &path, std::vector<ParticleSeed> *out, std::st
   }
   if (seeds.empty()) {
     setError(error, "particle file '" + path + "' has a header but no particle rows");
+    return false;
+  }
+  const std::string ratio = radiusRatioError(r_min, line_min, r_max, line_max);
+  if (!ratio.empty()) {
+    setError(error, "particle file '" + path + "': " + ratio);
     return false;
   }
   *out = std::move(seeds);

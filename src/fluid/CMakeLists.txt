@@ -2,6 +2,7 @@
 add_library(tsunagi_fluid
   mac_grid.cpp
   boundary.cpp
+  boundary_checks.cpp
   advection.cpp
   pressure.cpp
   viscous.cpp

@@ -108,7 +108,7 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
       if (inlet || moving || list_all) {
         std::vector<PetscReal> v;
         PetscCall(options.getRealArray(prefix + "_velocity", {0, 0, 0}, "m/s",
-                                       "velocity of an inlet or a moving wall (ux,uy,uz)", 3, 3, &v));
+                                       "velocity of an inlet or a moving wall (ux,uy,uz)", 3, 3, &v, Bound::velocity()));
         for (int a = 0; a < 3; ++a) side.velocity[a] = v[a];
         PetscCheck(!moving || side.velocity[axis] == 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
                    "%s_velocity has a normal component %s m/s: a moving wall moves in its own "
@@ -131,7 +131,7 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
         std::vector<PetscReal> jet;
         PetscCall(options.getRealArray(prefix + "_jet_velocity", {}, "m/s",
                                        "velocity inside a rectangular jet patch of the inlet (ux,uy,uz)",
-                                       3, 3, &jet, Bound::any(), &given));
+                                       3, 3, &jet, Bound::velocity(), &given));
         side.has_jet = given;
         if (given || list_all) {
           if (given)
@@ -140,13 +140,13 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
           PetscCall(options.getRealArray(prefix + "_jet_centre", {}, "m",
                                          "centre of the jet patch along the face's axes (1 value "
                                          "in 2D, 2 in 3D)",
-                                         (size_t)dim - 1, (size_t)dim - 1, &centre, Bound::any(), &given));
+                                         (size_t)dim - 1, (size_t)dim - 1, &centre, Bound::coordinate(), &given));
           PetscCheck(given || list_all, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
                      "%s_jet_velocity needs %s_jet_centre (the jet's position on the face)",
                      prefix.c_str(), prefix.c_str());
           for (size_t c = 0; c < centre.size(); ++c) side.jet_centre[c] = centre[c];
           PetscCall(options.getReal(prefix + "_jet_width", 0, "m", "width of the jet patch",
-                                    &side.jet_width, Bound::nonNegative()));
+                                    &side.jet_width, Bound::lengthOrZero()));
           PetscCheck(side.jet_width > 0 || list_all, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
                      "%s_jet_width must be > 0 m for a jet", prefix.c_str());
           PetscCall(readProfile(options, prefix + "_jet_profile",
@@ -159,12 +159,12 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
             PetscCall(options.getReal(prefix + "_jet_depth", 0, "m",
                                       "extent of the jet patch along the face's second axis (0: "
                                       "the whole face, a slot)",
-                                      &side.jet_depth, Bound::nonNegative()));
+                                      &side.jet_depth, Bound::lengthOrZero()));
         }
       }
       if (side.type == BoundaryType::Outlet || list_all)
         PetscCall(options.getReal(prefix + "_pressure", 0, "Pa", "pressure at an outlet",
-                                  &side.pressure));
+                                  &side.pressure, Bound::closed(-1e9, 1e9)));
     }
     const BoundaryType lo = bc->sides[2 * axis].type, hi = bc->sides[2 * axis + 1].type;
     PetscCheck((lo == BoundaryType::Periodic) == (hi == BoundaryType::Periodic), PETSC_COMM_WORLD,

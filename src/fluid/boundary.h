@@ -62,6 +62,10 @@ const char *sideName(int axis, bool high);
 PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim,
                                       BoundaryConditions *conditions, std::array<bool, 3> *periodic);
 
+// Refuses an inlet or moving-wall profile that is not finite, or gives a speed above 1e4 m/s,
+// at a boundary face centre at a sample time over [0, -end_time] (expression_samples.h).
+PetscErrorCode checkBoundaryProfiles(OptionRegistry &options, const GridSpec &spec, const BoundaryConditions &bc);
+
 // Sets the fixed normal velocity on boundary faces of component d (global, owned view);
 // on a superficial inlet divided by the face void fraction of `eps` (ghosted; null: ε = 1).
 void setBoundaryFaces(const MacGrid &grid, const BoundaryConditions &bc, double time, int d,

@@ -16,15 +16,15 @@ PetscErrorCode readEquationOfState(OptionRegistry &options, MPI_Comm comm, Equat
   eos->ideal_gas = law == "ideal_gas";
   if (eos->ideal_gas || options.helpRequested()) {
     PetscCall(options.getReal("-fluid_molar_mass", eos->molar_mass, "kg/mol",
-                              "molar mass of the ideal gas (0.02897: dry air)", &eos->molar_mass, Bound::positive()));
+                              "molar mass of the ideal gas (0.02897: dry air)", &eos->molar_mass, Bound::leftOpen(0, 1)));
     PetscCall(options.getReal("-fluid_thermodynamic_pressure", eos->reference_pressure, "Pa",
                               "thermodynamic pressure of the ideal gas: constant in a box with an outlet, the "
                               "initial one in a closed box",
-                              &eos->reference_pressure, Bound::positive()));
+                              &eos->reference_pressure, Bound::leftOpen(0, 1e9)));
   }
   if (eos->ideal_gas)
     PetscCall(options.getReal("-fluid_initial_temperature", 293.15, "K", "uniform initial gas temperature",
-                              &eos->initial_temperature, Bound::positive()));
+                              &eos->initial_temperature, Bound::temperature()));
   (void)comm;
   PetscFunctionReturn(0);
 }

@@ -1,5 +1,6 @@
 #include "fluid/fluid_solver.h"
 
+#include "core/expression_samples.h"
 #include "core/log_stage.h"
 
 #include "fluid/stencil.h"
@@ -29,12 +30,33 @@ FluidSolver::~FluidSolver() {
   VecDestroy(&viscosity_excess_local_);
 }
 
+// Refuses a grid too large to index or with cells too elongated for the solvers: the pressure
+// and viscous stencils are tested on cells up to a few times longer than wide.
+PetscErrorCode FluidSolver::checkGridShape(const GridSpec &spec) const {
+  constexpr double kMaxCells = 1e9, kMaxAspect = 1000;
+  PetscFunctionBeginUser;
+  double total = 1, h_min = INFINITY, h_max = 0;
+  for (int a = 0; a < spec.dim; ++a) {
+    total *= (double)spec.cells[a];
+    const double h = spec.extent[a] / (double)spec.cells[a];
+    h_min = std::min(h_min, h), h_max = std::max(h_max, h);
+  }
+  PetscCheck(total <= kMaxCells, comm_, PETSC_ERR_USER_INPUT,
+             "-fluid_grid gives %.4g gas cells, more than the %.0e a run can index: use fewer cells", total,
+             kMaxCells);
+  PetscCheck(h_max <= kMaxAspect * h_min, comm_, PETSC_ERR_USER_INPUT,
+             "-fluid_extent / -fluid_grid give cells %.4g m long and %.4g m wide, an aspect ratio of %.4g: it must be "
+             "at most %s; give the long axis more cells or the short one fewer",
+             h_max, h_min, h_max / h_min, formatReal(kMaxAspect).c_str());
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *spec) {
   PetscFunctionBeginUser;
   std::vector<PetscInt> cells;
   PetscCall(options.getIntArray("-fluid_grid", {32, 32},
                                 "number of gas cells along x,y (2D) or x,y,z (3D)", 2, 3, &cells,
-                                Bound::positive()));
+                                Bound::closed(1, 100000)));
   spec->dim = (int)cells.size();
   for (int a = 0; a < spec->dim; ++a) spec->cells[a] = cells[a];
   std::vector<PetscInt> processors;
@@ -44,22 +66,23 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
   std::vector<PetscReal> extent, origin;
   PetscCall(options.getRealArray("-fluid_extent", std::vector<PetscReal>(spec->dim, 1.0), "m",
                                  "size of the box along each axis", spec->dim, spec->dim, &extent,
-                                 Bound::positive()));
+                                 Bound::length()));
   PetscCall(options.getRealArray("-fluid_origin", std::vector<PetscReal>(spec->dim, 0.0), "m",
-                                 "lowest corner of the box", spec->dim, spec->dim, &origin));
+                                 "lowest corner of the box", spec->dim, spec->dim, &origin, Bound::coordinate()));
   for (int a = 0; a < spec->dim; ++a) {
     spec->extent[a] = extent[a];
     spec->origin[a] = origin[a];
   }
+  PetscCall(checkGridShape(*spec));
   FluidParameters &p = params_;
   PetscCall(readEquationOfState(options, comm_, &eos_));
   // The ideal gas's reference density (its mass weight's unit) is its initial density.
   if (eos_.ideal_gas) p.density = eos_.densityAt(eos_.reference_pressure, eos_.initial_temperature);
   else
-    PetscCall(options.getReal("-fluid_density", p.density, "kg/m^3", "gas density (constant equation of state)",
-                              &p.density, Bound::positive()));
-  PetscCall(options.getReal("-fluid_viscosity", p.viscosity, "Pa s", "dynamic viscosity of the gas",
-                            &p.viscosity, Bound::nonNegative()));
+    PetscCall(options.getReal("-fluid_density", p.density, "kg/m^3", "gas density (constant equation of state; air: 1.2; below 1e5, above any material's)",
+                              &p.density, Bound::density()));
+  PetscCall(options.getReal("-fluid_viscosity", p.viscosity, "Pa s", "dynamic viscosity of the gas (air: 1.8e-5; at most 1e3, a paste's: more is a unit mistake)",
+                            &p.viscosity, Bound::viscosity()));
   PetscCall(options.getReal("-fluid_cfl", p.cfl, "", "advective Courant number of the adaptive time step",
                             &p.cfl, Bound::leftOpen(0, 1)));
   std::string viscous;
@@ -86,10 +109,10 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
   PetscCall(options.getRealArray("-fluid_body_force", {0, 0, 0}, "m/s^2",
                                  "body force per unit mass on the gas, e.g. a driving pressure "
                                  "gradient -dp/dx/rho in a periodic channel",
-                                 spec->dim, 3, &v));
+                                 spec->dim, 3, &v, Bound::closed(-1e5, 1e5)));
   for (size_t a = 0; a < v.size(); ++a) p.body_force[a] = v[a];
   PetscCall(options.getRealArray("-fluid_initial_velocity", {0, 0, 0}, "m/s",
-                                 "uniform initial gas velocity", spec->dim, 3, &v));
+                                 "uniform initial gas velocity", spec->dim, 3, &v, Bound::velocity()));
   for (size_t a = 0; a < v.size(); ++a) p.initial_velocity[a] = v[a];
   const char *names[3] = {"-fluid_initial_u", "-fluid_initial_v", "-fluid_initial_w"};
   for (int a = 0; a < spec->dim; ++a) {
@@ -108,6 +131,7 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
                             : "");
   }
   PetscCall(readBoundaryConditions(options, spec->dim, &bc_, &spec->periodic));
+  PetscCall(checkBoundaryProfiles(options, *spec, bc_));
   // A periodic axis wraps the width-2 stencil onto itself: it needs two cells at least.
   // (A single cell layer between walls is fine: a quasi-2D slab in 3D.)
   for (int a = 0; a < spec->dim; ++a)
@@ -203,14 +227,19 @@ PetscErrorCode FluidSolver::setInitialState() {
     ArrayView u;
     PetscCall(grid_.getView(grid_.faceDM(d), velocity_[d], false, &u));
     const IndexBox box = grid_.ownedFaces(d);
+    const Expression &e = params_.initial_expression[d];
+    const ExpressionCheck check = {std::string("-fluid_initial_") + "uvw"[d], &e, "an initial velocity", "m/s",
+                                   Bound::velocity(), dim};
+    BadSample bad;
     forEachIndex(box, [&](PetscInt i, PetscInt j, PetscInt k) {
-      const Expression &e = params_.initial_expression[d];
-      const double x = grid_.facePosition(d, 0, i), y = grid_.facePosition(d, 1, j),
-                   z = dim == 3 ? grid_.facePosition(d, 2, k) : 0.0;
-      u(i, j, k) = e.empty() ? params_.initial_velocity[d] : e.evaluate(x, y, z, 0.0);
+      const double x[3] = {grid_.facePosition(d, 0, i), grid_.facePosition(d, 1, j),
+                           dim == 3 ? grid_.facePosition(d, 2, k) : 0.0};
+      u(i, j, k) = e.empty() ? params_.initial_velocity[d] : e.evaluate(x[0], x[1], x[2], 0.0);
+      noteSample(check, x, 0.0, u(i, j, k), &bad);
     });
     setBoundaryFaces(grid_, bc_, 0.0, d, u);
     PetscCall(grid_.restoreView(velocity_[d], &u));
+    PetscCall(refuseBadSample(comm_, check, bad));
   }
   // Make the initial field satisfy the discrete constraint (a user's expression need not).
   PetscCall(updateVelocityGhosts(velocity_, 0.0));

@@ -22,12 +22,12 @@ PetscErrorCode readGasTemperature(OptionRegistry &options, const MacGrid &grid, 
   GasThermalParameters &p = *thermal;
   PetscCall(options.getReal("-fluid_heat_capacity", p.heat_capacity, "J/(kg K)",
                             "specific heat capacity of the gas at constant pressure", &p.heat_capacity,
-                            Bound::positive()));
+                            Bound::leftOpen(0, 1e5)));
   PetscCall(options.getReal("-fluid_conductivity", p.conductivity, "W/(m K)", "thermal conductivity of the gas",
-                            &p.conductivity, Bound::nonNegative()));
+                            &p.conductivity, Bound::closed(0, 1e4)));
   double initial = 293.15;
   PetscCall(options.getReal("-fluid_initial_temperature", initial, "K", "uniform initial gas temperature", &initial,
-                            Bound::positive()));
+                            Bound::temperature()));
   properties->name = "temperature";
   properties->capacity = density * p.heat_capacity;
   properties->diffusivity = p.conductivity / properties->capacity;
@@ -42,7 +42,7 @@ PetscErrorCode readGasTemperature(OptionRegistry &options, const MacGrid &grid, 
     double reference = 293.15;
     PetscCall(options.getReal("-fluid_reference_temperature", reference, "K",
                               "temperature at which -fluid_viscosity and -fluid_conductivity hold", &reference,
-                              Bound::positive()));
+                              Bound::temperature()));
     p.viscosity_law = {viscosity, reference, 110.4};
     p.conductivity_law = {p.conductivity, reference, 194.0};
     const Sutherland k = p.conductivity_law;
@@ -61,7 +61,7 @@ PetscErrorCode readGasTemperature(OptionRegistry &options, const MacGrid &grid, 
                                   condition.type == BoundaryType::Inlet
                                       ? "temperature of the gas entering through the inlet"
                                       : "temperature of gas flowing back in through the outlet",
-                                  &temperature, Bound::positive()));
+                                  &temperature, Bound::temperature()));
         side.inflow_value = temperature;
         continue;
       }
@@ -70,13 +70,13 @@ PetscErrorCode readGasTemperature(OptionRegistry &options, const MacGrid &grid, 
                                   "thermal condition of the wall", &kind));
       if (kind == "temperature") {
         PetscCall(options.getReal(prefix + "_temperature", temperature, "K", "wall temperature", &temperature,
-                                  Bound::positive()));
+                                  Bound::temperature()));
         side.diffusion = ScalarSide::Diffusion::Value;
         side.value = temperature;
       } else if (kind == "flux") {
         double flux = 0;
         PetscCall(options.getReal(prefix + "_heat_flux", flux, "W/m^2", "heat flux from the wall into the gas",
-                                  &flux));
+                                  &flux, Bound::closed(-1e9, 1e9)));
         side.diffusion = ScalarSide::Diffusion::Flux;
         side.flux = flux / properties->capacity;
       }
@@ -91,7 +91,7 @@ PetscErrorCode readGasVapour(OptionRegistry &options, const MacGrid &grid, const
   PetscFunctionBeginUser;
   PetscCall(options.getReal("-fluid_vapour_diffusivity", vapour->diffusivity, "m^2/s",
                             "diffusivity of the vapour in the gas (2.6e-5: water in air at 25 C)",
-                            &vapour->diffusivity, Bound::nonNegative()));
+                            &vapour->diffusivity, Bound::closed(0, 1)));
   double initial = 0;
   PetscCall(options.getReal("-fluid_initial_vapour", initial, "kg/kg", "uniform initial vapour mass fraction",
                             &initial, Bound::closed(0, 1)));

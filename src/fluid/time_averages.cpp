@@ -50,7 +50,7 @@ PetscErrorCode TimeAverages::setUp(MPI_Comm comm, OptionRegistry &options, doubl
       "end of every gas step and weighted by the step's length (a step across T0 counts from T0); written to "
       "averages.h5 and averages.xmf at every output and at the end, and kept in checkpoints. Before -end_time; not "
       "in particle-only scenes",
-      &from_, &given, Bound::nonNegative()));
+      &from_, &given, Bound::time()));
   enabled_ = given == PETSC_TRUE;
   if (!enabled_) PetscFunctionReturn(0);
   PetscCheck(from_ < end_time, comm, PETSC_ERR_USER_INPUT,

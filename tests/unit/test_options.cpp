@@ -38,6 +38,36 @@ TEST_CASE("Bound describes and checks intervals", "[unit]") {
   CHECK(Bound::positive().describe() == "> 0");
 }
 
+TEST_CASE("Physical bounds hold real values and refuse absurd ones", "[unit]") {
+  // Each: the smallest and largest a real case meets, in; a unit mistake or 1e300, out.
+  CHECK(Bound::length().contains(1e-9));
+  CHECK(Bound::length().contains(1e4));
+  CHECK_FALSE(Bound::length().contains(0.0));
+  CHECK_FALSE(Bound::length().contains(1e300));
+  CHECK(Bound::lengthOrZero().contains(0.0));
+  CHECK_FALSE(Bound::lengthOrZero().contains(1.1e4));
+  CHECK(Bound::coordinate().contains(-1e4));
+  CHECK_FALSE(Bound::coordinate().contains(-1.1e4));
+  CHECK(Bound::density().contains(22.6e3)); // osmium
+  CHECK(Bound::density().contains(0.09));   // hydrogen
+  CHECK_FALSE(Bound::density().contains(0.0));
+  CHECK_FALSE(Bound::density().contains(1e40));
+  CHECK(Bound::viscosity().contains(0.0)); // inviscid
+  CHECK(Bound::viscosity().contains(1.8e-5));
+  CHECK_FALSE(Bound::viscosity().contains(1e30));
+  CHECK(Bound::temperature().contains(2000.0));
+  CHECK_FALSE(Bound::temperature().contains(0.0));
+  CHECK_FALSE(Bound::temperature().contains(2e4));
+  CHECK(Bound::modulus().contains(1.2e12)); // diamond
+  CHECK_FALSE(Bound::modulus().contains(1e14));
+  CHECK(Bound::velocity().contains(-343.0));
+  CHECK_FALSE(Bound::velocity().contains(2e4));
+  CHECK(Bound::time().contains(0.0));
+  CHECK_FALSE(Bound::time().contains(1e9));
+  CHECK(Bound::length().describe() == "in [1e-09, 10000]");
+  CHECK(Bound::density().describe() == "in (0, 100000]");
+}
+
 TEST_CASE("Options are read, validated and reported as unused", "[unit]") {
   SECTION("a value in range is read") {
     PetscReal v = 0;

@@ -616,6 +616,24 @@ TEST_CASE("File source", "[unit]") {
     CHECK_THAT(error, Contains("cannot be opened"));
     CHECK(out.empty());
   }
+  SECTION("values out of their physical range: line, columns, value and range") {
+    // At the limits: accepted.
+    REQUIRE(fileSource(writeFile("limits.csv", "x,y,z,r,vx,wz\n-1e4,0,0,0.002,1e4,5e6\n0,0,0,2e-5,0,0\n"), &out,
+                       &error));
+    CHECK_FALSE(fileSource(writeFile("fast.csv", "x,y,z,r,vx\n0,0,0,0.002,0\n0,0,0,0.002,1e300\n"), &out, &error));
+    CHECK_THAT(error, Contains("line 3") && Contains("velocity (vx, vy, vz) = (1e+300, 0, 0) m/s") &&
+                          Contains("of magnitude 1e+300") && Contains("<= 10000 m/s"));
+    CHECK_FALSE(fileSource(writeFile("spinning.csv", "x,y,z,r,wy\n0,0,0,0.002,5.1e6\n"), &out, &error));
+    CHECK_THAT(error, Contains("line 2") && Contains("(0, 5.1e+06, 0) rad/s") && Contains("|w| <= 5e+06 rad/s"));
+    CHECK_FALSE(fileSource(writeFile("tiny.csv", "x,y,z,r\n0,0,0,0.002\n0,0,0,1e-12\n"), &out, &error));
+    CHECK_THAT(error, Contains("line 3") && Contains("r = 1e-12 m is out of range: it must be in [1e-09, 10000] m"));
+    CHECK_FALSE(fileSource(writeFile("far.csv", "x,y,z,r\n0,0,2e4,0.002\n"), &out, &error));
+    CHECK_THAT(error, Contains("line 2") && Contains("column 'z': 20000 m is out of range"));
+    CHECK_FALSE(fileSource(writeFile("ratio.csv", "x,y,z,r\n0,0,0,1e-5\n0,0,0,0.002\n0,0,0,1.5e-5\n"), &out,
+                           &error));
+    CHECK_THAT(error, Contains("0.002 m (line 3) is 200 times the radius 1e-05 m (line 2)") &&
+                          Contains("at most 100 times"));
+  }
 }
 
 TEST_CASE("checkSeeds: overlaps and particles outside the box", "[unit]") {
