@@ -323,7 +323,8 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             &hold));
   hold_ = hold == PETSC_TRUE;
   std::vector<PetscReal> g;
-  PetscCall(options.getRealArray("-gravity", {0, -9.81, 0}, "m/s^2", "gravitational acceleration", 3, 3, &g, Bound::closed(-1e5, 1e5)));
+  PetscCall(options.getRealArray("-gravity", {0, -9.81, 0}, "m/s^2", "gravitational acceleration (at most 1e5 m/s^2 "
+                                 "along an axis, a lab centrifuge's)", 3, 3, &g, Bound::closed(-1e5, 1e5)));
   for (int a = 0; a < 3; ++a) gravity_[a] = g[a];
   if (dim_ == 2) gravity_[2] = 0;
   PetscCall(options.getReal("-dem_skin", 0.0, "m",
@@ -374,7 +375,8 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
   } else {
     std::vector<PetscReal> r, parameters;
     PetscCall(options.getRealArray("-dem_source_region", {}, "m",
-                                   "region filled by the source: x0,y0,z0,x1,y1,z1 (default: the box)", 6, 6, &r, Bound::coordinate()));
+                                   "region filled by the source: x0,y0,z0,x1,y1,z1 (default: the box)", 6, 6, &r,
+                                   Bound::coordinate()));
     if (r.size() == 6)
       for (int a = 0; a < 3; ++a) region.lo[a] = r[a], region.hi[a] = r[3 + a];
     std::string distribution;

@@ -108,7 +108,8 @@ PetscErrorCode readBoundaryConditions(OptionRegistry &options, int dim, Boundary
       if (inlet || moving || list_all) {
         std::vector<PetscReal> v;
         PetscCall(options.getRealArray(prefix + "_velocity", {0, 0, 0}, "m/s",
-                                       "velocity of an inlet or a moving wall (ux,uy,uz)", 3, 3, &v, Bound::velocity()));
+                                       "velocity of an inlet or a moving wall (ux,uy,uz)", 3, 3, &v,
+                                       Bound::velocity()));
         for (int a = 0; a < 3; ++a) side.velocity[a] = v[a];
         PetscCheck(!moving || side.velocity[axis] == 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
                    "%s_velocity has a normal component %s m/s: a moving wall moves in its own "

@@ -16,7 +16,8 @@ PetscErrorCode readEquationOfState(OptionRegistry &options, MPI_Comm comm, Equat
   eos->ideal_gas = law == "ideal_gas";
   if (eos->ideal_gas || options.helpRequested()) {
     PetscCall(options.getReal("-fluid_molar_mass", eos->molar_mass, "kg/mol",
-                              "molar mass of the ideal gas (0.02897: dry air)", &eos->molar_mass, Bound::leftOpen(0, 1)));
+                              "molar mass of the ideal gas (0.02897: dry air)", &eos->molar_mass,
+                              Bound::leftOpen(0, 1)));
     PetscCall(options.getReal("-fluid_thermodynamic_pressure", eos->reference_pressure, "Pa",
                               "thermodynamic pressure of the ideal gas: constant in a box with an outlet, the "
                               "initial one in a closed box",

@@ -79,9 +79,12 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
   // The ideal gas's reference density (its mass weight's unit) is its initial density.
   if (eos_.ideal_gas) p.density = eos_.densityAt(eos_.reference_pressure, eos_.initial_temperature);
   else
-    PetscCall(options.getReal("-fluid_density", p.density, "kg/m^3", "gas density (constant equation of state; air: 1.2; below 1e5, above any material's)",
+    PetscCall(options.getReal("-fluid_density", p.density, "kg/m^3",
+                              "gas density (constant equation of state; air: 1.2; at most 1e5, above any material's)",
                               &p.density, Bound::density()));
-  PetscCall(options.getReal("-fluid_viscosity", p.viscosity, "Pa s", "dynamic viscosity of the gas (air: 1.8e-5; at most 1e3, a paste's: more is a unit mistake)",
+  PetscCall(options.getReal("-fluid_viscosity", p.viscosity, "Pa s",
+                            "dynamic viscosity of the gas (air: 1.8e-5; at most 1e3, a paste's: more is a unit "
+                            "mistake)",
                             &p.viscosity, Bound::viscosity()));
   PetscCall(options.getReal("-fluid_cfl", p.cfl, "", "advective Courant number of the adaptive time step",
                             &p.cfl, Bound::leftOpen(0, 1)));

@@ -3,8 +3,11 @@
 output that could pass for a completed run (no summary.json; for input errors not even
 the output folder).
 
-Each case names the options, a phrase the message must contain, and whether the output
-folder may exist (only for errors that can only be found once the run has started).
+Each case names the options and a phrase the message must contain; the run must exit with
+a status (not die of a signal), print no PETSc error trace and leave no output folder.
+Numbers beyond any physical range (src/core/options.h's Bound helpers), expressions that are
+not finite or out of range where and when they are used, and particle files with values out
+of range are refused by name, value and range.
 Last, -dt_guard false: the time step above the contact limit that a case refuses is run
 (with one warning), and when it makes the run diverge, the run stops as diverged; and
 spheres on springs too soft to carry them, sunk past their own diameter, stop the run as
@@ -146,6 +149,65 @@ CASES = [
      "-fluid_density"),
     ("ideal gas: with -mass", ["-heat", "-mass", "-fluid_equation_of_state", "ideal_gas"], "does not carry the vapour"),
     ("molar mass with the constant density", ["-heat", "-fluid_molar_mass", "0.028"], "-fluid_molar_mass"),
+    # Physical ranges (src/core/options.h, Bound::length() ...): a value beyond any material or
+    # apparatus is a typing or unit mistake, refused before it can hang or crash a run.
+    ("particles: skin of 1e300 m", ["-particles", "-dem_skin", "1e300"],
+     "-dem_skin = 1e+300 is out of range: it must be in [0, 10000] m"),
+    ("particles: skin wider than a particle", ["-particles", "-dem_skin", "1"],
+     "-dem_skin = 1 m is more than the largest particle diameter, 0.002 m: give at most 0.002 m"),
+    ("huge viscosity", ["-fluid_viscosity", "1e30"], "-fluid_viscosity = 1e+30 is out of range: it must be in [0, 1000] Pa s"),
+    ("density beyond any material", ["-fluid_density", "1e40"],
+     "-fluid_density = 1e+40 is out of range: it must be in (0, 100000] kg/m^3"),
+    ("box of 1e300 m", ["-fluid_extent", "1e300,1e300"], "-fluid_extent = 1e+300 is out of range: it must be in [1e-09, 10000] m"),
+    ("cells 1e4 times longer than wide", ["-fluid_extent", "1,0.0001"], "an aspect ratio of 1e+04: it must be at most 1000"),
+    ("more cells than a run can index", ["-fluid_grid", "100000,100000"], "gives 1e+10 gas cells, more than the 1e+09"),
+    ("cells along an axis beyond the cap", ["-fluid_grid", "200000,2"], "-fluid_grid = 200000 is out of range: it must be in [1, 100000]"),
+    ("inlet faster than 1e4 m/s", ["-fluid_bc_xlo", "inlet", "-fluid_bc_xhi", "outlet", "-fluid_bc_xlo_velocity", "2e4,0,0"],
+     "-fluid_bc_xlo_velocity = 20000 is out of range: it must be in [-10000, 10000] m/s"),
+    ("heat: gas temperature of 1e5 K", ["-heat", "-fluid_initial_temperature", "1e5"],
+     "-fluid_initial_temperature = 100000 is out of range: it must be in (0, 10000] K"),
+    ("particles: friction of 20", ["-particles", "-dem_friction", "20"], "-dem_friction = 20 is out of range: it must be in [0, 10]"),
+    ("particles: Young's modulus above diamond's", ["-particles", "-dem_young", "1e14"],
+     "-dem_young = 1e+14 is out of range: it must be in (0, 1e+13] Pa"),
+    ("particles: density beyond any material", ["-particles", "-dem_density", "1e6"],
+     "-dem_density = 1e+06 is out of range: it must be in (0, 100000] kg/m^3"),
+    ("particles: gravity of 1e5 g", ["-particles", "-gravity", "0,-1e6,0"], "-gravity = -1e+06 is out of range"),
+    # Expressions are evaluated where and when they are used, at set-up.
+    ("initial velocity expression NaN", ["-fluid_initial_v", "sqrt(-1)"],
+     "-fluid_initial_v 'sqrt(-1)' is NaN at x=(0.015625,0) m, t=0 s"),
+    ("inlet profile t/0", ["-fluid_bc_xlo", "inlet", "-fluid_bc_xhi", "outlet", "-fluid_bc_xlo_velocity", "1,0,0",
+                           "-fluid_bc_xlo_profile", "t/0"], "-fluid_bc_xlo_profile 't/0' is NaN at x=(0,0.015625) m, t=0 s"),
+    ("inlet profile too fast at the end", ["-fluid_bc_xlo", "inlet", "-fluid_bc_xhi", "outlet", "-fluid_bc_xlo_velocity",
+                                           "1,0,0", "-fluid_bc_xlo_profile", "1+1e7*t"],
+     "-fluid_bc_xlo_profile '1+1e7*t' gives an inlet speed of 100001 m/s at x=(0,0.015625) m, t=0.01 s, out of range: "
+     "it must be in [0, 10000] m/s"),
+    ("jet profile NaN", ["-fluid_bc_xlo", "inlet", "-fluid_bc_xhi", "outlet", "-fluid_bc_xlo_jet_velocity", "1,0,0",
+                         "-fluid_bc_xlo_jet_centre", "0.5", "-fluid_bc_xlo_jet_width", "0.1",
+                         "-fluid_bc_xlo_jet_profile", "log(t-1)"], "-fluid_bc_xlo_jet_profile 'log(t-1)' is NaN at x=(0,"),
+    ("heat: patch temperature below 0 K late in the run", ["-heat", "-heat_patch1_wall", "ylo",
+                                                          "-heat_patch1_temperature", "300-1e5*t"],
+     "-heat_patch1_temperature '300-1e5*t' gives a temperature of -700 K at t=0.01 s, out of range: it must be in "
+     "(0, 10000] K"),
+    # Particle files: every column finite and in range, the line named.
+    ("particles: file velocity 1e300", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/fast.csv"],
+     "fast.csv', line 2: velocity (vx, vy, vz) = (1e+300, 0, 0) m/s, of magnitude 1e+300 m/s, is out of range: it "
+     "must be <= 10000 m/s"),
+    ("particles: file spin 1e300", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/spin.csv"],
+     "spin.csv', line 2: angular velocity (wx, wy, wz) = (0, 1e+300, 0) rad/s, of magnitude 1e+300 rad/s, is out of "
+     "range: its surface speed |w| r must be <= 10000 m/s"),
+    ("particles: file 1e-12 m particle", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/tiny.csv"],
+     "tiny.csv', line 3: radius r = 1e-12 m is out of range: it must be in [1e-09, 10000] m"),
+    ("particles: file radii 2000 apart", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/ratio.csv"],
+     "the radius 0.002 m (line 2) is 2e+03 times the radius 1e-06 m (line 3): the largest radius may be at most 100 "
+     "times the smallest"),
+    ("particles: file position 1e300", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/far.csv"],
+     "far.csv', line 2: column 'x': 1e+300 m is out of range: it must be in [-10000, 10000] m"),
+    ("particles: file row short of a column", ["-particles", "-dem_source", "file", "-dem_source_file",
+                                               "{work}/short.csv"], "short.csv', line 2: has 3 fields, but the header names 4 columns"),
+    ("particles: file with a word for a number", ["-particles", "-dem_source", "file", "-dem_source_file",
+                                                  "{work}/word.csv"], "word.csv', line 2: column 'y': 'abc' is not a finite number"),
+    ("particles: empty file", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/empty.csv"],
+     "empty.csv' has no header line"),
 ]
 
 FILES = {
@@ -154,6 +216,14 @@ FILES = {
     "outside.csv": "x,y,z,r\n0.05,0.05,0.05,0.002\n0.05,0.5,0.05,0.002\n",
     "species.csv": "x,y,z,r,species\n0.05,0.05,0.05,0.002,2\n",
     "crowded.csv": "x,y,z,r\n0.05,0.05,0.05,0.002\n0.05398,0.05,0.05,0.002\n0.05,0.05398,0.05,0.002\n",
+    "fast.csv": "x,y,z,r,vx,vy,vz\n0.05,0.05,0.05,0.002,1e300,0,0\n",
+    "spin.csv": "x,y,z,r,wx,wy,wz\n0.05,0.05,0.05,0.002,0,1e300,0\n",
+    "tiny.csv": "x,y,z,r\n0.05,0.05,0.05,0.002\n0.02,0.02,0.02,1e-12\n",
+    "ratio.csv": "x,y,z,r\n0.05,0.05,0.05,0.002\n0.02,0.02,0.02,1e-6\n",
+    "far.csv": "x,y,z,r\n1e300,0.05,0.05,0.002\n",
+    "short.csv": "x,y,z,r\n0.05,0.05,0.05\n",
+    "word.csv": "x,y,z,r\n0.05,abc,0.05,0.002\n",
+    "empty.csv": "",
 }
 
 
@@ -228,7 +298,8 @@ def main():
         result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 timeout=60)
         message = result.stderr + result.stdout
-        ok = (result.returncode != 0 and phrase in message and
+        # A refusal exits with a status (> 0, not a signal) and tsunagi's own message, not PETSc's.
+        ok = (result.returncode > 0 and phrase in message and "PETSC ERROR" not in message and
               not os.path.exists(os.path.join(out, "summary.json")) and not os.path.exists(out))
         if not ok:
             print("case '%s': exit %d, output folder %s\n  command: %s\n  output:\n%s" % (
