@@ -5,6 +5,7 @@
 #include "dem/contact_loops.h"
 
 #include "core/expression.h"
+#include "core/expression_samples.h"
 #include "core/heat_patches.h"
 
 #include <algorithm>
@@ -49,13 +50,15 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   Expression initial;
   PetscCheck(Expression::compile(text, initial, error), comm_, PETSC_ERR_USER_INPUT, "-dem_initial_temperature: %s",
              error.c_str());
+  // Temperatures are absolute. The particles are on rank 0 only: the refusal is collective.
+  const ExpressionCheck check = {"-dem_initial_temperature", &initial, "a temperature", "K", Bound::temperature(), 3};
+  BadSample bad;
   for (NewParticle &p : *particles) {
     double &temperature = p.scalars[(size_t)temperature_field_];
     temperature = initial.evaluate(p.position[0], p.position[1], p.position[2], 0.0);
-    PetscCheck(temperature > 0 && std::isfinite(temperature), comm_, PETSC_ERR_USER_INPUT,
-               "-dem_initial_temperature '%s' gives %g K at (%g, %g, %g) m: temperatures are absolute, > 0 K",
-               text.c_str(), temperature, p.position[0], p.position[1], p.position[2]);
+    noteSample(check, p.position.data(), 0.0, temperature, &bad);
   }
+  PetscCall(refuseBadSample(comm_, check, bad));
   if (moisture_field_ >= 0) {
     double moisture = 0;
     PetscCall(options.getReal("-dem_initial_moisture", moisture, "kg/kg",

@@ -383,7 +383,8 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
     PetscCall(options.getChoice("-dem_size_distribution", "mono", SizeDistribution::kindNames(),
                                 "particle diameter distribution", &distribution));
     PetscCall(options.getRealArray("-dem_size_parameters", {0.002}, "m",
-                                   "parameters of the size distribution (mono: d)", 1, 64, &parameters));
+                                   "parameters of the size distribution (mono: d)", 1, 64, &parameters,
+                                   Bound::closed(0, 2e4)));
     SizeDistribution sizes;
     PetscCheck(SizeDistribution::parse(distribution, parameters, &sizes, &message), comm_, PETSC_ERR_USER_INPUT,
                "-dem_size_parameters: %s", message.c_str());

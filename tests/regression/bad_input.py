@@ -188,6 +188,10 @@ CASES = [
                                                           "-heat_patch1_temperature", "300-1e5*t"],
      "-heat_patch1_temperature '300-1e5*t' gives a temperature of -700 K at t=0.01 s, out of range: it must be in "
      "(0, 10000] K"),
+    ("heat: particle temperature of 2e4 K", ["-particles", "-heat", "-dem_initial_temperature", "2e4"],
+     "-dem_initial_temperature '2e4' gives a temperature of 20000 K at x=("),
+    ("particles: size distribution of 1e300 m", ["-particles", "-dem_size_parameters", "1e300"],
+     "-dem_size_parameters = 1e+300 is out of range: it must be in [0, 20000] m"),
     # Particle files: every column finite and in range, the line named.
     ("particles: file velocity 1e300", ["-particles", "-dem_source", "file", "-dem_source_file", "{work}/fast.csv"],
      "fast.csv', line 2: velocity (vx, vy, vz) = (1e+300, 0, 0) m/s, of magnitude 1e+300 m/s, is out of range: it "
