@@ -1,8 +1,19 @@
 #include "core/expression_samples.h"
 
 #include <cmath>
+#include <cstdio>
 
 namespace tsunagi {
+namespace {
+
+// A coordinate or time for a message: six digits, as a user would type it.
+std::string shortText(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+
+} // namespace
 
 void noteSample(const ExpressionCheck &check, const double x[3], double t, double value, BadSample *bad) {
   if (bad->found || (std::isfinite(value) && check.range.contains(value))) return;
@@ -31,8 +42,8 @@ PetscErrorCode refuseBadSample(MPI_Comm comm, const ExpressionCheck &check, cons
   double sample[5] = {bad.x[0], bad.x[1], bad.x[2], bad.t, bad.value};
   PetscCallMPI(MPI_Bcast(sample, 5, MPI_DOUBLE, first, comm));
   std::string where;
-  for (int a = 0; a < check.dim; ++a) where += (a ? "," : "x=(") + formatReal(sample[a]);
-  where += std::string(check.dim > 0 ? ") m, " : "") + "t=" + formatReal(sample[3]) + " s";
+  for (int a = 0; a < check.dim; ++a) where += (a ? "," : "x=(") + shortText(sample[a]);
+  where += std::string(check.dim > 0 ? ") m, " : "") + "t=" + shortText(sample[3]) + " s";
   const double value = sample[4];
   const std::string &text = check.expression->text();
   PetscCheck(std::isfinite(value), comm, PETSC_ERR_USER_INPUT,
