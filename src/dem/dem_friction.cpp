@@ -39,8 +39,9 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
   }
   TangentialParameters parameters;
   PetscCall(options.getReal("-dem_friction", parameters.friction, "",
-                            "Coulomb friction coefficient of sliding contacts", &parameters.friction,
-                            Bound::closed(0, 10)));
+                            "Coulomb friction coefficient of sliding contacts (real materials 0-2; up to 1e4 for a "
+                            "no-slip limit, e.g. 1000)",
+                            &parameters.friction, Bound::closed(0, 1e4)));
   PetscCall(options.getReal("-dem_tangential_restitution", parameters.restitution, "",
                             "restitution of the tangential dashpot (1: none). mindlin: the Hertz-Mindlin dashpot "
                             "(EDEM and LIGGGHTS use the normal e); linear: gamma_t = 2 zeta sqrt(m* k_t), zeta from "
@@ -58,7 +59,7 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
   PetscCall(options.getReal("-dem_wall_friction", parameters.friction, "",
                             "Coulomb friction coefficient of particle-wall contacts (every wall: box faces, planes, "
                             "boxes, cylinders; default: -dem_friction)",
-                            &wall_friction, Bound::closed(0, 10)));
+                            &wall_friction, Bound::closed(0, 1e4)));
   if (name == "none") PetscFunctionReturn(0); // -help only
   std::string message;
   std::optional<TangentialModel> model = createTangentialContact(name, parameters, *contact_, normal, &message);
