@@ -172,8 +172,8 @@ CASES = [
      "-dem_rolling_friction = 20 is out of range: it must be in [0, 10]"),
     ("particles: Young's modulus above diamond's", ["-particles", "-dem_young", "1e14"],
      "-dem_young = 1e+14 is out of range: it must be in (0, 1e+13] Pa"),
-    ("particles: density beyond any material", ["-particles", "-dem_density", "1e6"],
-     "-dem_density = 1e+06 is out of range: it must be in (0, 100000] kg/m^3"),
+    ("particles: density of 1e10 kg/m^3", ["-particles", "-dem_density", "1e10"],
+     "-dem_density = 1e+10 is out of range: it must be in (0, 1e+08] kg/m^3"),
     ("particles: gravity of 1e5 g", ["-particles", "-gravity", "0,-1e6,0"], "-gravity = -1e+06 is out of range"),
     # Expressions are evaluated where and when they are used, at set-up.
     ("initial velocity expression NaN", ["-fluid_initial_v", "sqrt(-1)"],
