@@ -26,19 +26,19 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
   PetscCall(readEndTime(options, &s->end_time));
   PetscCall(options.getReal("-dt_max", s->dt_max, "s",
                             "largest time step the adaptive step may take (0: no cap)", &s->dt_max,
-                            Bound::time()));
+                            Bound::nonNegative()));
   PetscCall(options.getReal("-dt", s->dt_fixed, "s",
                             "fixed time step (0: adaptive from the stability limits); a fixed step "
                             "above a stability limit is refused",
                             &s->dt_fixed, Bound::time()));
   PetscCall(options.getReal("-output_every", s->output_every, "s",
                             "simulated time between field outputs (0: at start and end only)",
-                            &s->output_every, Bound::time()));
+                            &s->output_every, Bound::nonNegative()));
   PetscCall(options.getReal("-monitor_every", s->monitor_every, "s",
                             "simulated time between rows of monitor.csv (0: at the outputs only); the "
                             "row is written at the first step that reaches the time, which is not "
                             "landed on exactly",
-                            &s->monitor_every, Bound::time()));
+                            &s->monitor_every, Bound::nonNegative()));
   PetscCall(options.getInt("-max_steps", s->max_steps,
                            "stop after this many steps even before -end_time (0: no limit)",
                            &s->max_steps, Bound::nonNegative()));
@@ -55,7 +55,7 @@ PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
                             "simulated time between checkpoints (0: none); each is written at the first step "
                             "after its time at which the state restarts bit-for-bit (coupled scenes: when the "
                             "pressure preconditioner is next rebuilt, see -fluid_pressure_pc_rebuild_every)",
-                            &s->checkpoint_every, Bound::time()));
+                            &s->checkpoint_every, Bound::nonNegative()));
   PetscCall(options.getInt("-checkpoint_every_steps", s->checkpoint_every_steps,
                            "steps between checkpoints (0: none), on the same terms as -checkpoint_every",
                            &s->checkpoint_every_steps, Bound::nonNegative()));

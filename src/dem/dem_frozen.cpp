@@ -19,7 +19,7 @@ PetscErrorCode DemSolver::readFrozenMechanics(OptionRegistry &options, const Dem
                                     "and gas gaps are kept as they are, and only the heat is stepped, through that "
                                     "fixed network, at its own step (-dem_frozen_conduction; for hours of heating of "
                                     "a settled bed; needs -heat). Default: never",
-                                    &at, &given, Bound::time()));
+                                    &at, &given, Bound::nonNegative()));
   if (!given && !options.helpRequested()) PetscFunctionReturn(0);
   std::string scheme;
   PetscCall(options.getChoice("-dem_frozen_conduction", "backward_euler", frozenSchemeNames(),

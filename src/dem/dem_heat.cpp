@@ -40,8 +40,9 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   };
   std::vector<PetscReal> capacity;
   PetscCall(options.getRealArray("-dem_heat_capacity", {840}, "J/(kg K)",
-                                 "specific heat capacity of the particles, one per species (840: glass)", 1, 16,
-                                 &capacity, Bound::leftOpen(0, 1e5)));
+                                 "specific heat capacity of the particles, one per species (840: glass; materials "
+                                 "up to 14.3e3, hydrogen's: larger, up to 1e9, holds a particle's temperature)",
+                                 1, 16, &capacity, Bound::leftOpen(0, 1e9)));
   PetscCall(perSpecies("-dem_heat_capacity", capacity));
   for (size_t s = 0; s < species; ++s) materials_[s].heat_capacity = capacity[capacity.size() == 1 ? 0 : s];
   std::string text = "293.15", error;
@@ -73,7 +74,7 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   std::vector<PetscReal> conductivity, real_young;
   PetscCall(options.getRealArray("-dem_conductivity", {1.0}, "W/(m K)",
                                  "thermal conductivity of the particles, one per species (1.0: glass)", 1, 16,
-                                 &conductivity, Bound::leftOpen(0, 1e4)));
+                                 &conductivity, Bound::leftOpen(0, 1e6)));
   PetscCall(perSpecies("-dem_conductivity", conductivity));
   std::vector<PetscReal> simulated;
   for (const Material &m : materials_) simulated.push_back(m.young / stiffness_scale_); // the unscaled modulus
