@@ -10,6 +10,7 @@ add_library(tsunagi_core
   option_repeats.cpp
   error.cpp
   expression.cpp
+  expression_samples.cpp
   finite_check.cpp
   heat_patches.cpp
   memory.cpp

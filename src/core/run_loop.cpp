@@ -14,17 +14,24 @@
 
 namespace tsunagi {
 
+PetscErrorCode readEndTime(OptionRegistry &options, PetscReal *end_time) {
+  PetscFunctionBeginUser;
+  *end_time = RunSettings{}.end_time;
+  PetscCall(options.getReal("-end_time", *end_time, "s", "simulated time at which the run ends", end_time,
+                            Bound::leftOpen(0, 1e8)));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode readRunSettings(OptionRegistry &options, RunSettings *s) {
   PetscFunctionBeginUser;
-  PetscCall(options.getReal("-end_time", s->end_time, "s", "simulated time at which the run ends",
-                            &s->end_time, Bound::positive()));
+  PetscCall(readEndTime(options, &s->end_time));
   PetscCall(options.getReal("-dt_max", s->dt_max, "s",
                             "largest time step the adaptive step may take (0: no cap)", &s->dt_max,
                             Bound::nonNegative()));
   PetscCall(options.getReal("-dt", s->dt_fixed, "s",
                             "fixed time step (0: adaptive from the stability limits); a fixed step "
                             "above a stability limit is refused",
-                            &s->dt_fixed, Bound::nonNegative()));
+                            &s->dt_fixed, Bound::time()));
   PetscCall(options.getReal("-output_every", s->output_every, "s",
                             "simulated time between field outputs (0: at start and end only)",
                             &s->output_every, Bound::nonNegative()));

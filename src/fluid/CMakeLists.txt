@@ -3,6 +3,7 @@ add_library(tsunagi_fluid
   mac_grid.cpp
   grid_size.cpp
   boundary.cpp
+  boundary_checks.cpp
   advection.cpp
   pressure.cpp
   viscous.cpp
