@@ -184,11 +184,11 @@ set_tests_properties(low_mach PROPERTIES PROCESSORS 2)
 tsunagi_regression(low_mach_bed low_mach_bed.py 300)
 # Fuzz findings kept as cases: particle files with a byte-order mark, in UTF-16, with control bytes.
 tsunagi_regression(fuzz_findings fuzz_findings.py 120)
-# Fuzzing, briefly (tests/fuzz/README.md): the libFuzzer harnesses of the expression parser and
-# the particle CSV reader for 20 s, then bad command lines and files for tsunagi for 60 s; any
-# crash, hang, sanitizer report, PETSc/HDF5 trace or silently accepted bad value fails it.
-# Labelled fuzz: `ctest -L fuzz` runs it, tools/run_tests.sh leaves it out (-LE fuzz).
+# Fuzzing, briefly (tests/fuzz/README.md): 200 000 inputs to each libFuzzer harness (the
+# expression parser, the particle CSV reader), then 200 bad command lines and files for
+# tsunagi, all from fixed seeds; any crash, hang, sanitizer report, PETSc/HDF5 trace or
+# silently accepted bad value fails it. Labelled fuzz: `ctest -L fuzz` runs it alone.
 add_test(NAME fuzz_brief COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_brief.sh $<TARGET_FILE:tsunagi>
-                                 ${CMAKE_BINARY_DIR}/fuzz 20 60)
-set_tests_properties(fuzz_brief PROPERTIES LABELS fuzz TIMEOUT 240 PROCESSORS 2 SKIP_RETURN_CODE 77
+                                 ${CMAKE_BINARY_DIR}/fuzz 200000 200)
+set_tests_properties(fuzz_brief PROPERTIES LABELS fuzz TIMEOUT 600 PROCESSORS 2
                      ENVIRONMENT "${TSUNAGI_TEST_ENV};PYTHON=${SYSTEM_PYTHON}")
