@@ -11,8 +11,8 @@
    asking for a bug report.
 4. Genuine blow-ups, a fixed -dt far above the stability limit with -dt_guard false: the gas
    of the lid-driven cavity (explicit viscous term, -dt 5 s against a CFL limit of 0.03 s) and
-   the heat of a frozen bed of particles (explicit conduction, -dt 1e10 s against a limit of
-   9.3e6 s). Each stops at the first step whose state is not finite, with a message that names
+   the heat of a frozen bed of particles (explicit conduction, -dt 1e4 s against a limit of
+   11 s). Each stops at the first step whose state is not finite, with a message that names
    the quantity, where (the face or particle and its position) and when; the same on 1 and 2
    ranks. The checkpoint it names is the newest in the folder and reads back (h5py), every
    output file reads back, no temporary file is left, and there is no summary.json.
@@ -57,8 +57,8 @@ REFUSED = [
     ("negative fill", [("-fluid_pressure_pc_type", "ilu"), ("-fluid_pressure_pc_factor_levels", "-2")],
      "Levels of fill"),
     ("not a logical", [("-fluid_pressure_ksp_initial_guess_nonzero", "maybe")], "maybe"),
-    ("grid beyond 32-bit indices", [("-fluid_grid", "100000,100000")],
-     "-fluid_grid 100000,100000 has 1e+10 cells: too many for this PETSc"),
+    ("grid beyond 32-bit indices", [("-fluid_grid", "30000,30000")],
+     "-fluid_grid 30000,30000 has 9e+08 cells: too many for this PETSc"),
     ("grid beyond the memory", [("-fluid_grid", "20000,20000")],
      "-fluid_grid 20000,20000 has 4e+08 cells, which take at least"),
 ]
@@ -66,10 +66,10 @@ REFUSED = [
 FROZEN_BED = [
     ("-particles", None), ("-heat", None), ("-dem_domain", "0,0,0,0.01,0.01,0.01"), ("-dem_source", "lattice"),
     ("-dem_lattice_gap", "0"), ("-dem_size_parameters", "0.001"), ("-dem_source_region", "0,0,0,0.01,0.004,0.01"),
-    ("-dem_density", "2500"), ("-dem_young", "1e7"), ("-dem_poisson", "0.3"), ("-dem_conductivity", "1"),
-    ("-dem_heat_capacity", "840"), ("-dem_initial_temperature", "300+1e6*x*x*z"),
+    ("-dem_density", "2500"), ("-dem_young", "1e7"), ("-dem_poisson", "0.3"), ("-dem_conductivity", "1000"),
+    ("-dem_heat_capacity", "0.84"), ("-dem_initial_temperature", "300+1e6*x*x*z"),
     ("-dem_freeze_mechanics_at", "0"), ("-dem_frozen_conduction", "explicit"), ("-gravity", "0,0,0"),
-    ("-dt", "1e10"), ("-dt_guard", "false"), ("-end_time", "1e13"), ("-output_every", "4e11"),
+    ("-dt", "1e4"), ("-dt_guard", "false"), ("-end_time", "1e7"), ("-output_every", "4e5"),
     ("-checkpoint_every_steps", "30")]
 CAVITY_BLOWUP = [("-options_file", CAVITY), ("-fluid_grid", "16,16"), ("-fluid_viscous", "explicit"), ("-dt", "5"),
                  ("-dt_guard", "false"), ("-end_time", "100"), ("-output_every", "5"),
