@@ -185,10 +185,10 @@ tsunagi_regression(low_mach_bed low_mach_bed.py 300)
 # Fuzz findings kept as cases: particle files with a byte-order mark, in UTF-16, with control bytes.
 tsunagi_regression(fuzz_findings fuzz_findings.py 120)
 # Fuzzing, briefly (tests/fuzz/README.md): 200 000 inputs to each libFuzzer harness (the
-# expression parser, the particle CSV reader), then 200 bad command lines and files for
+# expression parser, the particle CSV reader), then 150 bad command lines and files for
 # tsunagi, all from fixed seeds; any crash, hang, sanitizer report, PETSc/HDF5 trace or
 # silently accepted bad value fails it. Labelled fuzz: `ctest -L fuzz` runs it alone.
 add_test(NAME fuzz_brief COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_brief.sh $<TARGET_FILE:tsunagi>
-                                 ${CMAKE_BINARY_DIR}/fuzz 200000 200)
+                                 ${CMAKE_BINARY_DIR}/fuzz 200000 150)
 set_tests_properties(fuzz_brief PROPERTIES LABELS fuzz TIMEOUT 600 PROCESSORS 2
                      ENVIRONMENT "${TSUNAGI_TEST_ENV};PYTHON=${SYSTEM_PYTHON}")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: set-up, build, then every CTest test (unit, MPI at 1/2/3 ranks,
-# regression cases). Long validations and benchmarks are separate (see README); so is the
-# fuzz_brief test (label fuzz: `ctest --test-dir build -L fuzz`, see tests/fuzz/README.md).
+# regression cases, a brief fixed-seed fuzz run). Long validations, benchmarks and long fuzz
+# runs are separate (see README and tests/fuzz/README.md).
 #   tools/run_tests.sh              the suite, in build/
 #   tools/run_tests.sh --sanitize   the unit, MPI and short regression tests built with
 #                                   AddressSanitizer + UndefinedBehaviorSanitizer, in build-sanitize/
@@ -10,7 +10,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/setup.sh"
 . "$root/tools/mpi_env.sh"
 if [ "${1:-}" != "--sanitize" ]; then
-  ctest --test-dir "$root/build" --output-on-failure -j2 --timeout 900 -LE fuzz
+  ctest --test-dir "$root/build" --output-on-failure -j2 --timeout 900
   exit
 fi
 build=$root/build-sanitize
