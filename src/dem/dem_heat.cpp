@@ -41,8 +41,9 @@ PetscErrorCode DemSolver::readThermalParameters(OptionRegistry &options, const D
   std::vector<PetscReal> capacity;
   PetscCall(options.getRealArray("-dem_heat_capacity", {840}, "J/(kg K)",
                                  "specific heat capacity of the particles, one per species (840: glass; materials "
-                                 "up to 14.3e3, hydrogen's: larger, up to 1e9, holds a particle's temperature)",
-                                 1, 16, &capacity, Bound::leftOpen(0, 1e9)));
+                                 "up to 14.3e3, hydrogen's: larger, up to 1e9, holds a particle's temperature; smaller, down to 1e-3, "
+                                 "makes a particle follow its surroundings)",
+                                 1, 16, &capacity, Bound::closed(1e-3, 1e9)));
   PetscCall(perSpecies("-dem_heat_capacity", capacity));
   for (size_t s = 0; s < species; ++s) materials_[s].heat_capacity = capacity[capacity.size() == 1 ? 0 : s];
   std::string text = "293.15", error;

@@ -21,8 +21,9 @@ PetscErrorCode readGasTemperature(OptionRegistry &options, const MacGrid &grid, 
   PetscFunctionBeginUser;
   GasThermalParameters &p = *thermal;
   PetscCall(options.getReal("-fluid_heat_capacity", p.heat_capacity, "J/(kg K)",
-                            "specific heat capacity of the gas at constant pressure", &p.heat_capacity,
-                            Bound::leftOpen(0, 1e5)));
+                            "specific heat capacity of the gas at constant pressure, in [10, 1e5] (radon's is "
+                            "94, hydrogen's 14.3e3; a smaller one would make the gas's thermal time step vanish)",
+                            &p.heat_capacity, Bound::closed(10, 1e5)));
   PetscCall(options.getReal("-fluid_conductivity", p.conductivity, "W/(m K)", "thermal conductivity of the gas",
                             &p.conductivity, Bound::closed(0, 1e4)));
   double initial = 293.15;
