@@ -87,6 +87,31 @@ std::string textProblem(const std::string &bytes) {
   return "";
 }
 
+std::string messageText(const std::string &text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = (unsigned char)text[i];
+    const size_t n = c < 0x20 || c == 0x7F ? 0 : utf8Length(text, i);
+    if (n > 0) {
+      out.append(text, i, n);
+      i += n;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::string excerpt(const std::string &text) {
+  size_t end = 0;
+  for (int characters = 0; end < text.size() && characters < 40; ++characters)
+    end += std::max<size_t>(1, utf8Length(text, end));
+  return text.substr(0, end) + (end < text.size() ? "..." : "");
+}
+
 bool isOptionName(const std::string &word) {
   if (word.size() < 2 || word[0] != '-') return false;
   const size_t start = word[1] == '-' ? 1 : 0;
@@ -130,7 +155,7 @@ public:
 private:
   bool failed() const { return !result.error.empty(); }
   void fail(const std::string &message) {
-    if (!failed()) result.error = message;
+    if (!failed()) result.error = messageText(message);
   }
   void textFile(const std::string &path, const std::string &bytes);
   std::string chainTo(const std::string &path) const;
@@ -268,7 +293,7 @@ void Scanner::textFile(const std::string &path, const std::string &bytes) {
       continue;
     }
     if (!isOptionName(w[0]))
-      return fail("options file " + where + " starts with '" + w[0].substr(0, 40) + (w[0].size() > 40 ? "..." : "") +
+      return fail("options file " + where + " starts with '" + excerpt(w[0]) +
                   "', not an option name: each line is '-name value' (a comment starts with '#')");
     const auto second = std::find_if(w.begin() + 1, w.end(), isOptionName);
     if (second != w.end())

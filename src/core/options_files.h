@@ -59,5 +59,12 @@ bool isOptionName(const std::string &word);
 // The words of one line of an options file as PETSc splits it: at blanks, a word that
 // starts with '"' running to the next '"' (without the quotes). Comments already removed.
 std::vector<std::string> optionsFileWords(const std::string &line);
+// `text` as one line of a message: control bytes (a newline too) and bytes that are not UTF-8
+// written as \xNN. Every refusal above passes through it: a message quotes what a file, a
+// YAML escape or the command line gave.
+std::string messageText(const std::string &text);
+// The first 40 characters of `text` for a message (a multi-byte character is never cut),
+// "..." after it if there was more.
+std::string excerpt(const std::string &text);
 
 } // namespace tsunagi

@@ -34,7 +34,7 @@ private:
   std::string optionName() const; // of a value in the innermost mapping, "" if none
   bool keyNext() const { return !open_.empty() && open_.back().mapping && open_.back().expect_key; }
   void fail(const std::string &message) {
-    if (problem_.empty()) problem_ = "line " + std::to_string(line_) + ": " + message;
+    if (problem_.empty()) problem_ = messageText("line " + std::to_string(line_) + ": " + message);
   }
 
   std::vector<Node> open_;
@@ -74,7 +74,7 @@ void YamlCheck::event(const yaml_event_t &e) {
     const std::string value((const char *)e.data.scalar.value, e.data.scalar.length);
     const std::string tag = e.data.scalar.tag ? (const char *)e.data.scalar.tag : "";
     if (open_.empty() && !value.empty())
-      return fail("the top level is '" + value.substr(0, 40) + "', not a mapping of option names to values");
+      return fail("the top level is '" + excerpt(value) + "', not a mapping of option names to values");
     if (keyNext())
       open_.back().key = value;
     else
@@ -142,7 +142,7 @@ void YamlCheck::scalarValue(const std::string &value, const std::string &tag) {
   if (!parent.mapping) {
     parent.values += (parent.values.empty() || value.empty() ? "" : ",") + value;
   } else if (parent.key == "<<") {
-    fail("the merge key << takes a mapping or a list of mappings, not '" + value.substr(0, 40) + "'");
+    fail("the merge key << takes a mapping or a list of mappings, not '" + excerpt(value) + "'");
   } else if (parent.key.compare(0, 2, "$$") == 0) {
     if (tag.size() >= 8 && tag.compare(tag.size() - 8, 8, "!include") == 0) items_->push_back({"", value, line_});
   } else if (!optionName().empty()) {

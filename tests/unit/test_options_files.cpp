@@ -172,6 +172,25 @@ TEST_CASE("yamlProblem: nesting, aliases, shape, includes", "[unit]") {
   CHECK(has(yamlProblem("a:\n  <<: 1\n", &includes), "merge key"));
 }
 
+// Found by fuzz_options_files: a refusal quoted a YAML scalar's tab, newline or escaped control
+// byte raw, and cut a quoted word inside a UTF-8 character.
+TEST_CASE("refusals are one line of UTF-8 text without control bytes", "[unit]") {
+  CHECK(messageText("a\tb\nc\xff\xC3\xA9") == "a\\x09b\\x0Ac\\xFF\xC3\xA9");
+  CHECK(excerpt(std::string(45, 'x')) == std::string(40, 'x') + "...");
+  std::string accents;
+  for (int k = 0; k < 45; ++k) accents += "\xC3\xA9";
+  CHECK(excerpt(accents) == accents.substr(0, 80) + "...");
+  std::vector<YamlItem> items;
+  const std::string top = yamlProblem("\"a\\tb\\nc\\x01\"\n", &items);
+  CHECK(has(top, "the top level is 'a\\x09b\\x0Ac\\x01'"));
+  CHECK(has(yamlProblem("a:\n  <<: \"\\e[1m\"\n", &items), "not '\\x1B[1m'"));
+  Folder f;
+  const std::string error = scan({"-options_file", f.write("w.opts", accents + " 1\n")}).error;
+  CHECK(has(error, "starts with '" + accents.substr(0, 80) + "...'"));
+  CHECK(textProblem(error) == "");
+  CHECK(has(scan({}, "-options_file a\x01\xff").error, "options file 'a\\x01\\xFF'"));
+}
+
 TEST_CASE("yamlProblem: the options and includes, in PETSc's order and names", "[unit]") {
   std::vector<YamlItem> items;
   REQUIRE(yamlProblem("max_steps: 1\n$$i: !include more.yaml\nfluid:\n  grid: [16, 8]\n  les:\n    cs: 0.1\n"
