@@ -342,8 +342,8 @@ OptionsScan scanStartupOptions(const std::vector<std::string> &args, const std::
   for (const OptionGiven &g : scan.result.given) {
     names.insert(g.name);
     if ((int)names.size() > kMaxOptions && scan.result.error.empty())
-      scan.result.error = "more than " + std::to_string(kMaxOptions) + " different options (the next: " + g.name +
-                          ", " + g.source + "); PETSc holds at most 512";
+      scan.result.error = messageText("more than " + std::to_string(kMaxOptions) + " different options (the next: " +
+                                      g.name + ", " + g.source + "); PETSc holds at most 512");
   }
   return scan.result;
 }

@@ -189,6 +189,9 @@ TEST_CASE("refusals are one line of UTF-8 text without control bytes", "[unit]")
   CHECK(has(error, "starts with '" + accents.substr(0, 80) + "...'"));
   CHECK(textProblem(error) == "");
   CHECK(has(scan({}, "-options_file a\x01\xff").error, "options file 'a\\x01\\xFF'"));
+  std::string many;
+  for (int k = 0; k < kMaxOptions; ++k) many += "o" + std::to_string(k) + ": 1\n";
+  CHECK(has(scan({"-options_file", f.write("m.yaml", many + "\"\\e\": 1\n")}).error, "(the next: -\\x1B,"));
 }
 
 TEST_CASE("yamlProblem: the options and includes, in PETSc's order and names", "[unit]") {
