@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A brief fuzz run (the CTest test fuzz_brief): each in-process harness for HARNESS_RUNS
-# inputs (default 200000, the two side by side), then the process fuzzer for PROCESS_RUNS
+# inputs (default 200000, all side by side), then the process fuzzer for PROCESS_RUNS
 # inputs (default 200) on 2 workers. Counts, not seconds, and fixed seeds: the same inputs
 # on every machine, so a finding here is reproducible and the test fails the same way
 # everywhere. Fails on any finding; the process fuzzer's table is in WORK/process.
@@ -18,7 +18,7 @@ rm -rf "$work" && mkdir -p "$work"
 "$here/build.sh" "$work/bin" || exit 1
 failed=0
 pids=()
-names=(expression particle_csv)
+names=(expression particle_csv options_files checkpoint_checks)
 for name in "${names[@]}"; do
   mkdir -p "$work/corpus_$name" "$work/artifacts_$name"
   "$work/bin/fuzz_$name" "$work/corpus_$name" "$here/corpus/$name" -runs="$harness_runs" -seed=1 \
