@@ -8,8 +8,11 @@ mutation gave an edge value).
 """
 import copy
 import glob
+import json
 import os
 import re
+import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -257,11 +260,10 @@ def mutate_csv(data, rng, case):
 def mutate_checkpoint(data, rng, case):
     kind = rng.choice(["flip", "truncate", "counts", "counts", "value", "delete", "attribute", "shorten"])
     if kind not in ("flip", "truncate"):
-        try:
-            return edit_checkpoint(data, rng, case, kind)
-        except (OSError, RuntimeError, KeyError, ValueError):  # an earlier flip or truncation
-            # left no HDF5 file that h5py can edit
-            kind = "flip"
+        edited = edit_checkpoint_isolated(data, rng, case, kind)
+        if edited is not None:
+            return edited
+        kind = "flip"  # an earlier flip or truncation left no HDF5 file that h5py can edit
     if kind == "flip":
         b = bytearray(data)
         for _ in range(rng.randint(1, 8)):
@@ -273,6 +275,35 @@ def mutate_checkpoint(data, rng, case):
         case["mutations"].append("ck.h5: truncated")
         case["touched"].append("ck.h5:truncate")
         return data[:rng.randrange(len(data))]
+
+
+def edit_checkpoint_isolated(data, rng, case, kind):
+    """edit_checkpoint in a child process: HDF5 can crash on a damaged file, and must not take
+    the fuzzer with it. None if the child could not edit the file."""
+    seed = rng.getrandbits(63)
+    child = subprocess.run([sys.executable, os.path.abspath(__file__), "--edit-checkpoint", kind, str(seed)],
+                           input=data, capture_output=True)
+    if child.returncode != 0:
+        return None
+    note = json.loads(child.stderr.decode().strip().splitlines()[-1])
+    case["mutations"] += note["mutations"]
+    case["touched"] += note["touched"]
+    case["edge"] = True
+    return child.stdout
+
+
+def edit_checkpoint_main(kind, seed):
+    """The child's side: the checkpoint on stdin, the edited one on stdout, what was done as
+    a JSON line on stderr; exit status 1 if h5py cannot edit it."""
+    import random
+    case = {"mutations": [], "touched": [], "edge": False}
+    try:
+        data = edit_checkpoint(sys.stdin.buffer.read(), random.Random(seed), case, kind)
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError):
+        return 1
+    sys.stdout.buffer.write(data)
+    sys.stderr.write(json.dumps({"mutations": case["mutations"], "touched": case["touched"]}) + "\n")
+    return 0
 
 
 def edit_checkpoint(data, rng, case, kind):
@@ -395,3 +426,7 @@ def non_finite_in_last_h5(out):
 
 
 KNOWN_OPTIONS = known_options()
+
+
+if __name__ == "__main__" and len(sys.argv) == 4 and sys.argv[1] == "--edit-checkpoint":
+    sys.exit(edit_checkpoint_main(sys.argv[2], int(sys.argv[3])))
