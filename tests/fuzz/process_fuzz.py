@@ -302,6 +302,9 @@ def main():
                     continue
                 sig = signature(case, cls, message)
                 known = findings.get(sig)
+                if known is None:  # said at once: a long run's report comes only at its end
+                    print("process fuzz: new %s (seed %s, %s): %s" % (cls, case["seed"], ", ".join(case["touched"]),
+                                                                    message[:160]), flush=True)
                 if known is None or fuzz_inputs.size(case) < fuzz_inputs.size(known["case"]):
                     findings[sig] = {"class": cls, "message": message, "case": case, "outcome": outcome,
                                      "count": (known or {"count": 0})["count"]}
