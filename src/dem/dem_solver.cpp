@@ -81,9 +81,9 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   // Denser than any material (osmium: 22.6e3) so that a species can stand for an immovable
   // body, e.g. 1000 times the others'.
   PetscCall(options.getRealArray("-dem_density", {2500}, "kg/m^3",
-                                 "particle density, one per species (materials up to 22.6e3; up to 1e8 for a body "
-                                 "that stands for an immovable one)",
-                                 1, 16, &density, Bound::leftOpen(0, 1e8)));
+                                 "particle density, one per species, in [1, 1e8] (silica aerogel's is 1-3, materials "
+                                 "up to 22.6e3; up to 1e8 for a body that stands for an immovable one)",
+                                 1, 16, &density, Bound::closed(1, 1e8)));
   PetscCall(options.getRealArray("-dem_young", {5e6}, "Pa", "Young's modulus of the particles, one per species", 1,
                                  16, &young, Bound::modulus()));
   PetscCall(options.getRealArray("-dem_poisson", {0.45}, "", "Poisson's ratio of the particles, one per species", 1,

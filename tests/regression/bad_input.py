@@ -164,6 +164,8 @@ CASES = [
     ("cells along an axis beyond the cap", ["-fluid_grid", "200000,2"], "-fluid_grid = 200000 is out of range: it must be in [1, 100000]"),
     ("inlet faster than 1e4 m/s", ["-fluid_bc_xlo", "inlet", "-fluid_bc_xhi", "outlet", "-fluid_bc_xlo_velocity", "2e4,0,0"],
      "-fluid_bc_xlo_velocity = 20000 is out of range: it must be in [-10000, 10000] m/s"),
+    ("particles: density of 4.9e-324", ["-particles", "-dem_density", "4.9e-324"],
+     "-dem_density = 4.94066e-324 is out of range: it must be in [1, 1e+08] kg/m^3"),
     ("heat: gas heat capacity of 4.9e-324", ["-heat", "-fluid_heat_capacity", "4.9e-324"],
      "-fluid_heat_capacity = 4.94066e-324 is out of range: it must be in [10, 100000] J/(kg K)"),
     ("heat: particle heat capacity of 1e-6", ["-particles", "-heat", "-dem_heat_capacity", "1e-6"],
@@ -177,7 +179,7 @@ CASES = [
     ("particles: Young's modulus above diamond's", ["-particles", "-dem_young", "1e14"],
      "-dem_young = 1e+14 is out of range: it must be in (0, 1e+13] Pa"),
     ("particles: density of 1e10 kg/m^3", ["-particles", "-dem_density", "1e10"],
-     "-dem_density = 1e+10 is out of range: it must be in (0, 1e+08] kg/m^3"),
+     "-dem_density = 1e+10 is out of range: it must be in [1, 1e+08] kg/m^3"),
     ("particles: gravity of 1e5 g", ["-particles", "-gravity", "0,-1e6,0"], "-gravity = -1e+06 is out of range"),
     # Expressions are evaluated where and when they are used, at set-up.
     ("initial velocity expression NaN", ["-fluid_initial_v", "sqrt(-1)"],
