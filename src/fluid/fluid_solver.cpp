@@ -82,14 +82,15 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
   if (eos_.ideal_gas) p.density = eos_.densityAt(eos_.reference_pressure, eos_.initial_temperature);
   else
     PetscCall(options.getReal("-fluid_density", p.density, "kg/m^3",
-                              "gas density (constant equation of state; air: 1.2; at most 1e5, above any material's)",
-                              &p.density, Bound::density()));
+                              "gas density (constant equation of state; air: 1.2; in [1e-6, 1e5]: a rarefied gas to "
+                              "above any material's)",
+                              &p.density, Bound::closed(1e-6, 1e5)));
   PetscCall(options.getReal("-fluid_viscosity", p.viscosity, "Pa s",
                             "dynamic viscosity of the gas (air: 1.8e-5; at most 1e3, a paste's: more is a unit "
                             "mistake)",
                             &p.viscosity, Bound::viscosity()));
   PetscCall(options.getReal("-fluid_cfl", p.cfl, "", "advective Courant number of the adaptive time step",
-                            &p.cfl, Bound::leftOpen(0, 1)));
+                            &p.cfl, Bound::closed(1e-3, 1)));
   std::string viscous;
   PetscCall(options.getChoice("-fluid_viscous", "explicit", {"explicit", "implicit"},
                               "time integration of the viscous term", &viscous));

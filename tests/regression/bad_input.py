@@ -46,6 +46,8 @@ CASES = [
     ("time step above the CFL limit", ["-fluid_bc_yhi", "moving", "-fluid_bc_yhi_velocity", "1,0,0",
                                        "-dt", "1"], "above the CFL limit"),
     ("cfl out of range", ["-fluid_cfl", "1.5"], "-fluid_cfl = 1.5 is out of range"),
+    ("cfl of 4.9e-324", ["-fluid_cfl", "4.9e-324"], "-fluid_cfl = 4.94066e-324 is out of range: it must be in [0.001, 1]"),
+    ("gas density of 4.9e-324", ["-fluid_density", "4.9e-324"], "it must be in [1e-06, 100000] kg/m^3"),
     # An option without its value would otherwise run its default in silence (PETSc reads a bare
     # number option as not given), even over an earlier value of the same option.
     ("bare number after a value", ["-fluid_viscosity", "0.01", "-fluid_viscosity"],
@@ -157,7 +159,7 @@ CASES = [
      "-dem_skin = 1 m is more than the largest particle diameter, 0.002 m: give at most 0.002 m"),
     ("huge viscosity", ["-fluid_viscosity", "1e30"], "-fluid_viscosity = 1e+30 is out of range: it must be in [0, 1000] Pa s"),
     ("density beyond any material", ["-fluid_density", "1e40"],
-     "-fluid_density = 1e+40 is out of range: it must be in (0, 100000] kg/m^3"),
+     "-fluid_density = 1e+40 is out of range: it must be in [1e-06, 100000] kg/m^3"),
     ("box of 1e300 m", ["-fluid_extent", "1e300,1e300"], "-fluid_extent = 1e+300 is out of range: it must be in [1e-09, 10000] m"),
     ("cells 1e4 times longer than wide", ["-fluid_extent", "1,0.0001"], "an aspect ratio of 1e+04: it must be at most 1000"),
     ("more cells than a run can index", ["-fluid_grid", "100000,100000"], "gives 1e+10 gas cells, more than the 1e+09"),
