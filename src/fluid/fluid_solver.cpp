@@ -34,25 +34,6 @@ FluidSolver::~FluidSolver() {
 
 // Refuses a grid too large to index or with cells too elongated for the solvers: the pressure
 // and viscous stencils are tested on cells up to a few times longer than wide.
-PetscErrorCode FluidSolver::checkGridShape(const GridSpec &spec) const {
-  constexpr double kMaxCells = 1e9, kMaxAspect = 1000;
-  PetscFunctionBeginUser;
-  double total = 1, h_min = INFINITY, h_max = 0;
-  for (int a = 0; a < spec.dim; ++a) {
-    total *= (double)spec.cells[a];
-    const double h = spec.extent[a] / (double)spec.cells[a];
-    h_min = std::min(h_min, h), h_max = std::max(h_max, h);
-  }
-  PetscCheck(total <= kMaxCells, comm_, PETSC_ERR_USER_INPUT,
-             "-fluid_grid gives %.4g gas cells, more than the %.0e a run can index: use fewer cells", total,
-             kMaxCells);
-  PetscCheck(h_max <= kMaxAspect * h_min, comm_, PETSC_ERR_USER_INPUT,
-             "-fluid_extent / -fluid_grid give cells %.4g m long and %.4g m wide, an aspect ratio of %.4g: it must be "
-             "at most %s; give the long axis more cells or the short one fewer",
-             h_max, h_min, h_max / h_min, formatReal(kMaxAspect).c_str());
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *spec) {
   PetscFunctionBeginUser;
   std::vector<PetscInt> cells;
@@ -75,7 +56,7 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
     spec->extent[a] = extent[a];
     spec->origin[a] = origin[a];
   }
-  PetscCall(checkGridShape(*spec));
+  PetscCall(checkGridSize(comm_, *spec));
   FluidParameters &p = params_;
   PetscCall(readEquationOfState(options, comm_, &eos_));
   // The ideal gas's reference density (its mass weight's unit) is its initial density.
@@ -152,7 +133,6 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   comm_ = comm;
   GridSpec spec;
   PetscCall(readParameters(options, &spec));
-  PetscCall(checkGridSize(comm, spec));
   PetscCall(grid_.create(comm, spec));
   for (int s = 0; s < 6; ++s) fixes_normal_[s] = bc_.sides[s].fixesNormalVelocity();
 

@@ -198,7 +198,6 @@ public:
 
 private:
   PetscErrorCode readParameters(OptionRegistry &options, GridSpec *spec);
-  PetscErrorCode checkGridShape(const GridSpec &spec) const;
   PetscErrorCode setInitialState();
   PetscErrorCode updateVelocityGhosts(Vec global[3], double time);
   // One Heun stage: u = P[base + dt_eff T(local_)], boundary values at time_new.

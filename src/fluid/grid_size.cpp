@@ -1,5 +1,9 @@
 #include "fluid/grid_size.h"
 
+#include "core/options.h"
+
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <unistd.h>
 
@@ -31,12 +35,23 @@ PetscErrorCode ranksOnMachine(MPI_Comm comm, PetscMPIInt *ranks) {
 } // namespace
 
 PetscErrorCode checkGridSize(MPI_Comm comm, const GridSpec &spec) {
+  constexpr double kMaxCells = 1e9, kMaxAspect = 1000;
   PetscFunctionBeginUser;
   double cells = 1, points = 1; // points: cells with the faces past the last cell
+  double h_min = INFINITY, h_max = 0;
   for (int a = 0; a < spec.dim; ++a) {
     cells *= (double)spec.cells[(size_t)a];
     points *= (double)spec.cells[(size_t)a] + 1;
+    const double h = spec.extent[(size_t)a] / (double)spec.cells[(size_t)a];
+    h_min = std::min(h_min, h), h_max = std::max(h_max, h);
   }
+  PetscCheck(cells <= kMaxCells, comm, PETSC_ERR_USER_INPUT,
+             "-fluid_grid gives %.4g gas cells, more than the %.0e a run can index: use fewer cells", cells,
+             kMaxCells);
+  PetscCheck(h_max <= kMaxAspect * h_min, comm, PETSC_ERR_USER_INPUT,
+             "-fluid_extent / -fluid_grid give cells %.4g m long and %.4g m wide, an aspect ratio of %.4g: it must be "
+             "at most %s; give the long axis more cells or the short one fewer",
+             h_max, h_min, h_max / h_min, formatReal(kMaxAspect).c_str());
   const int per_cell = 2 * spec.dim + 1;
   const double most_points = (double)PETSC_MAX_INT / per_cell;
   PetscCheck(points <= most_points, comm, PETSC_ERR_USER_INPUT,

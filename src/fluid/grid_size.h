@@ -1,6 +1,7 @@
 #pragma once
-// Refuses a gas grid too large to be made, before PETSc tries: one whose index counts do not
-// fit PetscInt, or whose data would not fit in this machine's memory.
+// Refuses a gas grid that should not be made, before PETSc tries: more than 1e9 cells, cells
+// more than 1000 times longer than wide, index counts that do not fit PetscInt, or data that
+// would not fit in this machine's memory.
 #include "fluid/mac_grid.h"
 
 namespace tsunagi::fluid {
@@ -11,10 +12,10 @@ namespace tsunagi::fluid {
 // does not fit is refused.
 constexpr double kMinBytesPerCell = 1000;
 
-// Collective. Refuses (PETSC_ERR_USER_INPUT, naming -fluid_grid, the count and the limit) a
-// grid whose largest PETSc count, the pressure matrix's (2 dim + 1) entries per cell (faces
-// included), exceeds PetscInt, or whose kMinBytesPerCell per cell on the ranks of one machine
-// exceeds that machine's physical memory.
+// Collective. Refuses (PETSC_ERR_USER_INPUT, naming -fluid_grid, the count and the limit) the
+// shapes above: a grid whose largest PETSc count, the pressure matrix's (2 dim + 1) entries per
+// cell (faces included), exceeds PetscInt, or whose kMinBytesPerCell per cell on the ranks of
+// one machine exceeds that machine's physical memory.
 PetscErrorCode checkGridSize(MPI_Comm comm, const GridSpec &spec);
 
 } // namespace tsunagi::fluid
