@@ -8,7 +8,7 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_neighbor_list.cpp unit/test_projection_kernels.cpp unit/test_drag.cpp
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
                           unit/test_liquid_bridge.cpp unit/test_walls.cpp
-                          unit/test_tangential_linear.cpp unit/test_gas_gap.cpp
+                          unit/test_tangential_linear.cpp unit/test_tangential_mindlin.cpp unit/test_gas_gap.cpp
                           unit/test_checkpoint_checks.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
@@ -125,6 +125,11 @@ tsunagi_regression(coupled_drying coupled_drying.py 300)
 tsunagi_regression(heat_examples heat_examples.py 300)
 set_tests_properties(heat_examples PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_chung_ooi dem_chung_ooi.py 600)
+# The sticking regime of Chung & Ooi's tests 5, 6 and 8 for each Mindlin law: against the FEM
+# curve (mindlin_deresiewicz) and each law's own reference integrator; passivity.
+tsunagi_regression(dem_chung_ooi_sticking dem_chung_ooi_sticking.py 600)
+# The batched and the scalar pair kernel agree for every combination of contact models.
+tsunagi_regression(dem_pair_kernels dem_pair_kernels.py 600)
 # The linear spring with friction: no-slip and sliding impacts on a wall and of a pair (both kernels),
 # the DEM step of a stiff tangential spring, an incline.
 tsunagi_regression(dem_linear_friction dem_linear_friction.py 300)

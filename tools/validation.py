@@ -85,6 +85,11 @@ CASES = [
          reference="Chung & Ooi (2011) tests 4-8: impulse theory of oblique and spinning impacts, Hertz",
          headline=["max |v_t' - (v_t - mu(1+e)v_n)|"],
          size="fixed in the script"),
+    dict(name="dem_chung_ooi_sticking", script="dem_chung_ooi_sticking.py", args=[],
+         reference="Chung & Ooi (2011) tests 5, 6, 8 where contacts stick: FEM curve of test 5 (digitised), "
+                   "Mindlin-Deresiewicz theory, each Mindlin law's own equations; passivity",
+         headline=["RMS spin - FEM", "passivity [mindlin]"],
+         size="fixed in the script"),
     dict(name="dem_walls", script="dem_walls.py", args=[],
          reference="incline (stick/slide), box faces and edges, Hertz contact time against a wall, EPSD rolling",
          headline=["wall of glass", "incline"],

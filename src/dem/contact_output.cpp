@@ -203,8 +203,8 @@ template <class NormalLaw> void DemSolver::recordContacts(const NormalLaw &law, 
         const double lever_p = hot[kHot * p + kHotR] - 0.5 * overlap, lever_o = hot[kHot * o + kHotR] - 0.5 * overlap;
         completeRecord(&hot[kHot * p + kHotX], overlap, f - attraction, lever_p, &r);
         if (tangential_) {
-          double spring[3], f_o[3];
-          std::copy_n(&springs[(size_t)(W * q)], 3, spring);
+          double spring[kMaxTangentialState], f_o[3];
+          std::copy_n(&springs[(size_t)(W * q)], tangentialStateSize(*tangential_), spring);
           r.sliding = tangentialForce(pair, p, o, spring, r.normal, overlap, lever_p, lever_o,
                                       f + friction_restore_ * attraction, contact_output_->dt(), nullptr, f_o);
           for (int c = 0; c < 3; ++c) r.tangential_force[c] = -f_o[c];
@@ -238,8 +238,8 @@ void DemSolver::recordWallContacts(const NormalLaw &law, const std::vector<Shape
         completeRecord(&hot_[kHot * p + kHotX], overlap, contact.f_net, lever, &r);
         for (int k = 0; k < 3; ++k) r.ends[3 + k] = r.point[k];
         if (tangential_) {
-          double spring[3], f_o[3];
-          std::copy_n(&springs[(size_t)W * c], 3, spring);
+          double spring[kMaxTangentialState], f_o[3];
+          std::copy_n(&springs[(size_t)W * c], tangentialStateSize(*tangential_), spring);
           r.sliding = tangentialForce(contact.pair, p, -1, spring, r.normal, overlap, lever, 0.0, contact.f_friction,
                                       contact_output_->dt(), Shape::moves ? contact.motion : nullptr, f_o);
           for (int k = 0; k < 3; ++k) r.tangential_force[k] = -f_o[k];

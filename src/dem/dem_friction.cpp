@@ -17,42 +17,40 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
   // (restitution, head-on impacts) are frictionless.
   std::string name;
   PetscCall(options.getChoice("-dem_contact_tangential", normal == "hertz" ? "mindlin" : "none", choices,
-                              "tangential contact law (friction): mindlin, Mindlin's spring k_t = 8 G* sqrt(R* delta) "
-                              "with a Coulomb limit (Hertz only; default with Hertz); linear, a spring k_t = "
-                              "-dem_tangential_stiffness_ratio x k_n with a Coulomb limit (linear springs only; "
-                              "give it: with -dem_contact_normal linear the default is none); none, frictionless",
+                              "tangential contact law (friction): mindlin, Mindlin's stiffness k_t = 8 G* sqrt(R* "
+                              "delta) in incremental form, dF = -k_t v_t dt, F scaled by k_t/k_t,old while the "
+                              "overlap shrinks (Thornton et al. 2013), Coulomb limit (Hertz only; default with "
+                              "Hertz); mindlin_total, the total spring F = -k_t xi (LIGGGHTS tangential history, "
+                              "EDEM Hertz-Mindlin, LAMMPS mindlin; can return more energy than it took); "
+                              "mindlin_deresiewicz, Mindlin-Deresiewicz micro-slip by dimensionality reduction "
+                              "(-dem_tangential_slots springs per contact; matches elastic theory and FEM where "
+                              "contacts stick; scalar contact loop, 3 x slots + 2 reals per contact); linear, a "
+                              "spring k_t = -dem_tangential_stiffness_ratio x k_n with a Coulomb limit (linear "
+                              "springs only; give it: with -dem_contact_normal linear the default is none); none, "
+                              "frictionless",
                               &name));
   const bool help = options.helpRequested();
   if (name == "none" && !help) {
     // Friction asked for without a law: say what is missing, not just "unused option".
-    for (const char *option :
-         {"-dem_friction", "-dem_wall_friction", "-dem_tangential_restitution", "-dem_tangential_stiffness_ratio"}) {
+    std::vector<std::string> friction_options = {"-dem_wall_friction"};
+    for (const std::string &model : tangentialModelNames())
+      for (const ModelOption<TangentialParameters> &option : tangentialModelOptions(model))
+        friction_options.push_back(option.name);
+    for (const std::string &option : friction_options) {
       PetscBool given;
-      PetscCall(PetscOptionsHasName(nullptr, nullptr, option, &given));
+      PetscCall(PetscOptionsHasName(nullptr, nullptr, option.c_str(), &given));
       PetscCheck(!given, comm_, PETSC_ERR_USER_INPUT,
                  "%s is given, but the contacts have no tangential law (-dem_contact_tangential none%s): add "
                  "-dem_contact_tangential %s",
-                 option, normal == "linear" ? ", the default with -dem_contact_normal linear" : "",
+                 option.c_str(), normal == "linear" ? ", the default with -dem_contact_normal linear" : "",
                  normal == "linear" ? "linear" : "mindlin");
     }
     PetscFunctionReturn(0);
   }
+  // The chosen model's options (every model's with -help).
   TangentialParameters parameters;
-  PetscCall(options.getReal("-dem_friction", parameters.friction, "",
-                            "Coulomb friction coefficient of sliding contacts (real materials 0-2; up to 1e4 for a "
-                            "no-slip limit, e.g. 1000)",
-                            &parameters.friction, Bound::closed(0, 1e4)));
-  PetscCall(options.getReal("-dem_tangential_restitution", parameters.restitution, "",
-                            "restitution of the tangential dashpot (1: none). mindlin: the Hertz-Mindlin dashpot "
-                            "(EDEM and LIGGGHTS use the normal e); linear: gamma_t = 2 zeta sqrt(m* k_t), zeta from "
-                            "e_t as the linear dashpot's",
-                            &parameters.restitution, Bound::leftOpen(0, 1)));
-  if (name == "linear" || help)
-    PetscCall(options.getReal("-dem_tangential_stiffness_ratio", parameters.stiffness_ratio, "",
-                              "k_t/k_n of -dem_contact_tangential linear (default 2/7, MFiX's and LAMMPS' for Kt "
-                              "NULL: the stuck contact point then oscillates at the normal frequency; LIGGGHTS' "
-                              "hooke uses 1). Above 2/7 the DEM step shrinks by sqrt(3.5 k_t/k_n)",
-                              &parameters.stiffness_ratio, Bound::leftOpen(0, 10)));
+  for (const std::string &model : tangentialModelNames())
+    if (model == name || help) PetscCall(readModelOptions(options, tangentialModelOptions(model), &parameters));
   // Walls are often of another material than the particles (a glass or perspex front of a
   // pseudo-2D bed, a steel drum): their own Coulomb coefficient, the rest of the law the same.
   double wall_friction = parameters.friction;
@@ -69,10 +67,7 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
   model = createTangentialContact(name, parameters, *contact_, normal, &message);
   PetscCheck(model, comm_, PETSC_ERR_USER_INPUT, "-dem_wall_friction: %s", message.c_str());
   wall_tangential_ = std::make_unique<TangentialModel>(*model);
-  // The stuck contact point oscillates at sqrt(k_t/m_t), m_t = (2/7) m* for solid spheres:
-  // sqrt(3.5 k_t/k_n) times the linear normal spring's frequency.
-  if (const LinearSpringCoulomb *linear = std::get_if<LinearSpringCoulomb>(tangential_.get()))
-    tangential_speedup_ = std::max(1.0, std::sqrt(3.5 * linear->stiffnessRatio()));
+  tangential_speedup_ = tangentialStepSpeedup(*tangential_);
   PetscFunctionReturn(0);
 }
 

@@ -282,10 +282,10 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
       if (rolling == "epsd") epsd_rolling_ = std::make_unique<ElasticPlasticRolling>(*r);
     }
   }
-  // Per-contact state: the tangential spring (3 reals), then the rolling spring (3), then
-  // the liquid bridge's volume (1; kept while the bridge spans a gap).
-  history_width_ = (tangential_ ? 3 : 0) + (epsd_rolling_ ? 3 : 0);
-  rolling_offset_ = tangential_ ? 3 : 0;
+  // Per-contact state: the tangential law's (its stateSize()), then the rolling spring (3),
+  // then the liquid bridge's volume (1; kept while the bridge spans a gap).
+  rolling_offset_ = tangential_ ? tangentialStateSize(*tangential_) : 0;
+  history_width_ = rolling_offset_ + (epsd_rolling_ ? 3 : 0);
   bridge_offset_ = history_width_;
   if (bridge_) history_width_ += 1;
   if (history_width_ > 0 || options.helpRequested())
@@ -310,7 +310,8 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   PetscCall(options.getChoice("-dem_pair_kernel", "batched", {"batched", "scalar"},
                               "how the particle-particle contact forces are computed: in batches, by a loop that "
                               "vectorizes (batched; used for the normal laws with or without a tangential law, and "
-                              "scalar where cohesion, liquid bridges, rolling resistance or -dem_stress is on), or "
+                              "scalar where cohesion, liquid bridges, rolling resistance, -dem_stress or "
+                              "-dem_contact_tangential mindlin_deresiewicz is on), or "
                               "one contact at a time (scalar). Both give the same forces to round-off",
                               &pair_kernel));
   batched_pairs_ = pair_kernel == "batched";

@@ -580,7 +580,12 @@ template <class NormalLaw>
 template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, double dt) {
   if (batchedPairs()) {
     // The tangential model resolved once, outside the kernel, as the normal law is.
-    if (tangential_) std::visit([&](const auto &friction) { batchedPairForces(law, friction, dt); }, *tangential_);
+    if (tangential_)
+      std::visit(
+          [&](const auto &friction) {
+            if constexpr (std::decay_t<decltype(friction)>::fixed_state > 0) batchedPairForces(law, friction, dt);
+          },
+          *tangential_);
     else batchedPairForces(law, NoFriction{}, dt);
     return;
   }
@@ -694,7 +699,8 @@ struct DemSolver::ContactBatch {
   int first[kCapacity], second[kCapacity], slot[kCapacity];
   double distance2[kCapacity];
   double force_j[3][kCapacity], torque_i[3][kCapacity], torque_j[3][kCapacity], relative_overlap[kCapacity];
-  double spring[3][kCapacity];
+  static constexpr int kMaxState = 4; // the largest fixed_state of a tangential model
+  double spring[kMaxState][kCapacity];
   bool touching[kCapacity];
   // The block of candidates the distance test takes: row, squared distance, in range.
   int candidate_row[kCapacity], candidate_hit[kCapacity];
@@ -707,6 +713,7 @@ DemSolver::~DemSolver() = default;
 template <class NormalLaw, class Friction>
 void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction, double dt) {
   constexpr bool kFriction = !std::is_same_v<Friction, NoFriction>;
+  constexpr int kState = Friction::fixed_state; // reals of the contact's history
   const int *offsets = neighbors_.offsets.data(), *partners = neighbors_.partners.data();
   const int candidates = offsets[set_.local];
   const double *__restrict hot = hot_.data(), *acc = acc_.data();
@@ -763,7 +770,7 @@ void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction
       found += hit[t];
       // One branch, on the rare case: a branch on hit[t] alone, taken half the time at
       // random, was mispredicted.
-      if (kFriction && (touching[q] & (hit[t] ^ 1))) pair_history_.release((size_t)q, kSpring);
+      if (kFriction && (touching[q] & (hit[t] ^ 1))) pair_history_.release((size_t)q, kState);
     }
     batch.size = found;
     if (found > 0) flushContactBatch(law, friction, batch, dt);
@@ -773,6 +780,8 @@ void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction
 template <class NormalLaw, class Friction>
 void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction, ContactBatch &batch, double dt) {
   constexpr bool kFriction = !std::is_same_v<Friction, NoFriction>;
+  constexpr int kState = Friction::fixed_state; // reals of the contact's history
+  static_assert(kState <= ContactBatch::kMaxState, "a tangential history too long for the batched kernel");
   // The models as local copies: their parameters are then values the vectorizer keeps in
   // registers, not loads through references it cannot prove the stores leave alone (which
   // kept it from vectorizing).
@@ -839,10 +848,11 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
       cross(w_o, n_po, wo_x_n);
       for (int c = 0; c < 3; ++c) u_o[c] = v_o[c] - r_o * wo_x_n[c];
       tangentialSlip(u_o, v_p, w_p, r_p, n_po, v_t);
-      const int s = (int)kSpring * batch.slot[b];
-      double xi[3] = {spring[s], spring[s + 1], spring[s + 2]};
-      friction_model.force(pair, overlap, f, n_po, v_t, dt, xi, f_o);
-      for (int c = 0; c < 3; ++c) batch.spring[c][b] = xi[c];
+      const int s = kState * batch.slot[b];
+      double state[kState];
+      for (int c = 0; c < kState; ++c) state[c] = spring[s + c];
+      friction_model.force(pair, overlap, f, n_po, v_t, dt, state, f_o);
+      for (int c = 0; c < kState; ++c) batch.spring[c][b] = state[c];
       // f_o acts on o at -r_o n_po, -f_o on p at +r_p n_po: torques lever × force.
       cross(n_po, f_o, n_x_f);
       for (int c = 0; c < 3; ++c) {
@@ -881,7 +891,7 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
       // scatter measured 1-2 % slower.)
       const size_t q = (size_t)batch.slot[b];
       pair_history_.touching[q] = batch.touching[b];
-      for (int c = 0; c < 3; ++c) history[kSpring * q + c] = batch.touching[b] ? batch.spring[c][b] : 0.0;
+      for (int c = 0; c < kState; ++c) history[kState * q + c] = batch.touching[b] ? batch.spring[c][b] : 0.0;
     }
     if (!batch.touching[b]) continue;
     for (int c = 0; c < 3; ++c) {

@@ -363,7 +363,6 @@ private:
   // particle summed in registers. The physics of pairForces, the same forces to round-off
   // (the sums run in another order, the multiply-adds fused in other places).
   struct ContactBatch;                      // dem_solver.cpp
-  static constexpr PetscInt kSpring = 3;    // the tangential spring's reals in a contact's history
   // R*, m* and the pair moduli of the hot records at offsets a and b (of kHot reals each).
   template <class Index>
   static ContactPair recordPair(const double *hot, Index a, Index b, PetscInt species, const double *young,
@@ -373,11 +372,13 @@ private:
   // (what vectorizes), so up to 134 million particles and ghosts on a rank.
   bool batchedPairs() const {
     return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
-           history_width_ == (tangential_ ? kSpring : 0) &&
+           history_width_ == (tangential_ ? batchedTangentialState(*tangential_) : 0) &&
            (size_t)set_.total() * kHot < (size_t)std::numeric_limits<int>::max();
   }
   // `Friction` the tangential model (one of TangentialModel's), or NoFriction.
-  struct NoFriction {};
+  struct NoFriction {
+    static constexpr int fixed_state = 0;
+  };
   template <class NormalLaw, class Friction>
   void batchedPairForces(const NormalLaw &law, const Friction &friction, double dt);
   template <class NormalLaw, class Friction>

@@ -2,8 +2,14 @@
 """Chung & Ooi (2011, Granular Matter 13:643) DEM benchmarks 4-8: oblique and spinning impacts.
 
 Parameters: validation/reference/chung_ooi_2011_materials.csv. Hertz normal force,
-Tsuji damping, the Mindlin tangential spring k_t = 8 G* sqrt(R* delta) with a Coulomb limit
-(no tangential damping), no gravity, time step 1/200 of the shortest contact time. Every
+Tsuji damping, the Mindlin tangential stiffness k_t = 8 G* sqrt(R* delta) with a Coulomb limit
+(no tangential damping), no gravity, time step 1/200 of the shortest contact time. Every test
+runs with two tangential laws (LAWS): mindlin_total, the total spring F = -k_t xi, and
+mindlin, the incremental spring with Thornton's unloading rescale (the default). The
+tolerances below were set for the total spring; the incremental one's first force ratio is
+2/3 of it, so its first sticking phase lasts up to 3/2 as long and its tolerances for the
+sliding regime of tests 6-8 are 3/2 of them (LAWS). The sticking regime against the FEM
+curve and theory: dem_chung_ooi_sticking.py. Every
 sphere starts 1e-3 R from the plane (or its partner); the impacts of one series share a run,
 sphere (pair) k at z = 4 R (k + 1) moving in its own x-y plane, so none touches another, and
 the run ends 1.5 Hertz contact times after the slowest first touch.
@@ -43,11 +49,14 @@ it is xi'' = -3 chi sqrt(x) xi with chi = (7/2) (2 G*/E*) (the MBF elasticity pa
 chi = (1 + 1/K)(1 - nu)/(2 - nu) for one material and a rigid plane, K = 2/5), so the
 contact-point restitution e_c = v_c'/v_c of a sticking impact depends on chi and alpha(e) only.
 The script integrates that pair of ODEs itself (RK4, converged to 1e-6) and compares the code,
-run at mu = 1000 (tests 4 at 20 deg and e = 1, and 6 at w0 = 1 rad/s and e = 0.5), within 1e-2.
-The spring is not conservative (k_t changes with delta while xi is held): for alumina on a
-rigid plane (chi = 1.52) the reference itself gives e_c = 1.0135 > 1. With the table's finite
-mu the sticking-regime points are not no-slip: with this (total, not incremental) spring
-F_t / F_n starts at (3/2)(4 G*/E*) v_c / v_n at e = 1, above mu in test 4 beyond about 4.3 deg,
+run at mu = 1000 (tests 4 at 20 deg and e = 1, and 6 at w0 = 1 rad/s and e = 0.5), within 1e-2;
+for the incremental law the reference is mindlin_impact.py's (g' = -c sqrt(x) w, rescaled
+while x shrinks), which gives e_c = 0.49 (Al alloy) to 0.59 (alumina) at e = 1.
+The total spring is not conservative (k_t changes with delta while xi is held): for alumina on
+a rigid plane (chi = 1.52) the reference itself gives e_c = 1.0135 > 1. With the table's finite
+mu the sticking-regime points are not no-slip: with the total spring F_t / F_n starts at
+(3/2)(4 G*/E*) v_c / v_n at e = 1 (the incremental one at (4 G*/E*) v_c / v_n), above mu in
+test 4 beyond about 4.3 deg (6.4 deg),
 and the limit mu F_n is reached again as F_n -> 0 at the end. They are checked only against
 what holds for any force history: J_t < mu J_n (normalised spin below the sliding plateau),
 rising with the angle in test 4. Their values are printed: in test 4 the tangential
@@ -107,6 +116,7 @@ import h5py
 import numpy as np
 
 import common
+import mindlin_impact
 
 # The bodies of validation/reference/chung_ooi_2011_materials.csv, as (E [Pa], nu, rho [kg/m3])
 # by (test, material), with each test's radius, e and mu; load_references() fills them.
@@ -210,9 +220,35 @@ def material_options(sphere, wall):
     return options
 
 
-def wall_impacts(args, name, sphere, wall, radius, e, mu, impacts):
+class LawChecks:
+    """The checks of one tangential law: every name (and figure) tagged with the law."""
+
+    def __init__(self, checks, law):
+        self.checks, self.law = checks, law
+
+    def less(self, name, measured, tolerance, unit=""):
+        self.checks.less("[%s] %s" % (self.law, name), measured, tolerance, unit)
+
+    def at_least(self, name, measured, threshold, unit=""):
+        self.checks.at_least("[%s] %s" % (self.law, name), measured, threshold, unit)
+
+    def figure(self, name, title, *rest, **options):
+        self.checks.figure("%s_%s" % (name, self.law), "%s [%s]" % (title, self.law), *rest, **options)
+
+
+# The tangential law tests 4-8 run with (main() runs them for each of LAWS), and the factor on
+# the sliding-regime tolerances that follow from the first sticking phase: the incremental
+# law's first force ratio F_t/F_n is 2/3 of the total spring's (tangential.h,
+# mindlin_incremental.h), so under Tsuji damping its contact sticks up to 3/2 as long at first
+# touch and J_t falls short of mu J_n by up to 3/2 as much.
+LAWS = (("mindlin_total", 1.0), ("mindlin", 1.5))
+LAW = {"name": "mindlin_total", "stick": 1.0}
+
+
+def wall_impacts(args, name, sphere, wall, radius, e, mu, impacts, tangential=None, options=()):
     """Spheres on the plane y = 0, one per (velocity, spin_z) of `impacts`, in ONE run: sphere k
-    sits at z = 4 R (k + 1) and moves in its x-y plane, so no two ever touch. Returns a list of
+    sits at z = 4 R (k + 1) and moves in its x-y plane, so no two ever touch; `tangential` the
+    -dem_contact_tangential law, `options` more (name, value) pairs. Returns a list of
     (v', w', delta_max / R)."""
     mass = 4.0 / 3.0 * math.pi * radius ** 3 * sphere[2]
     gap = 1e-3 * radius
@@ -224,15 +260,17 @@ def wall_impacts(args, name, sphere, wall, radius, e, mu, impacts):
         end = max(end, gap / vn + 1.5 * duration)
         overlaps.append(overlap / radius)
         rows.append((length / 2, radius + gap, 4 * radius * (k + 1), radius) + tuple(velocity) + (0, 0, spin_z))
+    tangential = tangential or LAW["name"]
+    name = "%s_%s" % (name, tangential)
     path = os.path.join(args.work, name + ".csv")
     write_particles(path, rows)
     run = common.run_tsunagi(args.tsunagi, args.work, name, [
         ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
         ("-dem_domain", "0,0,0,%r,%r,%r" % (length, length, depth)), ("-gravity", "0,0,0"),
         ("-dem_contact_normal", "hertz"), ("-dem_contact_damping", "tsuji"),
-        ("-dem_contact_tangential", "mindlin"), ("-dem_restitution", repr(e)), ("-dem_friction", repr(mu)),
+        ("-dem_contact_tangential", tangential), ("-dem_restitution", repr(e)), ("-dem_friction", repr(mu)),
         ("-dem_dt_fraction", repr(DT_FRACTION)), ("-dem_impact_speed", repr(max(-i[0][1] for i in impacts))),
-        ("-end_time", repr(end))] + material_options(sphere, wall))
+        ("-end_time", repr(end))] + material_options(sphere, wall) + list(options))
     p = read_output(run)
     if not (np.all(p["position"][:, 1] > radius) and np.all(p["velocity"][:, 1] > 0)):
         raise common.TsunagiFailed("%s: a sphere is still in contact at the end" % name)
@@ -254,7 +292,10 @@ def no_slip_check(args, checks, test, label, sphere, wall, radius, e, velocity, 
     """The code at mu = 1000 against the no-slip reference e_c(chi, alpha(e))."""
     young, shear = moduli(sphere, wall)
     chi = 3.5 * 2 * shear / young
-    reference, _ = no_slip_restitution(chi, TSUJI_ALPHA[e])
+    if LAW["name"] == "mindlin_total":
+        reference, _ = no_slip_restitution(chi, TSUJI_ALPHA[e])
+    else:  # the incremental law's no-slip limit, mindlin_impact.py
+        reference = float(mindlin_impact.impacts([1.0], chi, 1e9, TSUJI_ALPHA[e], LAW["name"])[0][0])
     [(v, w, _)] = wall_impacts(args, "t%d_noslip_%s" % (test, slug(label)), sphere, wall, radius, e, 1000.0,
                                [(velocity, spin_z)])
     incident = velocity[0] + radius * spin_z
@@ -382,7 +423,7 @@ def test6(args, checks):
               "tan recoil v_t'/v_n' (sliding -1.2), w' - w0 (sliding -3), v_n'/v_n" % label)
         common.print_table(("w0", "x", "beta", "x - 1", "tan rec.", "dw", "e_n"), rows)
         spin_change = 2.5 * mu * (1 + e) * vn / radius
-        for name, low, high, tolerance in (("x <= 0.55", 0.0, 0.55, 1e-2), ("0.55 < x < 1", 0.55, 1.0, 2e-2)):
+        for name, low, high, tolerance in (("x <= 0.55", 0.0, 0.55, 1e-2 * LAW["stick"]), ("0.55 < x < 1", 0.55, 1.0, 2e-2 * LAW["stick"])):
             points = [p for p in sliding if low < p[0] <= high]
             checks.less("test 6 %s, %s: max |beta - (x - 1)| / x" % (label, name),
                         max(abs(b - (x - 1)) / x for x, b, _, _ in points), tolerance)
@@ -412,14 +453,14 @@ def test7(args, checks):
             z = 4 * radius * (k + 1)
             rows.append((0.5 - radius - gap / 2, 0.5, z, radius, v0, 0, 0, 0, 0, w0))
             rows.append((0.5 + radius + gap / 2, 0.5, z, radius, -v0, 0, 0, 0, 0, sign * w0))
-        name = "t7_" + label
+        name = "t7_%s_%s" % (label, LAW["name"])
         path = os.path.join(args.work, name + ".csv")
         write_particles(path, rows)
         run = common.run_tsunagi(args.tsunagi, args.work, name, [
             ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
             ("-dem_domain", "0,0,0,1,1,%r" % (4 * radius * (len(cases) + 1))), ("-gravity", "0,0,0"),
             ("-dem_contact_normal", "hertz"), ("-dem_contact_damping", "tsuji"),
-            ("-dem_contact_tangential", "mindlin"), ("-dem_restitution", repr(e)),
+            ("-dem_contact_tangential", LAW["name"]), ("-dem_restitution", repr(e)),
             ("-dem_friction", repr(mu)), ("-dem_dt_fraction", repr(DT_FRACTION)),
             ("-dem_impact_speed", repr(2 * v0)), ("-end_time", repr(gap / (2 * v0) + 1.5 * duration))]
             + material_options(sphere, None))
@@ -452,7 +493,7 @@ def test7(args, checks):
               "rigid-body sticking |v_t'| = 2 R w0 / 7" % label)
         common.print_table(("w0", "w1'", "w2'", "theory", "v1_t'", "v2_t'", "stick |v_t'|"), table)
         lever = 0.5 * overlap / radius
-        for part, low, high, tolerance in (("x <= 0.55", 0.0, 0.55, 1e-2), ("0.55 < x < 1", 0.55, 1.0, 2e-2)):
+        for part, low, high, tolerance in (("x <= 0.55", 0.0, 0.55, 1e-2 * LAW["stick"]), ("0.55 < x < 1", 0.55, 1.0, 2e-2 * LAW["stick"])):
             points = [p for p in sliding if low < p[0] <= high]
             checks.less("test 7 %s, %s: max |w' - (w0 - 2.5 mu(1+e)v/R)| / (2.5 mu(1+e)v/R)" % (label, part),
                         max(float(np.abs(w[:, 2] - (w0 - spin_change)).max()) / spin_change
@@ -464,6 +505,28 @@ def test7(args, checks):
         checks.less("test 7 %s: max angular momentum change / m v R" % label, max(m[1] for m in momentum), 1e-12)
 
 
+def two_sphere_run(args, name, rows, law, bodies, e, mu, v0, depth, end):
+    """Pairs of spheres of two species (`bodies`: (E, nu, rho) of species 0 and 1), rows of
+    (x, y, z, r, v, w, species), in a 3 m x 3 m x `depth` box until `end`, with the tangential
+    law `law`. Returns the first and the last particle outputs."""
+    name = "%s_%s" % (name, law)
+    path = os.path.join(args.work, name + ".csv")
+    with open(path, "w") as f:
+        f.write("x,y,z,r,vx,vy,vz,wx,wy,wz,species\n")
+        for r in rows:
+            f.write(",".join(repr(float(v)) for v in r[:10]) + ",%d\n" % r[10])
+    species = [("-dem_young", "%r,%r" % (bodies[0][0], bodies[1][0])),
+               ("-dem_poisson", "%r,%r" % (bodies[0][1], bodies[1][1])),
+               ("-dem_density", "%r,%r" % (bodies[0][2], bodies[1][2]))]
+    run = common.run_tsunagi(args.tsunagi, args.work, name, [
+        ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+        ("-dem_domain", "0,0,0,3,3,%r" % depth), ("-gravity", "0,0,0"),
+        ("-dem_contact_normal", "hertz"), ("-dem_contact_damping", "tsuji"), ("-dem_contact_tangential", law),
+        ("-dem_restitution", repr(e)), ("-dem_friction", repr(mu)), ("-dem_dt_fraction", repr(DT_FRACTION)),
+        ("-dem_impact_speed", repr(v0)), ("-end_time", repr(end))] + species)
+    return read_output(run, 0), read_output(run)
+
+
 def test8(args, checks):
     (r1, e, mu), v0 = TESTS[8], 0.2
     r2 = 5 * r1
@@ -472,8 +535,6 @@ def test8(args, checks):
     m1 = 4.0 / 3.0 * math.pi * r1 ** 3 * al_alloy[2]
     m2 = 4.0 / 3.0 * math.pi * r2 ** 3 * heavy[2]
     m_star = m1 * m2 / (m1 + m2)
-    species = [("-dem_young", "%r,%r" % (al_alloy[0], heavy[0])), ("-dem_poisson", "%r,%r" % (al_alloy[1], heavy[1])),
-               ("-dem_density", "%r,%r" % (al_alloy[2], heavy[2]))]
     e_star = 1 / ((1 - al_alloy[1] ** 2) / al_alloy[0] + (1 - heavy[1] ** 2) / heavy[0])
     duration, overlap = hertz(m_star, r1 * r2 / (r1 + r2), e_star, v0)
     gap = 1e-3 * r1
@@ -483,18 +544,8 @@ def test8(args, checks):
         z = 4 * r2 * (k + 1)
         rows.append((1.0 - r1 - gap, 1.5, z, r1, v0, 0, 0, 0, 0, w0, 0))
         rows.append((1.0 + r2, 1.5, z, r2, 0, 0, 0, 0, 0, 0, 1))
-    path = os.path.join(args.work, "t8.csv")
-    with open(path, "w") as f:
-        f.write("x,y,z,r,vx,vy,vz,wx,wy,wz,species\n")
-        for r in rows:
-            f.write(",".join(repr(float(v)) for v in r[:10]) + ",%d\n" % r[10])
-    run = common.run_tsunagi(args.tsunagi, args.work, "t8", [
-        ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
-        ("-dem_domain", "0,0,0,3,3,%r" % (4 * r2 * (len(spins) + 1))), ("-gravity", "0,0,0"),
-        ("-dem_contact_normal", "hertz"), ("-dem_contact_damping", "tsuji"), ("-dem_contact_tangential", "mindlin"),
-        ("-dem_restitution", repr(e)), ("-dem_friction", repr(mu)), ("-dem_dt_fraction", repr(DT_FRACTION)),
-        ("-dem_impact_speed", repr(v0)), ("-end_time", repr(gap / v0 + 1.5 * duration))] + species)
-    before, after = read_output(run, 0), read_output(run)
+    before, after = two_sphere_run(args, "t8", rows, LAW["name"], [al_alloy, heavy], e, mu, v0,
+                                   4 * r2 * (len(spins) + 1), gap / v0 + 1.5 * duration)
     j_t = mu * (1 + e) * m_star * v0
     table, worst, momentum = [], [0.0, 0.0, 0.0], []
     for k, w0 in enumerate(spins):
@@ -523,13 +574,16 @@ def test8(args, checks):
           "beta, sliding theory x - 1, w1', theory")
     common.print_table(("w0", "x", "beta", "x - 1", "w1'", "theory"), table)
     lever = 0.5 * overlap / r1
-    checks.less("test 8, x < 0.55: max |beta - (x - 1)| / |x - 1|", worst[0], 1e-2)
-    checks.less("test 8, x < 0.55: max |w1' - theory| / (2.5 J_t / m1 R1)", worst[1], 1e-2 + lever)
-    checks.less("test 8, x < 0.55: max |v_t' - (-+J_t / m_i)| / (J_t / m_i), both spheres", worst[2], 1e-2)
+    checks.less("test 8, x < 0.55: max |beta - (x - 1)| / |x - 1|", worst[0], 1e-2 * LAW["stick"])
+    checks.less("test 8, x < 0.55: max |w1' - theory| / (2.5 J_t / m1 R1)", worst[1], 1e-2 * LAW["stick"] + lever)
+    checks.less("test 8, x < 0.55: max |v_t' - (-+J_t / m_i)| / (J_t / m_i), both spheres", worst[2], 1e-2 * LAW["stick"])
     checks.less("test 8: max linear momentum change / m1 v", max(m[0] for m in momentum), 1e-12)
     checks.less("test 8: max angular momentum change / m1 v R1", max(m[1] for m in momentum), 1e-12)
 
-    # The moduli and densities of two species: an elastic head-on Al-nylon impact.
+
+def two_species(args, checks):
+    """The moduli and densities of two species: an elastic head-on Al-nylon impact."""
+    al_alloy, nylon = material(8, "al_alloy"), material(8, "nylon")
     r, v = 0.1, 0.1
     ma = 4.0 / 3.0 * math.pi * r ** 3 * al_alloy[2]
     mb = 4.0 / 3.0 * math.pi * r ** 3 * nylon[2]
@@ -570,11 +624,13 @@ def main():
           % (TSUJI_ALPHA[0.5], e_n, reference, finer))
     checks.less("no-slip reference: |e_n(alpha(0.5)) - 0.5| (Tsuji table, 1e-4)", abs(e_n - 0.5), 2e-4)
     checks.less("no-slip reference: step convergence of e_c", abs(reference - finer), 1e-5)
-    test4(args, checks)
-    test5(args, checks)
-    test6(args, checks)
-    test7(args, checks)
-    test8(args, checks)
+    for law, stick in LAWS:
+        print("\n=== -dem_contact_tangential %s ===" % law)
+        LAW.update(name=law, stick=stick)
+        tagged = LawChecks(checks, law)
+        for test in (test4, test5, test6, test7, test8):
+            test(args, tagged)
+    two_species(args, checks)
     return checks.finish("Chung & Ooi (2011) tests 4-8", started)
 
 

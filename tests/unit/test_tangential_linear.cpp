@@ -142,7 +142,7 @@ TEST_CASE("Linear tangential spring: stick, slip, reset, damping, registry", "[u
     CHECK_FALSE(createTangentialContact("linear", bad, normal, "linear", &message));
     CHECK_THAT(message, Contains("tangential damping"));
 
-    CHECK(tangentialModelNames() == std::vector<std::string>{"mindlin", "linear"});
+    CHECK(tangentialModelNames() == std::vector<std::string>{"mindlin", "mindlin_total", "mindlin_deresiewicz", "linear"});
     NormalContactInput hertz_input;
     hertz_input.normal = "hertz";
     hertz_input.damping = "tsuji";
@@ -152,7 +152,7 @@ TEST_CASE("Linear tangential spring: stick, slip, reset, damping, registry", "[u
     CHECK_FALSE(createTangentialContact("mindlin", p, normal, "linear", &message));
     CHECK_THAT(message, Contains("'mindlin' needs") && Contains("use tangential: linear"));
     CHECK_FALSE(createTangentialContact("hooke", p, normal, "linear", &message));
-    CHECK_THAT(message, Contains("mindlin, linear"));
+    CHECK_THAT(message, Contains("mindlin, mindlin_total, mindlin_deresiewicz, linear"));
     CHECK(createTangentialContact("mindlin", p, hertz, "hertz", &message));
   }
 }

@@ -29,6 +29,7 @@
 #include "dem/contact/damping.h"
 #include "dem/contact/tangential.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -37,6 +38,20 @@ namespace tsunagi::dem {
 
 struct LinearSpringCoulomb {
   static constexpr double normal_exponent = 1.0; // k_t is a ratio of the linear law's k_n
+  static constexpr int fixed_state = 3;          // the spring ξ
+  int stateSize() const { return fixed_state; }
+  static ModelOptions<TangentialParameters> options() {
+    return frictionOptions() + dashpotOptions() +
+           ModelOptions<TangentialParameters>{
+               {"-dem_tangential_stiffness_ratio", &TangentialParameters::stiffness_ratio, "",
+                "k_t/k_n of -dem_contact_tangential linear (default 2/7, MFiX's and LAMMPS' for Kt NULL: the stuck "
+                "contact point then oscillates at the normal frequency; LIGGGHTS' hooke uses 1). Above 2/7 the DEM "
+                "step shrinks by sqrt(3.5 k_t/k_n)",
+                Bound::leftOpen(0, 10)}};
+  }
+  // How much faster than the linear normal spring the stuck contact point oscillates, at
+  // least 1: sqrt(k_t/m_t), m_t = (2/7) m* for solid spheres, is sqrt(3.5 k_t/k_n) times it.
+  double stepSpeedup() const { return std::max(1.0, std::sqrt(3.5 * ratio_)); }
 
   static std::optional<LinearSpringCoulomb> create(const TangentialParameters &p, std::string *message) {
     auto fail = [&](const std::string &text) -> std::optional<LinearSpringCoulomb> {

@@ -18,6 +18,7 @@ struct TangentialEntry {
   const char *name;
   double normal_exponent; // for F_n ∝ δ^normal_exponent
   std::optional<TangentialModel> (*create)(const TangentialParameters &, std::string *);
+  ModelOptions<TangentialParameters> (*options)(); // what the model reads
 };
 
 template <class M> NormalEntry normalEntry(const char *name) {
@@ -43,7 +44,8 @@ template <class M> TangentialEntry tangentialEntry(const char *name) {
             if (auto model = M::create(p, message))
               return TangentialModel(*model);
             return std::nullopt;
-          }};
+          },
+          &M::options};
 }
 
 // One line per model: the name users choose it by, and its type.
@@ -64,7 +66,9 @@ const std::vector<DampingEntry> &dampingEntries() {
 
 const std::vector<TangentialEntry> &tangentialEntries() {
   static const std::vector<TangentialEntry> entries = {
-      tangentialEntry<MindlinCoulombDamped>("mindlin"),
+      tangentialEntry<MindlinIncremental>("mindlin"),
+      tangentialEntry<MindlinCoulombDamped>("mindlin_total"),
+      tangentialEntry<MindlinDeresiewicz>("mindlin_deresiewicz"),
       tangentialEntry<LinearSpringCoulomb>("linear"),
   };
   return entries;
@@ -105,6 +109,11 @@ const std::vector<std::string> &dampingModelNames() {
 const std::vector<std::string> &tangentialModelNames() {
   static const std::vector<std::string> names = namesOf(tangentialEntries());
   return names;
+}
+
+ModelOptions<TangentialParameters> tangentialModelOptions(const std::string &name) {
+  const TangentialEntry *entry = find(tangentialEntries(), name);
+  return entry ? entry->options() : ModelOptions<TangentialParameters>{};
 }
 
 std::optional<NormalContact> createNormalContact(const NormalContactInput &input,

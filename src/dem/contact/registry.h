@@ -13,6 +13,8 @@
 #include "dem/contact/contact_pair.h"
 #include "dem/contact/damping.h"
 #include "dem/contact/linear_tangential.h"
+#include "dem/contact/mindlin_deresiewicz.h"
+#include "dem/contact/mindlin_incremental.h"
 #include "dem/contact/normal.h"
 #include "dem/contact/tangential.h"
 
@@ -88,9 +90,27 @@ std::optional<NormalContact> createNormalContact(const NormalContactInput &input
 // Tangential laws (friction), chosen by name like the damping laws and, like them, each for
 // the normal law of one exponent (`normal_exponent`): Mindlin's spring is the Hertz
 // contact's, the linear spring a ratio of the linear law's k_n. A contact loop resolves the
-// variant once (the batched pair kernel) or per contact (visitTangential).
-using TangentialModel = std::variant<MindlinCoulombDamped, LinearSpringCoulomb>;
-const std::vector<std::string> &tangentialModelNames(); // {"mindlin", "linear"}
+// variant once (the batched pair kernel) or per contact (visitTangential). Each keeps
+// stateSize() reals of history per contact; `fixed_state` is that size where it is known
+// at compile time (the batched kernel takes those models), 0 where a parameter sets it.
+using TangentialModel = std::variant<MindlinIncremental, MindlinCoulombDamped, MindlinDeresiewicz, LinearSpringCoulomb>;
+// {"mindlin", "mindlin_total", "mindlin_deresiewicz", "linear"}
+const std::vector<std::string> &tangentialModelNames();
+// The options the tangential model `name` reads (none for an unknown name).
+ModelOptions<TangentialParameters> tangentialModelOptions(const std::string &name);
+// The largest stateSize() of any tangential model.
+constexpr int kMaxTangentialState = 3 * MindlinDeresiewicz::max_slots + 2;
+inline int tangentialStateSize(const TangentialModel &m) {
+  return std::visit([](const auto &model) { return model.stateSize(); }, m);
+}
+// How much the stuck tangential spring cuts the DEM step (at least 1; stepSpeedup()).
+inline double tangentialStepSpeedup(const TangentialModel &m) {
+  return std::visit([](const auto &model) { return model.stepSpeedup(); }, m);
+}
+// The state size the batched kernel needs (fixed_state), 0 if the model is not batched.
+inline int batchedTangentialState(const TangentialModel &m) {
+  return std::visit([](const auto &model) { return std::decay_t<decltype(model)>::fixed_state; }, m);
+}
 
 // Calls f(model) with the model `m` holds, by an if-chain on its index: inlined into a contact
 // loop, where std::visit's dispatch stayed an out-of-line call per contact.

@@ -13,6 +13,7 @@
 // the particle.
 #include "dem/contact/contact_pair.h"
 #include "dem/contact/damping.h" // detail::checkRestitution
+#include "dem/contact/model_options.h"
 
 #include <cmath>
 #include <optional>
@@ -26,7 +27,23 @@ struct TangentialParameters {
   double restitution = 1.0;           // e_t of the tangential dashpot in (0, 1] (1: none)
   double stiffness_ratio = 2.0 / 7.0; // k_t/k_n of "linear"
   double normal_stiffness = 0;        // k_n of the linear normal law, N/m (set by the registry)
+  int slots = 8;                      // springs of mindlin_deresiewicz
 };
+
+// The options the tangential models share (each model lists those it reads).
+inline ModelOptions<TangentialParameters> frictionOptions() {
+  return {{"-dem_friction", &TangentialParameters::friction, "",
+           "Coulomb friction coefficient of sliding contacts (real materials 0-2; up to 1e4 for a no-slip limit, "
+           "e.g. 1000)",
+           Bound::closed(0, 1e4)}};
+}
+inline ModelOptions<TangentialParameters> dashpotOptions() {
+  return {{"-dem_tangential_restitution", &TangentialParameters::restitution, "",
+           "restitution of the tangential dashpot (1: none). mindlin and mindlin_total: the Hertz-Mindlin dashpot "
+           "(EDEM and LIGGGHTS switch it on with the normal e); linear: gamma_t = 2 zeta sqrt(m* k_t), zeta from e_t "
+           "as the linear dashpot's; mindlin_deresiewicz has none (its micro-slip dissipates)",
+           Bound::leftOpen(0, 1)}};
+}
 
 namespace detail {
 // One step of a tangential spring k_t (N/m) with Coulomb limit and, if `damped`, a dashpot
@@ -127,6 +144,12 @@ private:
 struct MindlinCoulombDamped {
   // Mindlin's k_t is the Hertz contact's: it needs the Hertz normal law (registry.h checks).
   static constexpr double normal_exponent = 1.5;
+  static constexpr int fixed_state = 3; // the spring ξ
+  int stateSize() const { return fixed_state; }
+  static ModelOptions<TangentialParameters> options() { return frictionOptions() + dashpotOptions(); }
+  // The step is not cut for Mindlin's spring: sqrt(14 G*/E*) = 1.6-1.8 times the Hertz
+  // spring's frequency at the same overlap, inside the contact-time fraction's margin.
+  double stepSpeedup() const { return 1.0; }
   static std::optional<MindlinCoulombDamped> create(const TangentialParameters &parameters,
                                                     std::string *message) {
     return create(parameters.friction, parameters.restitution, message);
