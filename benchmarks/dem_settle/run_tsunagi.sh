@@ -3,8 +3,10 @@
 # LIGGGHTS, from the same settled beds (WORKDIR/nN/bed.csv, box in WORKDIR/nN/geom.env),
 # with the same materials, contact model, walls, skin and time step:
 #   Hertz normal with damping from e = 0.9 (Tsuji's form; LIGGGHTS's hertz model damps
-#   with the same sqrt(m* k_n) scaling), Mindlin tangential spring with history and a
-#   tangential dashpot from the same e (as LIGGGHTS's default tangential_damping on),
+#   with the same sqrt(m* k_n) scaling), the total Mindlin spring F = -k_t xi with history
+#   (-dem_contact_tangential mindlin_total, LIGGGHTS's tangential history; Tsunagi's default
+#   is the incremental form) and a tangential dashpot from the same e (as LIGGGHTS's default
+#   tangential_damping on),
 #   mu = 0.3, E = 5 MPa, nu = 0.45, rho = 2500 kg/m3, six walls of the particle material (as
 #   LIGGGHTS's wall/gran with material type 1), skin 0.4 mm, dt 1e-5 s.
 # The figure is Tsunagi's own step timer (summary.json: particles.step_wall_time_s, the
@@ -39,7 +41,7 @@ for N in $SIZES; do
       args=(-particles -dem_source file -dem_source_file "$D/bed.csv" -dem_source_overlap 0.1
             -dem_domain "0,0,0,$L,$L,$H" -gravity 0,0,-9.81 -dem_density 2500 -dem_young 5e6
             -dem_poisson 0.45 -dem_wall_young 5e6 -dem_wall_poisson 0.45 -dem_restitution 0.9
-            -dem_tangential_restitution 0.9 -dem_friction 0.3
+            -dem_contact_tangential mindlin_total -dem_tangential_restitution 0.9 -dem_friction 0.3
             -dem_skin 0.0004 -dt 1e-5 -max_steps "$STEPS" -end_time 1 -output_every 1
             -dem_processors "$np,1,1" -output_dir "$R/out" -quiet)
       if [[ $np == 1 ]]; then
