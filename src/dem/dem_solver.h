@@ -331,6 +331,30 @@ private:
   // True on every rank when some particle (`mine`: one of this rank's) moved more than half
   // the skin since the build.
   PetscErrorCode rebuildNeeded(bool mine, bool *needed);
+  // stableTimeStep's parts (dem_time_step.cpp). The particles' extremes over all ranks, from
+  // one reduction: per species the smallest radius and mass (infinite: no particle of it),
+  // the fastest speed, whether a velocity is NaN, the largest conduction rate Σ H / C (1/s)
+  // and the deepest overlap of the last force evaluation (/ the smaller radius).
+  struct StepExtremes {
+    std::vector<double> radius, mass; // m, kg: [species]
+    double fastest = 0;               // m/s
+    bool nan_seen = false;
+    double conduction_rate = 0;
+    double deepest_overlap = 0;
+  };
+  PetscErrorCode reduceStepExtremes(StepExtremes *extremes) const;
+  // NaN and the message when an overlap of more than twice the smaller radius shows the run
+  // has diverged; false otherwise.
+  bool overlapDiverged(double overlap_max, PetscReal *dt, std::string *limit) const;
+  // The shortest contact time (s) of the smallest, lightest particles of each pair of species
+  // closing at `speed`, and of each species against a wall at `wall_speed`; infinite without
+  // particles.
+  double shortestContactTime(const StepExtremes &extremes, double speed, double wall_speed) const;
+  // Each limit: the step from the contact time (set), or the lubrication's or conduction's
+  // when shorter than *dt, with the message naming it.
+  void limitByContactTime(double contact_time, double speed, PetscReal *dt, std::string *limit) const;
+  void limitByLubrication(const StepExtremes &extremes, double speed, PetscReal *dt, std::string *limit) const;
+  void limitByConduction(double conduction_rate, PetscReal *dt, std::string *limit) const;
   // Half a step's kick of v and ω of the owned particles from the forces and the external
   // forcing (see step()); with kDrift, then x += dt v, returning whether one of them has
   // moved farther than sqrt(limit2) from its position at the build (NaN counts as farther).

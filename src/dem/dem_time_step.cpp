@@ -20,10 +20,33 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
     PetscCall(frozenTimeStep(dt, limit));
     PetscFunctionReturn(0);
   }
-  // Per species the smallest radius and mass, and the fastest particle, a NaN velocity and
-  // the fastest contact conduction: all as minima (of r, m, -|v|, -[NaN seen], -Σ H / C), so
-  // that one reduction serves them. It runs at every step, and on several ranks each
-  // reduction is a synchronisation.
+  StepExtremes extremes;
+  PetscCall(reduceStepExtremes(&extremes));
+  if (overlapDiverged(extremes.deepest_overlap, dt, limit)) PetscFunctionReturn(0);
+  // Closing speeds, at least -dem_impact_speed: a pair at twice the fastest particle's, a
+  // particle and a wall at the fastest.
+  const double speed = std::max(impact_speed_, 2.0 * extremes.fastest);
+  const double wall_speed = std::max(impact_speed_, extremes.fastest);
+  const double contact_time = shortestContactTime(extremes, speed, wall_speed);
+  if (!std::isfinite(contact_time) || hold_) {
+    *dt = 1e300;
+    *limit = hold_ ? "particles held (-dem_hold_particles)" : "no particles";
+    limitByConduction(extremes.conduction_rate, dt, limit);
+    PetscFunctionReturn(0);
+  }
+  limitByContactTime(contact_time, speed, dt, limit);
+  if (lubrication_) limitByLubrication(extremes, speed, dt, limit);
+  limitByConduction(extremes.conduction_rate, dt, limit);
+  if (extremes.nan_seen) *dt = NAN;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::reduceStepExtremes(StepExtremes *extremes) const {
+  PetscFunctionBeginUser;
+  // Per species the smallest radius and mass, and the fastest particle, a NaN velocity, the
+  // fastest contact conduction and the deepest overlap: all as minima (of r, m, -|v|, -[NaN
+  // seen], -Σ H / C, -overlap), so that one reduction serves them. It runs at every step, and
+  // on several ranks each reduction is a synchronisation.
   const PetscInt S = moduli_.species;
   const size_t fastest = (size_t)(2 * S), nan_seen = fastest + 1, conduction = fastest + 2, deepest = fastest + 3;
   std::vector<double> local(deepest + 1, INFINITY), global(local.size());
@@ -43,14 +66,25 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   }
   local[fastest] = -std::sqrt(fastest2);
   PetscCallMPI(MPI_Allreduce(local.data(), global.data(), (int)local.size(), MPI_DOUBLE, MPI_MIN, comm_));
-  const bool nan_anywhere = global[nan_seen] < 0;
-  const double v_max = -global[fastest];
+  extremes->radius.resize((size_t)S);
+  extremes->mass.resize((size_t)S);
+  for (size_t s = 0; s < (size_t)S; ++s) {
+    extremes->radius[s] = global[2 * s];
+    extremes->mass[s] = global[2 * s + 1];
+  }
+  extremes->fastest = -global[fastest];
+  extremes->nan_seen = global[nan_seen] < 0;
+  extremes->conduction_rate = -global[conduction];
+  extremes->deepest_overlap = -global[deepest];
+  PetscFunctionReturn(0);
+}
+
+bool DemSolver::overlapDiverged(double overlap_max, PetscReal *dt, std::string *limit) const {
   // An overlap of twice the smaller radius puts that sphere wholly inside the other (or
   // beyond a wall): soft spheres are passing through each other and the run has diverged,
   // whatever the step. (Overlaps of about one radius do occur in tests of extreme softness,
   // Hertz with RPS at 1e-4 of the modulus, dem_cohesion.py; the stability map counts half a
   // radius as blown up.)
-  const double overlap_max = -global[deepest];
   if (overlap_max > 2.0) {
     *dt = NAN;
     char text[320];
@@ -60,14 +94,18 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
                   "-dem_stiffness_scale, or slow the impacts",
                   overlap_max);
     *limit = text;
-    PetscFunctionReturn(0);
+    return true;
   }
+  return false;
+}
+
+double DemSolver::shortestContactTime(const StepExtremes &extremes, double speed, double wall_speed) const {
   // The shortest contact: for each pair of species present, their smallest, lightest
-  // particles against each other (closing at twice the fastest speed), and for each species
-  // its smallest, lightest particle against a wall (closing at the fastest speed). A rigid
-  // wall's contact is the shorter one at equal speeds: m*²/(R* E*²) is half that of a pair.
-  const double speed = std::max(impact_speed_, 2.0 * v_max);
-  const double wall_speed = std::max(impact_speed_, v_max);
+  // particles against each other (closing at `speed`), and for each species its smallest,
+  // lightest particle against a wall (closing at `wall_speed`). A rigid wall's contact is the
+  // shorter one at equal speeds: m*²/(R* E*²) is half that of a pair. Infinite without
+  // particles.
+  const PetscInt S = moduli_.species;
   const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty();
   const bool linear = std::holds_alternative<LinearNormal>(contact_->normal);
   auto duration = [&](const ContactPair &pair, double v) {
@@ -75,10 +113,10 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   };
   double contact_time = INFINITY;
   for (PetscInt a = 0; a < S; ++a) {
-    const double r_a = global[(size_t)(2 * a)], m_a = global[(size_t)(2 * a + 1)];
+    const double r_a = extremes.radius[(size_t)a], m_a = extremes.mass[(size_t)a];
     if (!std::isfinite(r_a)) continue; // no particle of this species
     for (PetscInt b = a; b < S; ++b) {
-      const double r_b = global[(size_t)(2 * b)], m_b = global[(size_t)(2 * b + 1)];
+      const double r_b = extremes.radius[(size_t)b], m_b = extremes.mass[(size_t)b];
       if (!std::isfinite(r_b)) continue;
       ContactPair pair;
       pair.radius = r_a * r_b / (r_a + r_b);
@@ -96,29 +134,10 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
       contact_time = std::min(contact_time, duration(wall, wall_speed));
     }
   }
-  // Explicit conduction: a particle's temperature relaxes towards its partners' at the rate
-  // Σ H / C (W/K over J/K) of its contacts at the last step; forward Euler needs
-  // Δt Σ H / C < 1 to keep it between them, kept with a factor 2.
-  const double conduction_rate = -global[conduction];
-  double conduction_limit = INFINITY;
-  if (conduction_rate > 0) conduction_limit = 0.5 / conduction_rate;
-  auto conductionLimit = [&]() {
-    if (conduction_limit < *dt) {
-      *dt = conduction_limit;
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "contact-conduction limit 0.5 C/sum(H) = %.4g s of the most conductive particle (explicit in the "
-                    "DEM step)",
-                    conduction_limit);
-      *limit = text;
-    }
-  };
-  if (!std::isfinite(contact_time) || hold_) {
-    *dt = 1e300;
-    *limit = hold_ ? "particles held (-dem_hold_particles)" : "no particles";
-    conductionLimit();
-    PetscFunctionReturn(0);
-  }
+  return contact_time;
+}
+
+void DemSolver::limitByContactTime(double contact_time, double speed, PetscReal *dt, std::string *limit) const {
   // The epsd rolling spring spins a sphere on a wall at 2.37 mu_r sqrt(k_n/m) (rolling.h):
   // faster than the normal contact oscillates when mu_r > 0.42.
   if (epsd_rolling_) contact_time /= std::max(1.0, 2.37 * epsd_rolling_->rollingFriction());
@@ -127,39 +146,56 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   contact_time /= tangential_speedup_;
   *dt = tsunagi::dem::stableTimeStep(contact_time, dt_fraction_);
   char text[320];
-  std::snprintf(text, sizeof text,
-                "contact-time limit (%g of the shortest contact time %.4g s, of the smallest, lightest particles at %g m/s%s; "
-                "-dem_dt_fraction)",
-                dt_fraction_, contact_time, speed,
-                tangential_speedup_ > 1 ? ", the tangential spring's half period" : "");
+  std::snprintf(
+      text, sizeof text,
+      "contact-time limit (%g of the shortest contact time %.4g s, of the smallest, lightest particles at %g m/s%s; "
+      "-dem_dt_fraction)",
+      dt_fraction_, contact_time, speed, tangential_speedup_ > 1 ? ", the tangential spring's half period" : "");
   *limit = text;
-  if (lubrication_) {
-    // The bridge's viscous force F_N = C_N v_n relaxes the approach speed in m*/C_N, shortest
-    // at the floor gap s_min of the smallest pair; the explicit step resolves it as it
-    // resolves a contact (π/ω there, π m*/C_N here, times -dem_dt_fraction).
-    double relaxation = INFINITY;
-    for (PetscInt a = 0; a < S; ++a)
-      for (PetscInt b = a; b < S; ++b) {
-        const double r_a = global[(size_t)(2 * a)], m_a = global[(size_t)(2 * a + 1)];
-        const double r_b = global[(size_t)(2 * b)], m_b = global[(size_t)(2 * b + 1)];
-        if (!std::isfinite(r_a) || !std::isfinite(r_b)) continue;
-        const double r_eff = r_a * r_b / (r_a + r_b), m_eff = m_a * m_b / (m_a + m_b);
-        const double c_n = lubrication_->normalCoefficient(r_eff, lubrication_->effectiveGap(r_eff, 0.0), speed);
-        relaxation = std::min(relaxation, m_eff / c_n);
-      }
-    const double lubrication_limit = dt_fraction_ * M_PI * relaxation;
-    if (lubrication_limit < *dt) {
-      *dt = lubrication_limit;
-      std::snprintf(text, sizeof text,
-                    "lubrication limit (%g x pi m*/C_N = %.4g s: the viscous force of a liquid bridge at the minimum "
-                    "gap %g R* of the smallest particles; -dem_dt_fraction, -dem_lubrication_min_gap_ratio)",
-                    dt_fraction_, lubrication_limit, lubrication_->minGapRatio());
-      *limit = text;
-    }
-  }
-  conductionLimit();
-  if (nan_anywhere) *dt = NAN;
-  PetscFunctionReturn(0);
 }
 
+void DemSolver::limitByLubrication(const StepExtremes &extremes, double speed, PetscReal *dt,
+                                   std::string *limit) const {
+  // The bridge's viscous force F_N = C_N v_n relaxes the approach speed in m*/C_N, shortest
+  // at the floor gap s_min of the smallest pair; the explicit step resolves it as it
+  // resolves a contact (π/ω there, π m*/C_N here, times -dem_dt_fraction).
+  const PetscInt S = moduli_.species;
+  double relaxation = INFINITY;
+  for (PetscInt a = 0; a < S; ++a)
+    for (PetscInt b = a; b < S; ++b) {
+      const double r_a = extremes.radius[(size_t)a], m_a = extremes.mass[(size_t)a];
+      const double r_b = extremes.radius[(size_t)b], m_b = extremes.mass[(size_t)b];
+      if (!std::isfinite(r_a) || !std::isfinite(r_b)) continue;
+      const double r_eff = r_a * r_b / (r_a + r_b), m_eff = m_a * m_b / (m_a + m_b);
+      const double c_n = lubrication_->normalCoefficient(r_eff, lubrication_->effectiveGap(r_eff, 0.0), speed);
+      relaxation = std::min(relaxation, m_eff / c_n);
+    }
+  const double lubrication_limit = dt_fraction_ * M_PI * relaxation;
+  if (lubrication_limit < *dt) {
+    *dt = lubrication_limit;
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "lubrication limit (%g x pi m*/C_N = %.4g s: the viscous force of a liquid bridge at the minimum "
+                  "gap %g R* of the smallest particles; -dem_dt_fraction, -dem_lubrication_min_gap_ratio)",
+                  dt_fraction_, lubrication_limit, lubrication_->minGapRatio());
+    *limit = text;
+  }
+}
+
+void DemSolver::limitByConduction(double conduction_rate, PetscReal *dt, std::string *limit) const {
+  // Explicit conduction: a particle's temperature relaxes towards its partners' at the rate
+  // Σ H / C (W/K over J/K) of its contacts at the last step; forward Euler needs
+  // Δt Σ H / C < 1 to keep it between them, kept with a factor 2.
+  double conduction_limit = INFINITY;
+  if (conduction_rate > 0) conduction_limit = 0.5 / conduction_rate;
+  if (conduction_limit < *dt) {
+    *dt = conduction_limit;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "contact-conduction limit 0.5 C/sum(H) = %.4g s of the most conductive particle (explicit in the "
+                  "DEM step)",
+                  conduction_limit);
+    *limit = text;
+  }
+}
 } // namespace tsunagi::dem
