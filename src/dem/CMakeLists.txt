@@ -25,6 +25,7 @@ add_library(tsunagi_dem
   dem_lists.cpp
   dem_time_step.cpp
   dem_diagnostics.cpp
+  dem_pairs.cpp
   dem_solver.cpp)
 target_include_directories(tsunagi_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tsunagi_dem PUBLIC tsunagi_core)
