@@ -7,16 +7,14 @@
 
 namespace tsunagi::dem {
 
-PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::string &normal) {
+PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::string &normal,
+                                         const NormalModelTraits &traits) {
   PetscFunctionBeginUser;
   std::vector<std::string> choices = {"none"};
   for (const std::string &name : tangentialModelNames()) choices.push_back(name);
-  // A linear spring stays frictionless unless friction is asked for: the codes its users
-  // come from name the tangential law with the normal one (LAMMPS gran/hooke/history,
-  // LIGGGHTS model hooke tangential history), and the analytic tests of linear springs
-  // (restitution, head-on impacts) are frictionless.
+  // The normal model's default (normal.h: a linear spring stays frictionless unless asked).
   std::string name;
-  PetscCall(options.getChoice("-dem_contact_tangential", normal == "hertz" ? "mindlin" : "none", choices,
+  PetscCall(options.getChoice("-dem_contact_tangential", traits.default_tangential, choices,
                               "tangential contact law (friction): mindlin, Mindlin's stiffness k_t = 8 G* sqrt(R* "
                               "delta) in incremental form, dF = -k_t v_t dt, F scaled by k_t/k_t,old while the "
                               "overlap shrinks (Thornton et al. 2013), Coulomb limit (Hertz only; default with "
@@ -42,8 +40,9 @@ PetscErrorCode DemSolver::readTangential(OptionRegistry &options, const std::str
       PetscCheck(!given, comm_, PETSC_ERR_USER_INPUT,
                  "%s is given, but the contacts have no tangential law (-dem_contact_tangential none%s): add "
                  "-dem_contact_tangential %s",
-                 option.c_str(), normal == "linear" ? ", the default with -dem_contact_normal linear" : "",
-                 normal == "linear" ? "linear" : "mindlin");
+                 option.c_str(),
+                 traits.default_tangential == "none" ? (", the default with -dem_contact_normal " + normal).c_str() : "",
+                 traits.first_tangential.c_str());
     }
     PetscFunctionReturn(0);
   }

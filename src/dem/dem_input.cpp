@@ -134,25 +134,30 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   NormalContactInput input;
   PetscCall(options.getChoice("-dem_contact_normal", "hertz", normalModelNames(), "normal contact law",
                               &input.normal));
+  const NormalModelTraits normal = *normalModelTraits(input.normal); // getChoice took a registered name
   PetscCall(options.getReal("-dem_stiffness_scale", 1.0, "",
                             "reduced contact stiffness k_R/k_O (linear) or E_R/E_O (Hertz) of the stiffness and "
                             "moduli given: lengthens the contact and the DEM step (see -dem_cohesion_scaling)",
                             &stiffness_scale_, Bound::leftOpen(0, 1)));
-  // The contact time goes as k^{-1/2} (linear) or E^{-2/5} (Hertz): the DEM step's gain.
-  contact_time_factor_ = std::pow(stiffness_scale_, input.normal == "linear" ? -0.5 : -0.4);
+  // The contact time of F = κ δ^n goes as κ^{-1/(n+1)}: k^{-1/2} (linear), E^{-2/5} (Hertz).
+  contact_time_factor_ = std::pow(stiffness_scale_, -1.0 / (normal.exponent + 1.0));
   if (stiffness_scale_ != 1.0) {
     for (Material &m : materials_) m.young *= stiffness_scale_, m.shear *= stiffness_scale_;
   }
-  PetscCall(options.getChoice("-dem_contact_damping", input.normal == "linear" ? "linear_dashpot" : "tsuji",
-                              dampingModelNames(), "normal damping law", &input.damping));
-  if (input.normal == "linear" || options.helpRequested())
-    PetscCall(options.getReal("-dem_stiffness", 1e4, "N/m", "spring constant of the linear contact law",
-                              &input.normal_params.stiffness, Bound::leftOpen(0, 1e12)));
+  PetscCall(options.getChoice("-dem_contact_damping", normal.default_damping, dampingModelNames(),
+                              "normal damping law", &input.damping));
+  // The chosen model's options (every model's with -help).
+  for (const std::string &name : normalModelNames())
+    if (name == input.normal || options.helpRequested())
+      PetscCall(readModelOptions(options, normalModelTraits(name)->options, &input.normal_params));
+  // A stiffness that is a parameter of the scene, not of the materials, is scaled here.
   input.normal_params.stiffness *= stiffness_scale_;
   if (coarse_grained_) {
-    PetscCheck(uniform_grain || input.normal != "linear", comm_, PETSC_ERR_SUP,
-               "-dem_coarse_grain: species with different factors l need Hertz contacts (-dem_contact_normal hertz); "
-               "a linear spring between them has no similarity rule (give one l for all)");
+    PetscCheck(uniform_grain || normal.material_stiffness, comm_, PETSC_ERR_SUP,
+               "-dem_coarse_grain: species with different factors l need contacts whose stiffness comes from the "
+               "materials (-dem_contact_normal hertz); a %s spring between them has no similarity rule (give one l "
+               "for all)",
+               input.normal.c_str());
     input.normal_params.stiffness *= coarse_grain_; // k_S = l k_O: F = k δ goes as l²
   }
   PetscCall(options.getReal("-dem_restitution", 0.9, "", "normal coefficient of restitution",
@@ -189,7 +194,7 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   wall_young_ = wall_young;
   wall_poisson_ = wall_poisson;
 
-  PetscCall(readTangential(options, input.normal));
+  PetscCall(readTangential(options, input.normal, normal));
 
   std::string cohesion;
   PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant", "vdw", "liquid_bridge"},

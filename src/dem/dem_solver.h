@@ -408,8 +408,8 @@ private:
   template <class NormalLaw, class Friction>
   void flushContactBatch(const NormalLaw &law, const Friction &friction, ContactBatch &batch, double dt);
   // -dem_contact_tangential and its parameters (dem_friction.cpp), for the normal law named
-  // `normal`: tangential_ and tangential_speedup_. After contact_ is made.
-  PetscErrorCode readTangential(OptionRegistry &options, const std::string &normal);
+  // `normal` (its `traits`): tangential_ and tangential_speedup_. After contact_ is made.
+  PetscErrorCode readTangential(OptionRegistry &options, const std::string &normal, const NormalModelTraits &traits);
   // Liquid bridges (dem_bridges.cpp). -dem_cohesion liquid_bridge's options; `attraction_scale`
   // the -dem_cohesion_scaling factor on the capillary force.
   PetscErrorCode readLiquidBridge(OptionRegistry &options, double attraction_scale);

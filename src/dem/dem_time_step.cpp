@@ -107,10 +107,7 @@ double DemSolver::shortestContactTime(const StepExtremes &extremes, double speed
   // particles.
   const PetscInt S = moduli_.species;
   const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty();
-  const bool linear = std::holds_alternative<LinearNormal>(contact_->normal);
-  auto duration = [&](const ContactPair &pair, double v) {
-    return linear ? linearContactTime(pair, contact_->stiffness(pair, 0.0), 0.0) : hertzContactTime(pair, v);
-  };
+  auto duration = [&](const ContactPair &pair, double v) { return contact_->contactTime(pair, v); };
   double contact_time = INFINITY;
   for (PetscInt a = 0; a < S; ++a) {
     const double r_a = extremes.radius[(size_t)a], m_a = extremes.mass[(size_t)a];

@@ -13,6 +13,8 @@
 // Parameters are validated once by create(), which returns no model and a message naming
 // the value when a parameter is invalid.
 #include "dem/contact/contact_pair.h"
+#include "dem/contact/model_options.h"
+#include "dem/contact/time_step.h"
 
 #include <cmath>
 #include <optional>
@@ -20,9 +22,17 @@
 
 namespace tsunagi::dem {
 
-// Parameters of the normal models; each model reads only its own.
+// Parameters of the normal models; each model reads only its own (its options()). Every
+// model also states:
+//   material_stiffness  whether its stiffness comes from the materials (E*, R*) or is a
+//                       parameter of the scene (then -dem_stiffness_scale and coarse
+//                       graining scale the parameter, and species of different coarse-grain
+//                       factors have no similarity rule);
+//   default_tangential  the tangential law a scene gets without -dem_contact_tangential;
+//   contactTime(pair, v) the duration of an undamped impact at closing speed v (s), for the
+//                       DEM step.
 struct NormalParameters {
-  double stiffness = 0; // k_n of "linear", N/m
+  double stiffness = 1e4; // k_n of "linear", N/m
 };
 
 // Linear spring (Cundall & Strack 1979, Géotechnique 29:47):
@@ -31,6 +41,15 @@ struct NormalParameters {
 // e.g. k_n ≈ m* v_max² / δ_max² for a largest impact speed v_max.
 struct LinearNormal {
   static constexpr double exponent = 1.0;
+  static constexpr bool material_stiffness = false;
+  // Frictionless unless asked: the codes its users come from name the tangential law with
+  // the normal one (LAMMPS gran/hooke/history), and the analytic tests of linear springs
+  // (restitution, head-on impacts) are frictionless.
+  static constexpr const char *default_tangential = "none";
+  static ModelOptions<NormalParameters> options() {
+    return {{"-dem_stiffness", &NormalParameters::stiffness, "N/m", "spring constant of the linear contact law",
+             Bound::leftOpen(0, 1e12)}};
+  }
 
   static std::optional<LinearNormal> create(const NormalParameters &parameters,
                                             std::string *message) {
@@ -52,6 +71,7 @@ struct LinearNormal {
   double energy(const ContactPair &, double overlap) const {
     return overlap < 0 ? 0.0 : 0.5 * k_n_ * overlap * overlap;
   }
+  double contactTime(const ContactPair &pair, double) const { return linearContactTime(pair, k_n_, 0.0); }
 
 private:
   explicit LinearNormal(double k_n) : k_n_(k_n) {}
@@ -65,6 +85,9 @@ private:
 // No parameters: everything comes from the materials.
 struct HertzNormal {
   static constexpr double exponent = 1.5;
+  static constexpr bool material_stiffness = true;
+  static constexpr const char *default_tangential = "mindlin";
+  static ModelOptions<NormalParameters> options() { return {}; }
 
   static std::optional<HertzNormal> create(const NormalParameters &, std::string *) {
     return HertzNormal();
@@ -80,6 +103,9 @@ struct HertzNormal {
     return overlap < 0 ? 0.0 : 1.5 * kappa(pair) * std::sqrt(overlap);
   }
   double energy(const ContactPair &pair, double overlap) const { return 0.4 * overlap * force(pair, overlap); }
+  double contactTime(const ContactPair &pair, double impact_speed) const {
+    return hertzContactTime(pair, impact_speed);
+  }
 };
 
 } // namespace tsunagi::dem

@@ -7,6 +7,9 @@ struct NormalEntry {
   const char *name;
   double exponent; // F_n ∝ δ^exponent
   std::optional<NormalModel> (*create)(const NormalParameters &, std::string *);
+  ModelOptions<NormalParameters> (*options)();
+  bool material_stiffness;
+  const char *default_tangential;
 };
 struct DampingEntry {
   const char *name;
@@ -27,7 +30,8 @@ template <class M> NormalEntry normalEntry(const char *name) {
             if (auto model = M::create(p, message))
               return NormalModel(*model);
             return std::nullopt;
-          }};
+          },
+          &M::options, M::material_stiffness, M::default_tangential};
 }
 template <class M> DampingEntry dampingEntry(const char *name) {
   return {name, M::normal_exponent,
@@ -109,6 +113,24 @@ const std::vector<std::string> &dampingModelNames() {
 const std::vector<std::string> &tangentialModelNames() {
   static const std::vector<std::string> names = namesOf(tangentialEntries());
   return names;
+}
+
+std::optional<NormalModelTraits> normalModelTraits(const std::string &name) {
+  const NormalEntry *entry = find(normalEntries(), name);
+  if (!entry) return std::nullopt;
+  NormalModelTraits traits{entry->exponent, entry->options(), entry->material_stiffness, entry->default_tangential,
+                           "", ""};
+  for (const DampingEntry &d : dampingEntries())
+    if (d.normal_exponent == entry->exponent) {
+      traits.default_damping = d.name;
+      break;
+    }
+  for (const TangentialEntry &t : tangentialEntries())
+    if (t.normal_exponent == entry->exponent) {
+      traits.first_tangential = t.name;
+      break;
+    }
+  return traits;
 }
 
 ModelOptions<TangentialParameters> tangentialModelOptions(const std::string &name) {

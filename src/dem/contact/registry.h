@@ -80,7 +80,25 @@ struct NormalContact {
   double stiffness(const ContactPair &pair, double overlap) const {
     return std::visit([&](const auto &n) { return n.stiffness(pair, overlap); }, normal);
   }
+  // Duration of an undamped impact at closing speed v (m/s), s.
+  double contactTime(const ContactPair &pair, double impact_speed) const {
+    return std::visit([&](const auto &n) { return n.contactTime(pair, impact_speed); }, normal);
+  }
 };
+
+// What the solver needs to know of the normal model `name` before it builds the contact:
+// its exponent, options and properties (normal.h), the first damping law calibrated for
+// its exponent (the default) and the first tangential law that fits it. None for an
+// unknown name.
+struct NormalModelTraits {
+  double exponent;
+  ModelOptions<NormalParameters> options;
+  bool material_stiffness;
+  std::string default_tangential; // "none": frictionless unless asked
+  std::string default_damping;
+  std::string first_tangential;
+};
+std::optional<NormalModelTraits> normalModelTraits(const std::string &name);
 
 // Builds the contact `input` names; no contact and a message if a name is unknown, a
 // parameter is invalid, or the damping law does not fit the normal law.
