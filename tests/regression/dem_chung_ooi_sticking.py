@@ -80,7 +80,8 @@ def test5(args, checks, curves5):
         rows = [("x",) + tuple("%g" % v for v in x),
                 ("FEM",) + tuple("%.2f" % v for v in np.interp(x, fem_x, fem_spin)),
                 ("published DEM",) + tuple("%.2f" % v for v in np.interp(x, dem_x, dem_spin))]
-        for law in LAWS:
+        series = [("FEM (Chung & Ooi 2011)", fem_x, fem_spin, "k-"), ("published DEM", dem_x, dem_spin, "k:")]
+        for law, marker in zip(LAWS, ("s", "^", "o")):
             outcome = co.wall_impacts(args, "t5s_" + name, sphere, None, radius, e, mu,
                                       [((mu * vn * v, -vn, 0.0), 0.0) for v in x], tangential=law)
             spin = np.array([-radius * w[2] / (mu * vn) for _, w, _ in outcome])
@@ -89,6 +90,7 @@ def test5(args, checks, curves5):
             reference = -2.5 * impulse / mu
             lever = 5 * 0.5 * max(overlap for _, _, overlap in outcome)  # the plateau 5 times delta_max/2R
             rows.append((law,) + tuple("%.2f" % v for v in spin))
+            series.append((law, x, spin, marker))
             rows.append(("  reference",) + tuple("%.2f" % v for v in reference))
             checks.less("test 5 %s [%s]: max |spin - its law's reference|" % (name, law),
                         float(np.abs(spin - reference).max()), TOLERANCE[law][0] + lever)
@@ -103,10 +105,8 @@ def test5(args, checks, curves5):
                 checks.less("test 5 steel [%s]: max |rebound - FEM|" % law, float(np.abs(rebound_error).max()), 0.3)
                 checks.less("test 5 steel [%s]: RMS rebound - FEM" % law,
                             math.sqrt(np.mean(rebound_error ** 2)), 0.15)
-                checks.figure("test5_sticking_" + name, "Test 5, %s: rebound spin (e = 1, mu = %g)" % (name, mu),
-                              "v_t / (mu v_n)", "R w' / (mu v_n)",
-                              [("FEM (Chung & Ooi 2011)", fem_x, fem_spin, "k-"),
-                               ("published DEM", dem_x, dem_spin, "k:"), (law, x, spin, "o")])
+        checks.figure("test5_sticking_" + name, "Test 5, %s: rebound spin (e = 1, mu = %g)" % (name, mu),
+                      "v_t / (mu v_n)", "R w' / (mu v_n)", series)
         print("\nTest 5, %s: R w'/(mu v_n) at x = v_t/(mu v_n)" % name)
         common.print_table(rows[0], rows[1:])
 
