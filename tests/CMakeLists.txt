@@ -56,7 +56,8 @@ add_test(NAME options_doc COMMAND ${SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tools/opt
 set_tests_properties(options_doc PROPERTIES TIMEOUT 120 ENVIRONMENT "${TSUNAGI_TEST_ENV}")
 
 tsunagi_regression(cavity_re100 cavity.py 900 --re 100)
-tsunagi_regression(cavity_re1000 cavity.py 1200 --re 1000)
+# Re 1000 (128^2 cells to 40 s, about 3 minutes) is in the validation report only (tools/validation.py,
+# the `validation` target), which keeps the suite under 20 minutes on 2 cores.
 tsunagi_regression(bad_input bad_input.py 300)
 # PETSc solver options, HDF5 files and grid sizes refused in one line; a signal's bug-report
 # line; gas and particle blow-ups stopped at their first non-finite value, on 1 and 2 ranks.

@@ -49,7 +49,7 @@ CASES = [
     dict(name="cavity_re1000", script="cavity.py", args=["--re", "1000", "--grid", "128"],
          reference="Ghia, Ghia & Shin (1982), Tables I-II: u and v on the centre lines",
          headline=["Ghia"],
-         size="128^2 cells, 40 s (the CTest size)"),
+         size="128^2 cells, 40 s (not in CTest: the report only)"),
     dict(name="taylor_green", script="taylor_green.py", args=["--grids", "16,32,64,128,256,512"],
          reference="exact decaying Taylor-Green vortex; second order (error ratio 4 per halving)",
          headline=["error ratio"],
