@@ -527,25 +527,36 @@ def two_sphere_run(args, name, rows, law, bodies, e, mu, v0, depth, end):
     return read_output(run, 0), read_output(run)
 
 
-def test8(args, checks):
+def test8_impacts(args, name, law, sphere, other, spins):
+    """Test 8's set-up: pair k is sphere 1 (`sphere`, R1) at spin w0 = spins[k] moving at 0.2 m/s
+    onto sphere 2 (5 R1, 1000 times sphere 1's density, the `other` E and nu) at rest, 1e-3 R1
+    apart, at z = 4 R2 (k + 1); run until 1.5 Hertz contact times after the touch. Returns
+    the first and last outputs, the masses m1, m2, the pair's E* and delta_max."""
     (r1, e, mu), v0 = TESTS[8], 0.2
     r2 = 5 * r1
-    al_alloy, nylon = material(8, "al_alloy"), material(8, "nylon")
-    heavy = (nylon[0], nylon[1], 1000 * al_alloy[2])
-    m1 = 4.0 / 3.0 * math.pi * r1 ** 3 * al_alloy[2]
+    heavy = (other[0], other[1], 1000 * sphere[2])
+    m1 = 4.0 / 3.0 * math.pi * r1 ** 3 * sphere[2]
     m2 = 4.0 / 3.0 * math.pi * r2 ** 3 * heavy[2]
-    m_star = m1 * m2 / (m1 + m2)
-    e_star = 1 / ((1 - al_alloy[1] ** 2) / al_alloy[0] + (1 - heavy[1] ** 2) / heavy[0])
-    duration, overlap = hertz(m_star, r1 * r2 / (r1 + r2), e_star, v0)
+    e_star = 1 / ((1 - sphere[1] ** 2) / sphere[0] + (1 - heavy[1] ** 2) / heavy[0])
+    duration, overlap = hertz(m1 * m2 / (m1 + m2), r1 * r2 / (r1 + r2), e_star, v0)
     gap = 1e-3 * r1
-    spins = [2.0, 6.0, 10.0, 14.0, 21.0]
     rows = []
     for k, w0 in enumerate(spins):
         z = 4 * r2 * (k + 1)
         rows.append((1.0 - r1 - gap, 1.5, z, r1, v0, 0, 0, 0, 0, w0, 0))
         rows.append((1.0 + r2, 1.5, z, r2, 0, 0, 0, 0, 0, 0, 1))
-    before, after = two_sphere_run(args, "t8", rows, LAW["name"], [al_alloy, heavy], e, mu, v0,
+    before, after = two_sphere_run(args, name, rows, law, [sphere, heavy], e, mu, v0,
                                    4 * r2 * (len(spins) + 1), gap / v0 + 1.5 * duration)
+    return before, after, m1, m2, e_star, overlap
+
+
+def test8(args, checks):
+    (r1, e, mu), v0 = TESTS[8], 0.2
+    r2 = 5 * r1
+    al_alloy, nylon = material(8, "al_alloy"), material(8, "nylon")
+    spins = [2.0, 6.0, 10.0, 14.0, 21.0]
+    before, after, m1, m2, _, overlap = test8_impacts(args, "t8", LAW["name"], al_alloy, nylon, spins)
+    m_star = m1 * m2 / (m1 + m2)
     j_t = mu * (1 + e) * m_star * v0
     table, worst, momentum = [], [0.0, 0.0, 0.0], []
     for k, w0 in enumerate(spins):

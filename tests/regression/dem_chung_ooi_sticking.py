@@ -125,7 +125,7 @@ def test6_8(args, checks, curves68):
         rows = [("x",) + tuple("%g" % v for v in x), ("published DEM",) + tuple("%.2f" % v for v in np.interp(x, px, pbeta))]
         for law in LAWS:
             if other is None:
-                outcome = co.wall_impacts(args, "t6s_" + common_slug(label), sphere, None, radius, e, mu,
+                outcome = co.wall_impacts(args, "t6s_" + co.slug(label), sphere, None, radius, e, mu,
                                           [((0.0, -vn, 0.0), w0) for w0 in spins], tangential=law)
                 beta = np.array([-(v[0] + radius * w[2]) / (radius * w0) for w0, (v, w, _) in zip(spins, outcome)])
                 pair_chi = chi(sphere)
@@ -146,33 +146,18 @@ def test6_8(args, checks, curves68):
         common.print_table(rows[0], rows[1:])
 
 
-def common_slug(label):
-    return label.replace(" ", "_")
-
-
 def test8_runs(args, law, sphere, other, spins):
-    """Test 8's set-up (dem_chung_ooi.test8): sphere 1 at spin w0 on sphere 2 (5 R, 1000 rho, the
-    `other` E and nu) at rest; returns beta per spin and the pair's chi."""
-    (r1, e, mu), v0 = co.TESTS[8], 0.2
+    """Test 8's set-up (dem_chung_ooi.test8_impacts) at `spins`; returns beta per spin and the
+    pair's chi."""
+    r1 = co.TESTS[8][0]
     r2 = 5 * r1
-    heavy = (other[0], other[1], 1000 * sphere[2])
-    rows = []
-    for k, w0 in enumerate(spins):
-        z = 4 * r2 * (k + 1)
-        rows.append((1.0 - r1 - 1e-3 * r1, 1.5, z, r1, v0, 0, 0, 0, 0, w0, 0))
-        rows.append((1.0 + r2, 1.5, z, r2, 0, 0, 0, 0, 0, 0, 1))
-    m1 = 4.0 / 3.0 * math.pi * r1 ** 3 * sphere[2]
-    m2 = 4.0 / 3.0 * math.pi * r2 ** 3 * heavy[2]
-    young = 1 / ((1 - sphere[1] ** 2) / sphere[0] + (1 - heavy[1] ** 2) / heavy[0])
-    duration, _ = co.hertz(m1 * m2 / (m1 + m2), r1 * r2 / (r1 + r2), young, v0)
-    _, after = co.two_sphere_run(args, "t8s", rows, law, [sphere, heavy], e, mu, v0,
-                                 4 * r2 * (len(spins) + 1), 1e-3 * r1 / v0 + 1.5 * duration)
+    _, after, _, _, young, _ = co.test8_impacts(args, "t8s", law, sphere, other, spins)
     beta = []
     for k, w0 in enumerate(spins):
         u1, s1 = after["velocity"][2 * k:2 * k + 2], after["angular_velocity"][2 * k:2 * k + 2]
         slip = (u1[0, 1] + r1 * s1[0, 2]) - (u1[1, 1] - r2 * s1[1, 2])
         beta.append(-slip / (r1 * w0))
-    _, shear = co.moduli(sphere, heavy)
+    _, shear = co.moduli(sphere, other)
     # m* of the pair is m1 to 1e-4: the scaled impact is a sphere on a plane of the pair's E*, G*.
     return np.array(beta), mindlin_impact.chi_of(young, shear)
 
