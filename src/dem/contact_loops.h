@@ -155,7 +155,7 @@ template <class NormalLaw, class Shape>
   const double f = law.force(w.pair, overlap, approach);
   const double attraction = cohesion_ ? cohesion_->force(w.pair, overlap) : 0.0;
   w.f_net = f - attraction;
-  w.f_friction = f + friction_restore_ * attraction;
+  w.f_friction = law.frictionLoad(w.pair, overlap, f) + friction_restore_ * attraction;
   return w;
 }
 

@@ -139,6 +139,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
                             "reduced contact stiffness k_R/k_O (linear) or E_R/E_O (Hertz) of the stiffness and "
                             "moduli given: lengthens the contact and the DEM step (see -dem_cohesion_scaling)",
                             &stiffness_scale_, Bound::leftOpen(0, 1)));
+  // An adhesive law's pull and reach come from its surface energy and E*: a reduced
+  // stiffness or a coarse grain changes its sticking, and no similarity rule is derived here.
+  PetscCheck(!normal.adhesive || (stiffness_scale_ == 1.0 && !coarse_grained_), comm_, PETSC_ERR_SUP,
+             "-dem_contact_normal %s is adhesive: with -dem_stiffness_scale %g or -dem_coarse_grain its sticking "
+             "would not be the original's (no similarity rule is derived); use the real moduli and l = 1",
+             input.normal.c_str(), (double)stiffness_scale_);
   // The contact time of F = κ δ^n goes as κ^{-1/(n+1)}: k^{-1/2} (linear), E^{-2/5} (Hertz).
   contact_time_factor_ = std::pow(stiffness_scale_, -1.0 / (normal.exponent + 1.0));
   if (stiffness_scale_ != 1.0) {
@@ -293,6 +299,13 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   history_width_ = rolling_offset_ + (epsd_rolling_ ? 3 : 0);
   bridge_offset_ = history_width_;
   if (bridge_) history_width_ += 1;
+  // An adhesive law needs to know which pairs have touched: the history's flag, one real wide.
+  if (contact_->adhesive()) {
+    PetscCheck(!cohesion_ && !bridge_, comm_, PETSC_ERR_SUP,
+               "-dem_cohesion with an adhesive normal law (-dem_contact_normal): the law already holds the "
+               "contact's adhesion; use -dem_cohesion none");
+    history_width_ = std::max<PetscInt>(history_width_, 1);
+  }
   if (history_width_ > 0 || options.helpRequested())
     PetscCall(options.getInt("-dem_history_slots", history_slots_,
                              "contacts with history (friction, rolling spring, liquid bridge) one particle can "

@@ -10,6 +10,18 @@
 
 namespace tsunagi::dem {
 
+double DemSolver::adhesionRange() const {
+  if (!contact_ || !contact_->adhesive()) return 0.0;
+  // The reach grows with R* and falls with E*: R* = r_max bounds a pair's (R1 R2/(R1 + R2))
+  // and a wall's (R).
+  double range = 0;
+  ContactPair pair;
+  pair.radius = r_max_;
+  for (double young : moduli_.young_pp) pair.young = young, range = std::max(range, contact_->reach(pair));
+  for (double young : moduli_.young_pw) pair.young = young, range = std::max(range, contact_->reach(pair));
+  return range;
+}
+
 void DemSolver::fitSkinRange() {
   if (skin_fixed_ > 0) return;
   // Up to half the largest diameter where every block cut or periodic along an axis stays

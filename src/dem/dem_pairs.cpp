@@ -29,7 +29,7 @@ template <class NormalLaw>
   const bool wall = o < 0;
   if (tangential_) {
     double f_o[3], n_x_f[3];
-    tangentialForce(pair, p, o, state, n, overlap, rp, ro, f_n, dt, wall_motion, f_o);
+    tangentialForce(pair, p, o, state, n, law.contactOverlap(pair, overlap), rp, ro, f_n, dt, wall_motion, f_o);
     // f_o acts on o at -ro n, -f_o on p at +rp n: torques lever × force.
     cross(n, f_o, n_x_f);
     for (int c = 0; c < 3; ++c) {
@@ -66,16 +66,18 @@ template <class NormalLaw>
 }
 
 template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, double dt) {
-  if (batchedPairs()) {
-    // The tangential model resolved once, outside the kernel, as the normal law is.
-    if (tangential_)
-      std::visit(
-          [&](const auto &friction) {
-            if constexpr (std::decay_t<decltype(friction)>::fixed_state > 0) batchedPairForces(law, friction, dt);
-          },
-          *tangential_);
-    else batchedPairForces(law, NoFriction{}, dt);
-    return;
+  if constexpr (!NormalLaw::adhesive) { // batchedPairs() refuses adhesive laws
+    if (batchedPairs()) {
+      // The tangential model resolved once, outside the kernel, as the normal law is.
+      if (tangential_)
+        std::visit(
+            [&](const auto &friction) {
+              if constexpr (std::decay_t<decltype(friction)>::fixed_state > 0) batchedPairForces(law, friction, dt);
+            },
+            *tangential_);
+      else batchedPairForces(law, NoFriction{}, dt);
+      return;
+    }
   }
   // The partner's data from one record (hot_) and its forces into one (acc_): a partner
   // costs two cache lines to read and one to write, not one per array.
@@ -99,21 +101,23 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       if (!bridgeAcrossGap(i, j, (size_t)q, normal, overlap)) pair_history_.release((size_t)q, W);
       return;
     }
-    if (!(overlap > 0) && !cohesion) { // touching at a point (overlap 0), or NaN: no force
-      if (friction) pair_history_.release((size_t)q, W);
-      return;
-    }
-    if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
-      const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
-      ContactPair gap_pair;
-      gap_pair.radius = r_i * r_j / (r_i + r_j);
-      const double attraction = cohesion->force(gap_pair, overlap);
-      for (int c = 0; c < 3; ++c) {
-        acc[kAcc * i + kAccF + c] += attraction * normal[c];
-        acc[kAcc * j + kAccF + c] -= attraction * normal[c];
+    if constexpr (!NormalLaw::adhesive) {
+      if (!(overlap > 0) && !cohesion) { // touching at a point (overlap 0), or NaN: no force
+        if (friction) pair_history_.release((size_t)q, W);
+        return;
       }
-      if (friction) pair_history_.release((size_t)q, W);
-      return;
+      if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
+        const double r_i = hot[kHot * i + kHotR], r_j = hot[kHot * j + kHotR];
+        ContactPair gap_pair;
+        gap_pair.radius = r_i * r_j / (r_i + r_j);
+        const double attraction = cohesion->force(gap_pair, overlap);
+        for (int c = 0; c < 3; ++c) {
+          acc[kAcc * i + kAccF + c] += attraction * normal[c];
+          acc[kAcc * j + kAccF + c] -= attraction * normal[c];
+        }
+        if (friction) pair_history_.release((size_t)q, W);
+        return;
+      }
     }
     const double *hi = &hot[kHot * i], *hj = &hot[kHot * j];
     const double approach = (hi[kHotV] - hj[kHotV]) * normal[0] + (hi[kHotV + 1] - hj[kHotV + 1]) * normal[1] +
@@ -122,13 +126,19 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     // Local to the contact: the compiler then knows the force stores do not touch it, and
     // keeps its fields (and their roots) in registers across the models.
     const ContactPair pair = recordPair(hot, kHot * i, kHot * j, S, young, shear);
+    if constexpr (NormalLaw::adhesive) { // a gap: only a contact that has touched holds, up to the law's reach
+      if (!(overlap > 0) && !(pair_history_.touching[(size_t)q] && overlap > -law.reach(pair))) {
+        pair_history_.release((size_t)q, W);
+        return;
+      }
+    }
     const double f = law.force(pair, overlap, approach);
     // The attraction acts along the normal only: friction and rolling resistance below see
     // the repulsive force f (no adhesion-enhanced Coulomb limit), with a rescaled attraction
     // the one the original contact would carry (-dem_cohesion_friction).
     const double attraction = cohesion ? cohesion->force(pair, overlap) : 0.0;
     double f_net = f - attraction;
-    const double f_friction = f + friction_restore_ * attraction;
+    const double f_friction = law.frictionLoad(pair, overlap, f) + friction_restore_ * attraction;
     if (bridges) f_net += bridgeInContact(i, j, (size_t)q, normal, overlap, approach);
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * i + kAccF + c] -= f_net * normal[c];
@@ -145,6 +155,8 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       const double r_p = i_keeps ? r_i : r_j, r_o = i_keeps ? r_j : r_i;
       frictionForces(law, pair, p, o, pair_history_.touch((size_t)q, W), n_po, overlap, r_p - 0.5 * overlap,
                      r_o - 0.5 * overlap, f_friction, dt);
+    } else if constexpr (NormalLaw::adhesive) {
+      pair_history_.touch((size_t)q, W); // the mark that the pair has touched
     }
     ++contacts;
     max_overlap = std::max(max_overlap, overlap / std::min(r_i, r_j));
@@ -163,10 +175,10 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) virial[3 * a + b] += d * normal[a] * (acc[kAcc * j + kAccF + b] - before[b]);
     };
-    forEachPairContact(measured, miss, cohesion_range_);
+    forEachPairContact(measured, miss, std::max(cohesion_range_, adhesionRange()));
     for (int k = 0; k < 9; ++k) virial_[k] += virial[k];
   } else {
-    forEachPairContact(visit, miss, cohesion_range_);
+    forEachPairContact(visit, miss, std::max(cohesion_range_, adhesionRange()));
   }
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
@@ -412,7 +424,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     // force, friction included.
     double *force = &acc_[kAcc * p + kAccF];
     const double before[3] = {force[0], force[1], force[2]};
-    if (!(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
+    if (!NormalLaw::adhesive && !(overlap > 0)) { // a gap within the cohesion's range: the attraction alone
       ContactPair gap_pair;
       gap_pair.radius = a.radius[p]; // a plane: R* = R
       const double attraction = cohesion_->force(gap_pair, overlap);
@@ -424,6 +436,10 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
       return;
     }
     const WallContact contact = wallContact(law, walls[(size_t)candidates[c].wall], p, n, overlap);
+    if (NormalLaw::adhesive && !(overlap > 0) && !(history->touching[c] && overlap > -law.reach(contact.pair))) {
+      history->release(c, W); // a gap: only a contact that has touched holds, up to the law's reach
+      return;
+    }
     const double f_net = contact.f_net;
     for (int c = 0; c < 3; ++c) acc_[kAcc * p + kAccF + c] += f_net * n[c];
     if (friction) {
@@ -431,12 +447,15 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
       const double n_pw[3] = {-n[0], -n[1], -n[2]};
       frictionForces(law, contact.pair, p, -1, history->touch(c, W), n_pw, overlap, a.radius[p] - 0.5 * overlap, 0.0,
                      contact.f_friction, dt, Shape::moves ? contact.motion : nullptr);
+    } else if (NormalLaw::adhesive) {
+      history->touch(c, W);
     }
     for (int k = 0; k < 3; ++k) wall_impulse_[k] += (force[k] - before[k]) * dt;
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
-  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); }, wall_cohesion_range_);
+  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); },
+                     std::max(wall_cohesion_range_, adhesionRange()));
 }
 
 // restrict holds for function parameters (see kickParticles), so the packing is a static

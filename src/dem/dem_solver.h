@@ -303,8 +303,11 @@ private:
   PetscErrorCode readRoughSpots(OptionRegistry &options);
   // The largest gap (m) the neighbour lists and ghosts reach across beyond the skin: the
   // cohesion's or bridges' range, or the gas conduction's; and the same for the walls.
-  double listRange() const { return std::max(cohesion_range_, gas_range_); }
-  double wallListRange() const { return std::max(wall_cohesion_range_, gas_range_); }
+  double listRange() const { return std::max({cohesion_range_, adhesionRange(), gas_range_}); }
+  double wallListRange() const { return std::max({wall_cohesion_range_, adhesionRange(), gas_range_}); }
+  // The largest gap (m) across which an adhesive normal law holds a touched contact, over
+  // the species' pair and wall moduli at the largest radius (0 for other laws).
+  double adhesionRange() const;
   // The initial particles as every rank sees them.
   PetscErrorCode makeParticles(OptionRegistry &options, std::vector<NewParticle> *particles);
   PetscErrorCode createDecomposition(OptionRegistry &options, const DemEmbedding &embedding);
@@ -395,7 +398,7 @@ private:
   // only the tangential spring in a contact's history, and indexes the records with int
   // (what vectorizes), so up to 134 million particles and ghosts on a rank.
   bool batchedPairs() const {
-    return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
+    return batched_pairs_ && !cohesion_ && !bridge_ && !(contact_ && contact_->adhesive()) && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
            history_width_ == (tangential_ ? batchedTangentialState(*tangential_) : 0) &&
            (size_t)set_.total() * kHot < (size_t)std::numeric_limits<int>::max();
   }

@@ -12,6 +12,15 @@
 // their arguments (the pair and the parameters were validated when they were built).
 // Parameters are validated once by create(), which returns no model and a message naming
 // the value when a parameter is invalid.
+//
+// `adhesive` laws also pull, and hold a contact that has touched until the gap exceeds
+// reach(pair); they give (the composition in registry.h uses these)
+//   attraction(pair, δ)        the pulling part of F_n, >= 0                       N
+//   reach(pair)                the gap at which a touched contact breaks, >= 0     m
+//   contactOverlap(pair, δ)    a²/R* of their contact radius a: the overlap the
+//                              damping, tangential and rolling laws see              m
+//   frictionLoad(pair, δ, f)   the normal load of the Coulomb limit at force f      N
+// and are valid for δ > -reach(pair) once touched.
 #include "dem/contact/contact_pair.h"
 #include "dem/contact/model_options.h"
 #include "dem/contact/time_step.h"
@@ -42,6 +51,7 @@ struct NormalParameters {
 struct LinearNormal {
   static constexpr double exponent = 1.0;
   static constexpr bool material_stiffness = false;
+  static constexpr bool adhesive = false;
   // Frictionless unless asked: the codes its users come from name the tangential law with
   // the normal one (LAMMPS gran/hooke/history), and the analytic tests of linear springs
   // (restitution, head-on impacts) are frictionless.
@@ -86,6 +96,7 @@ private:
 struct HertzNormal {
   static constexpr double exponent = 1.5;
   static constexpr bool material_stiffness = true;
+  static constexpr bool adhesive = false;
   static constexpr const char *default_tangential = "mindlin";
   static ModelOptions<NormalParameters> options() { return {}; }
 

@@ -9,6 +9,7 @@ struct NormalEntry {
   std::optional<NormalModel> (*create)(const NormalParameters &, std::string *);
   ModelOptions<NormalParameters> (*options)();
   bool material_stiffness;
+  bool adhesive;
   const char *default_tangential;
 };
 struct DampingEntry {
@@ -31,7 +32,7 @@ template <class M> NormalEntry normalEntry(const char *name) {
               return NormalModel(*model);
             return std::nullopt;
           },
-          &M::options, M::material_stiffness, M::default_tangential};
+          &M::options, M::material_stiffness, M::adhesive, M::default_tangential};
 }
 template <class M> DampingEntry dampingEntry(const char *name) {
   return {name, M::normal_exponent,
@@ -118,7 +119,8 @@ const std::vector<std::string> &tangentialModelNames() {
 std::optional<NormalModelTraits> normalModelTraits(const std::string &name) {
   const NormalEntry *entry = find(normalEntries(), name);
   if (!entry) return std::nullopt;
-  NormalModelTraits traits{entry->exponent, entry->options(), entry->material_stiffness, entry->default_tangential,
+  NormalModelTraits traits{entry->exponent, entry->options(), entry->material_stiffness, entry->adhesive,
+                           entry->default_tangential,
                            "", ""};
   for (const DampingEntry &d : dampingEntries())
     if (d.normal_exponent == entry->exponent) {

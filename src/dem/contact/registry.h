@@ -46,17 +46,49 @@ struct NormalContactInput {
 // One elastic law and one damping law with their types known: the composition the
 // contact loops use once the variants are resolved (std::visit outside the loop), and the
 // one NormalContact::force uses.
+//
+// An adhesive elastic law (Normal::adhesive, normal.h) may pull (F_n < 0) and may hold a
+// contact that has touched across a gap up to reach(pair); it gives its attraction (the
+// part of F_n that pulls), the overlap of the Hertz contact of the same contact radius
+// (which the damping, tangential and rolling laws, written for Hertz, then see) and the
+// normal load the Coulomb limit sees. The composition asks only these, never the law's name.
 template <class Normal, class Damping> struct ResolvedNormalLaw {
   const Normal &normal;
   const Damping &damping;
-  // Total normal force F_n + F_d (N, repulsive positive) at overlap δ >= 0 (m) and
-  // overlap rate δ̇ (m/s), clipped at zero if the damping law allows no attraction.
+  static constexpr bool adhesive = Normal::adhesive;
+  // Total normal force F_n + F_d (N, repulsive positive) at overlap δ (m; δ >= 0, or down to
+  // -reach() for an adhesive law's contact) and overlap rate δ̇ (m/s). A damping law that
+  // allows no attraction clips the repulsive part at zero; the adhesive law's pull stays.
   double force(const ContactPair &pair, double overlap, double overlap_rate) const {
-    const double f = normal.force(pair, overlap) + damping.force(pair, normal.kappa(pair), overlap, overlap_rate);
-    return Damping::allows_attraction ? f : std::max(f, 0.0);
+    const double elastic = normal.force(pair, overlap);
+    const double f_d = damping.force(pair, normal.kappa(pair), contactOverlap(pair, overlap), overlap_rate);
+    if (Damping::allows_attraction) return elastic + f_d;
+    const double pull = attraction(pair, overlap);
+    return std::max(elastic + pull + f_d, 0.0) - pull;
   }
   // dF_n/dδ of the elastic law, N/m.
   double stiffness(const ContactPair &pair, double overlap) const { return normal.stiffness(pair, overlap); }
+  // The attraction in F_n (N, >= 0).
+  double attraction(const ContactPair &pair, double overlap) const {
+    if constexpr (adhesive) return normal.attraction(pair, overlap);
+    else return 0.0;
+  }
+  // The largest gap (m, >= 0) across which a contact that has touched still holds.
+  double reach(const ContactPair &pair) const {
+    if constexpr (adhesive) return normal.reach(pair);
+    else return 0.0;
+  }
+  // The overlap of the Hertz contact with this contact's radius a: a²/R* (δ itself if the
+  // law is not adhesive).
+  double contactOverlap(const ContactPair &pair, double overlap) const {
+    if constexpr (adhesive) return normal.contactOverlap(pair, overlap);
+    else return overlap;
+  }
+  // The normal load the friction's Coulomb limit sees at elastic-plus-damping force f (N).
+  double frictionLoad(const ContactPair &pair, double overlap, double f) const {
+    if constexpr (adhesive) return normal.frictionLoad(pair, overlap, f);
+    else return f;
+  }
 };
 
 // One elastic law and one damping law, composed. Build it with createNormalContact(), which
@@ -84,6 +116,13 @@ struct NormalContact {
   double contactTime(const ContactPair &pair, double impact_speed) const {
     return std::visit([&](const auto &n) { return n.contactTime(pair, impact_speed); }, normal);
   }
+  // Whether the elastic law is adhesive (ResolvedNormalLaw), and its reach (m).
+  bool adhesive() const {
+    return std::visit([](const auto &n) { return std::decay_t<decltype(n)>::adhesive; }, normal);
+  }
+  double reach(const ContactPair &pair) const {
+    return visit([&](const auto &law) { return law.reach(pair); });
+  }
 };
 
 // What the solver needs to know of the normal model `name` before it builds the contact:
@@ -94,6 +133,7 @@ struct NormalModelTraits {
   double exponent;
   ModelOptions<NormalParameters> options;
   bool material_stiffness;
+  bool adhesive; // holds touched contacts in tension (ResolvedNormalLaw)
   std::string default_tangential; // "none": frictionless unless asked
   std::string default_damping;
   std::string first_tangential;
