@@ -9,6 +9,7 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_interpolation.cpp unit/test_heat_transfer.cpp unit/test_boundary.cpp
                           unit/test_liquid_bridge.cpp unit/test_walls.cpp
                           unit/test_tangential_linear.cpp unit/test_tangential_mindlin.cpp unit/test_gas_gap.cpp
+                          unit/test_normal_adhesive.cpp
                           unit/test_checkpoint_checks.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
@@ -80,6 +81,10 @@ set_tests_properties(dem_source_count PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_mpi PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_walls dem_walls.py 600)
 tsunagi_regression(dem_cohesion dem_cohesion.py 600)
+# JKR and DMT adhesive contacts: the JKR sticking velocity of the energy balance, pull-off forces.
+tsunagi_regression(dem_jkr dem_jkr.py 300)
+# Adding a contact model touches src/dem/contact/ alone (jkr, dmt).
+tsunagi_regression(model_footprint model_footprint.py 60)
 tsunagi_regression(dem_bridges dem_bridges.py 300)
 tsunagi_regression(dem_agglomerates dem_agglomerates.py 120)
 tsunagi_regression(dem_coarse_grain dem_coarse_grain.py 300)

@@ -41,7 +41,8 @@ namespace tsunagi::dem {
 //   contactTime(pair, v) the duration of an undamped impact at closing speed v (s), for the
 //                       DEM step.
 struct NormalParameters {
-  double stiffness = 1e4; // k_n of "linear", N/m
+  double stiffness = 1e4;   // k_n of "linear", N/m
+  double adhesion_work = 0; // w of the adhesive laws, J/m^2 (0: not given)
 };
 
 // Linear spring (Cundall & Strack 1979, Géotechnique 29:47):

@@ -58,6 +58,8 @@ const std::vector<NormalEntry> &normalEntries() {
   static const std::vector<NormalEntry> entries = {
       normalEntry<LinearNormal>("linear"),
       normalEntry<HertzNormal>("hertz"),
+      normalEntry<JkrNormal>("jkr"),
+      normalEntry<DmtNormal>("dmt"),
   };
   return entries;
 }

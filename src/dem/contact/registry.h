@@ -12,6 +12,8 @@
 // composition, ResolvedNormalLaw.
 #include "dem/contact/contact_pair.h"
 #include "dem/contact/damping.h"
+#include "dem/contact/dmt.h"
+#include "dem/contact/jkr.h"
 #include "dem/contact/linear_tangential.h"
 #include "dem/contact/mindlin_deresiewicz.h"
 #include "dem/contact/mindlin_incremental.h"
@@ -28,11 +30,11 @@
 
 namespace tsunagi::dem {
 
-using NormalModel = std::variant<LinearNormal, HertzNormal>;
+using NormalModel = std::variant<LinearNormal, HertzNormal, JkrNormal, DmtNormal>;
 using DampingModel = std::variant<LinearDashpot, TsujiDamping>;
 
 // The names users choose the models by, in registration order.
-const std::vector<std::string> &normalModelNames();  // {"linear", "hertz"}
+const std::vector<std::string> &normalModelNames();  // {"linear", "hertz", "jkr", "dmt"}
 const std::vector<std::string> &dampingModelNames(); // {"linear_dashpot", "tsuji"}
 
 // What selects and parameterises a normal contact.
