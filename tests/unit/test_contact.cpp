@@ -414,7 +414,7 @@ TEST_CASE("Composed contact: clipping and stiffness", "[unit]") {
 }
 
 TEST_CASE("Registry: names and refused combinations", "[unit]") {
-  CHECK(normalModelNames() == std::vector<std::string>{"linear", "hertz"});
+  CHECK(normalModelNames() == std::vector<std::string>{"linear", "hertz", "jkr", "dmt"});
   CHECK(dampingModelNames() == std::vector<std::string>{"linear_dashpot", "tsuji"});
 
   std::string message;
