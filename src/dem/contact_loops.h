@@ -32,6 +32,27 @@ inline void cross(const double a[3], const double b[3], double c[3]) {
   }
   for (int c = 0; c < 3; ++c) v_t[c] = v_rel[c] - along * n[c];
 }
+
+// One contact's friction, written once for every loop (the scalar and batched pair loops,
+// the walls, the contact output): o's contact-point velocity u_o = v_o - r_o ω_o × n, the
+// slip, the tangential law's force f_o on o (-f_o on p; `state` advanced in place) and
+// n × f_o, from which the loops take the torques -r_p n × f_o on p and -r_o n × f_o on o.
+// A wall is o with its velocity at the contact point, ω_o = 0 and r_o = 0. Returns whether
+// the contact slides.
+template <class Friction>
+[[gnu::always_inline]] inline bool contactFriction(const Friction &model, const ContactPair &pair, double overlap,
+                                                   double f_n, const double n[3], const double v_p[3],
+                                                   const double w_p[3], const double v_o[3], const double w_o[3],
+                                                   double r_p, double r_o, double dt, double *state, double f_o[3],
+                                                   double n_x_f[3]) {
+  double wo_x_n[3], u_o[3], v_t[3];
+  cross(w_o, n, wo_x_n);
+  for (int c = 0; c < 3; ++c) u_o[c] = v_o[c] - r_o * wo_x_n[c];
+  tangentialSlip(u_o, v_p, w_p, r_p, n, v_t);
+  const bool sliding = model.force(pair, overlap, f_n, n, v_t, dt, state, f_o);
+  cross(n, f_o, n_x_f);
+  return sliding;
+}
 } // namespace detail
 
 template <class Index>
@@ -118,17 +139,17 @@ void DemSolver::forEachWallContact(const std::vector<Shape> &walls, const std::v
 [[gnu::always_inline]] inline bool DemSolver::tangentialForce(const ContactPair &pair, PetscInt p, PetscInt o,
                                                             double *state, const double n[3], double overlap,
                                                             double rp, double ro, double f_n, double dt,
-                                                            const double *wall_motion, double f_o[3]) const {
+                                                            const double *wall_motion, double f_o[3],
+                                                            double n_x_f[3]) const {
   const double *hot = hot_.data();
   const bool wall = o < 0;
-  double wo_x_n[3] = {0, 0, 0}, u_o[3], v_t[3];
-  if (!wall) detail::cross(&hot[kHot * o + kHotW], n, wo_x_n);
-  for (int c = 0; c < 3; ++c)
-    u_o[c] = wall ? (wall_motion ? wall_motion[c] : 0.0) : hot[kHot * o + kHotV + c] - ro * wo_x_n[c];
-  detail::tangentialSlip(u_o, &hot[kHot * p + kHotV], &hot[kHot * p + kHotW], rp, n, v_t);
+  static constexpr double kAtRest[3] = {0, 0, 0};
+  const double *v_o = wall ? (wall_motion ? wall_motion : kAtRest) : &hot[kHot * o + kHotV];
+  const double *w_o = wall ? kAtRest : &hot[kHot * o + kHotW];
   const TangentialModel &law = wall ? *wall_tangential_ : *tangential_;
   return visitTangential(law, [&](const auto &model) __attribute__((always_inline)) {
-    return model.force(pair, overlap, f_n, n, v_t, dt, state, f_o);
+    return detail::contactFriction(model, pair, overlap, f_n, n, &hot[kHot * p + kHotV], &hot[kHot * p + kHotW], v_o,
+                                   w_o, rp, ro, dt, state, f_o, n_x_f);
   });
 }
 

@@ -185,7 +185,9 @@ template <class NormalLaw> void DemSolver::recordContacts(const NormalLaw &law, 
   // the list holds a pair joining two ranks only on the rank that owns the smaller id.
   forEachPairContact(
       [&](PetscInt i, PetscInt j, int q, const double normal[3], double overlap) {
-        if (!(overlap > 0)) return; // a gap within the cohesion's range, or touching at a point
+        // A gap within the cohesion's range, or touching at a point (an adhesive law's contact
+        // held across a gap is not recorded).
+        if (!(overlap > 0)) return;
         const double *hi = &hot[kHot * i], *hj = &hot[kHot * j];
         const double approach = (hi[kHotV] - hj[kHotV]) * normal[0] + (hi[kHotV + 1] - hj[kHotV + 1]) * normal[1] +
                                 (hi[kHotV + 2] - hj[kHotV + 2]) * normal[2];
@@ -203,10 +205,11 @@ template <class NormalLaw> void DemSolver::recordContacts(const NormalLaw &law, 
         const double lever_p = hot[kHot * p + kHotR] - 0.5 * overlap, lever_o = hot[kHot * o + kHotR] - 0.5 * overlap;
         completeRecord(&hot[kHot * p + kHotX], overlap, f - attraction, lever_p, &r);
         if (tangential_) {
-          double spring[kMaxTangentialState], f_o[3];
+          double spring[kMaxTangentialState], f_o[3], n_x_f[3];
           std::copy_n(&springs[(size_t)(W * q)], tangentialStateSize(*tangential_), spring);
-          r.sliding = tangentialForce(pair, p, o, spring, r.normal, overlap, lever_p, lever_o,
-                                      f + friction_restore_ * attraction, contact_output_->dt(), nullptr, f_o);
+          r.sliding = tangentialForce(pair, p, o, spring, r.normal, law.contactOverlap(pair, overlap), lever_p, lever_o,
+                                      law.frictionLoad(pair, overlap, f) + friction_restore_ * attraction,
+                                      contact_output_->dt(), nullptr, f_o, n_x_f);
           for (int c = 0; c < 3; ++c) r.tangential_force[c] = -f_o[c];
         }
         records->push_back(r);
@@ -238,10 +241,11 @@ void DemSolver::recordWallContacts(const NormalLaw &law, const std::vector<Shape
         completeRecord(&hot_[kHot * p + kHotX], overlap, contact.f_net, lever, &r);
         for (int k = 0; k < 3; ++k) r.ends[3 + k] = r.point[k];
         if (tangential_) {
-          double spring[kMaxTangentialState], f_o[3];
+          double spring[kMaxTangentialState], f_o[3], n_x_f[3];
           std::copy_n(&springs[(size_t)W * c], tangentialStateSize(*tangential_), spring);
-          r.sliding = tangentialForce(contact.pair, p, -1, spring, r.normal, overlap, lever, 0.0, contact.f_friction,
-                                      contact_output_->dt(), Shape::moves ? contact.motion : nullptr, f_o);
+          r.sliding = tangentialForce(contact.pair, p, -1, spring, r.normal, law.contactOverlap(contact.pair, overlap),
+                                      lever, 0.0, contact.f_friction,
+                                      contact_output_->dt(), Shape::moves ? contact.motion : nullptr, f_o, n_x_f);
           for (int k = 0; k < 3; ++k) r.tangential_force[k] = -f_o[k];
         }
         records->push_back(r);

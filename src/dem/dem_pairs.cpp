@@ -14,7 +14,6 @@ namespace tsunagi::dem {
 
 namespace {
 using detail::cross;
-using detail::tangentialSlip;
 } // namespace
 
 // Inlined into the contact loops: measured 5 % faster on a dense frictional bed.
@@ -29,9 +28,9 @@ template <class NormalLaw>
   const bool wall = o < 0;
   if (tangential_) {
     double f_o[3], n_x_f[3];
-    tangentialForce(pair, p, o, state, n, law.contactOverlap(pair, overlap), rp, ro, f_n, dt, wall_motion, f_o);
+    tangentialForce(pair, p, o, state, n, law.contactOverlap(pair, overlap), rp, ro, f_n, dt, wall_motion, f_o,
+                    n_x_f);
     // f_o acts on o at -ro n, -f_o on p at +rp n: torques lever × force.
-    cross(n, f_o, n_x_f);
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * p + kAccF + c] -= f_o[c];
       acc[kAcc * p + kAccT + c] -= rp * n_x_f[c];
@@ -344,17 +343,13 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
         w_p[c] = i_keeps ? w_i[c] : w_j[c];
         w_o[c] = i_keeps ? w_j[c] : w_i[c];
       }
-      double wo_x_n[3], u_o[3], v_t[3], f_o[3], n_x_f[3];
-      cross(w_o, n_po, wo_x_n);
-      for (int c = 0; c < 3; ++c) u_o[c] = v_o[c] - r_o * wo_x_n[c];
-      tangentialSlip(u_o, v_p, w_p, r_p, n_po, v_t);
       const int s = kState * batch.slot[b];
-      double state[kState];
+      double state[kState], f_o[3], n_x_f[3];
       for (int c = 0; c < kState; ++c) state[c] = spring[s + c];
-      friction_model.force(pair, overlap, f, n_po, v_t, dt, state, f_o);
+      detail::contactFriction(friction_model, pair, overlap, f, n_po, v_p, w_p, v_o, w_o, r_p, r_o, dt, state, f_o,
+                              n_x_f);
       for (int c = 0; c < kState; ++c) batch.spring[c][b] = state[c];
       // f_o acts on o at -r_o n_po, -f_o on p at +r_p n_po: torques lever × force.
-      cross(n_po, f_o, n_x_f);
       for (int c = 0; c < 3; ++c) {
         force_j[c] += sign * f_o[c];
         torque_i[c] = -lever_i * n_x_f[c];

@@ -452,10 +452,10 @@ private:
   WallContact wallContact(const NormalLaw &law, const Shape &wall, PetscInt p, const double n[3], double overlap) const;
   // The tangential (friction) force on body o (a particle index, or -1 for a wall) of its contact
   // with p, as frictionForces takes it: `state` the contact's spring (advanced in place),
-  // the rest as there; returns whether the contact slides.
+  // the rest as there; also n × f_o (detail::contactFriction); returns whether it slides.
   bool tangentialForce(const ContactPair &pair, PetscInt p, PetscInt o, double *state, const double n[3],
                        double overlap, double rp, double ro, double f_n, double dt, const double *wall_motion,
-                       double f_o[3]) const;
+                       double f_o[3], double n_x_f[3]) const;
   // Friction and rolling of one contact: particle p (owned, the history keeper) and body o
   // (a particle index, or -1 for a wall), unit normal n from p to o, lever arms rp and ro to
   // the contact point, normal force f_n, `state` the contact's history (null without).
