@@ -21,21 +21,10 @@ struct DmtNormal {
   static constexpr bool material_stiffness = true;
   static constexpr bool adhesive = true;
   static constexpr const char *default_tangential = "mindlin";
-  static ModelOptions<NormalParameters> options() {
-    return {{"-dem_adhesion_work", &NormalParameters::adhesion_work, "J/m^2",
-             "work of adhesion w of the adhesive contact laws (jkr, dmt; 2 gamma for like surfaces of surface "
-             "energy gamma): pull-off force 3/2 pi w R* (jkr), 2 pi w R* (dmt)",
-             Bound::closed(0, 1e3)}};
-  }
+  static ModelOptions<NormalParameters> options() { return detail::adhesionWorkOptions(); }
   static std::optional<DmtNormal> create(const NormalParameters &parameters, std::string *message) {
-    const double w = parameters.adhesion_work;
-    if (!(w > 0) || !std::isfinite(w)) {
-      if (message)
-        *message = "dmt contact: the work of adhesion -dem_adhesion_work = " + detail::showValue(w) +
-                   " J/m^2 must be > 0 (give it; -dem_contact_normal hertz has no adhesion)";
-      return std::nullopt;
-    }
-    return DmtNormal(w);
+    if (!detail::checkAdhesionWork(parameters.adhesion_work, "dmt", message)) return std::nullopt;
+    return DmtNormal(parameters.adhesion_work);
   }
 
   double kappa(const ContactPair &pair) const { return hertz_.kappa(pair); }

@@ -30,21 +30,10 @@ struct JkrNormal {
   static constexpr bool material_stiffness = true;
   static constexpr bool adhesive = true;
   static constexpr const char *default_tangential = "mindlin";
-  static ModelOptions<NormalParameters> options() {
-    return {{"-dem_adhesion_work", &NormalParameters::adhesion_work, "J/m^2",
-             "work of adhesion w of the adhesive contact laws (jkr, dmt; 2 gamma for like surfaces of surface "
-             "energy gamma): pull-off force 3/2 pi w R* (jkr), 2 pi w R* (dmt)",
-             Bound::closed(0, 1e3)}};
-  }
+  static ModelOptions<NormalParameters> options() { return detail::adhesionWorkOptions(); }
   static std::optional<JkrNormal> create(const NormalParameters &parameters, std::string *message) {
-    const double w = parameters.adhesion_work;
-    if (!(w > 0) || !std::isfinite(w)) {
-      if (message)
-        *message = "jkr contact: the work of adhesion -dem_adhesion_work = " + detail::showValue(w) +
-                   " J/m^2 must be > 0 (give it; -dem_contact_normal hertz has no adhesion)";
-      return std::nullopt;
-    }
-    return JkrNormal(w);
+    if (!detail::checkAdhesionWork(parameters.adhesion_work, "jkr", message)) return std::nullopt;
+    return JkrNormal(parameters.adhesion_work);
   }
 
   // The contact radius a (m) at overlap δ > δ_c: the root b = sqrt(a) of

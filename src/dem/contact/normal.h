@@ -45,6 +45,24 @@ struct NormalParameters {
   double adhesion_work = 0; // w of the adhesive laws, J/m^2 (0: not given)
 };
 
+namespace detail {
+// The option of the adhesive laws' work of adhesion w (J/m²), and its check (w > 0: the
+// default 0 means not given).
+inline ModelOptions<NormalParameters> adhesionWorkOptions() {
+  return {{"-dem_adhesion_work", &NormalParameters::adhesion_work, "J/m^2",
+           "work of adhesion w of the adhesive contact laws (jkr, dmt; 2 gamma for like surfaces of surface "
+           "energy gamma): pull-off force 3/2 pi w R* (jkr), 2 pi w R* (dmt)",
+           Bound::closed(0, 1e3)}};
+}
+inline bool checkAdhesionWork(double w, const char *law, std::string *message) {
+  if (w > 0 && std::isfinite(w)) return true;
+  if (message)
+    *message = std::string(law) + " contact: the work of adhesion -dem_adhesion_work = " + showValue(w) +
+               " J/m^2 must be > 0 (give it; -dem_contact_normal hertz has no adhesion)";
+  return false;
+}
+} // namespace detail
+
 // Linear spring (Cundall & Strack 1979, Géotechnique 29:47):
 //   F_n = k_n δ,   κ = k_n [N/m],   dF_n/dδ = k_n.
 // k_n is a model parameter, not a material property; choose it from an allowed overlap,
