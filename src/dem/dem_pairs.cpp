@@ -65,18 +65,17 @@ template <class NormalLaw>
 }
 
 template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, double dt) {
-  if constexpr (!NormalLaw::adhesive) { // batchedPairs() refuses adhesive laws
-    if (batchedPairs()) {
-      // The tangential model resolved once, outside the kernel, as the normal law is.
-      if (tangential_)
-        std::visit(
-            [&](const auto &friction) {
-              if constexpr (std::decay_t<decltype(friction)>::fixed_state > 0) batchedPairForces(law, friction, dt);
-            },
-            *tangential_);
-      else batchedPairForces(law, NoFriction{}, dt);
-      return;
-    }
+  if (batchedPairs()) {
+    // The tangential model resolved once, outside the kernel, as the normal law is.
+    if (tangential_)
+      std::visit(
+          [&](const auto &friction) {
+            if constexpr (std::decay_t<decltype(friction)>::fixed_state > 0) batchedPairForces(law, friction, dt);
+          },
+          *tangential_);
+    else if constexpr (!NormalLaw::adhesive) // an adhesive law keeps a history (batchedPairs())
+      batchedPairForces(law, NoFriction{}, dt);
+    return;
   }
   // The partner's data from one record (hot_) and its forces into one (acc_): a partner
   // costs two cache lines to read and one to write, not one per array.
@@ -224,6 +223,8 @@ void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction
   int *__restrict first = batch.first, *__restrict second = batch.second, *__restrict slot = batch.slot;
   double *__restrict pair_distance2 = batch.distance2;
   const char *touching = pair_history_.touching.data(); // which pairs' histories to release
+  // An adhesive law's contacts that have touched hold across gaps up to its reach.
+  const double range = NormalLaw::adhesive ? adhesionRange() : 0.0;
   PetscInt row = 0;
   // The list in blocks of kCapacity candidates (rows cut where a block ends), each in four
   // loops: the candidates' rows; their distance test, vectorized; the pairs in range packed
@@ -253,7 +254,7 @@ void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction
       const double r[3] = {hot[aj + kHotX] - hot[ai + kHotX], hot[aj + kHotX + 1] - hot[ai + kHotX + 1],
                            hot[aj + kHotX + 2] - hot[ai + kHotX + 2]};
       const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      const double reach = hot[ai + kHotR] + hot[aj + kHotR];
+      const double reach = hot[ai + kHotR] + hot[aj + kHotR] + range;
       distance2[t] = d2;
       hit[t] = !(d2 >= reach * reach); // NaN: a pair (the kernel then finds no contact)
     }
@@ -290,6 +291,7 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
   const Friction friction_model = friction;
   const double *__restrict hot = hot_.data();
   const double *__restrict spring = pair_history_.state.data();
+  const char *__restrict was_touching = pair_history_.touching.data();
   const PetscInt S = moduli_.species;
   const double *__restrict young = moduli_.young_pp.data(), *__restrict shear = moduli_.shear_pp.data();
   const int n = batch.size;
@@ -314,14 +316,17 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
     for (int c = 0; c < 3; ++c) normal[c] = (hot[aj + kHotX + c] - hot[ai + kHotX + c]) * inverse;
     const double r_i = hot[ai + kHotR], r_j = hot[aj + kHotR];
     const double overlap = r_i + r_j - distance;
-    // Touching at a point (overlap 0) or NaN: no force, and the history is released.
-    batch.touching[b] = overlap > 0;
+    const ContactPair pair = recordPair(hot, ai, aj, S, young, shear);
+    // Touching at a point (overlap 0) or NaN: no force, and the history is released; an
+    // adhesive law's contact that touched holds across a gap up to its reach.
+    if constexpr (NormalLaw::adhesive)
+      batch.touching[b] = overlap > 0 || (was_touching[batch.slot[b]] && overlap > -local_law.reach(pair));
+    else batch.touching[b] = overlap > 0;
     // Each reading of the records once (a gather of 8 for each): p's and o's below are these.
     const double v_i[3] = {hot[ai + kHotV], hot[ai + kHotV + 1], hot[ai + kHotV + 2]};
     const double v_j[3] = {hot[aj + kHotV], hot[aj + kHotV + 1], hot[aj + kHotV + 2]};
     const double approach =
         (v_i[0] - v_j[0]) * normal[0] + (v_i[1] - v_j[1]) * normal[1] + (v_i[2] - v_j[2]) * normal[2];
-    const ContactPair pair = recordPair(hot, ai, aj, S, young, shear);
     const double f = local_law.force(pair, overlap, approach);
     batch.relative_overlap[b] = overlap / std::min(r_i, r_j);
     double force_j[3], torque_i[3] = {0, 0, 0}, torque_j[3] = {0, 0, 0};
@@ -346,8 +351,9 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
       const int s = kState * batch.slot[b];
       double state[kState], f_o[3], n_x_f[3];
       for (int c = 0; c < kState; ++c) state[c] = spring[s + c];
-      detail::contactFriction(friction_model, pair, overlap, f, n_po, v_p, w_p, v_o, w_o, r_p, r_o, dt, state, f_o,
-                              n_x_f);
+      detail::contactFriction(friction_model, pair, local_law.contactOverlap(pair, overlap),
+                              local_law.frictionLoad(pair, overlap, f), n_po, v_p, w_p, v_o, w_o, r_p, r_o, dt, state,
+                              f_o, n_x_f);
       for (int c = 0; c < kState; ++c) batch.spring[c][b] = state[c];
       // f_o acts on o at -r_o n_po, -f_o on p at +r_p n_po: torques lever × force.
       for (int c = 0; c < 3; ++c) {

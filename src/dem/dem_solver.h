@@ -398,7 +398,7 @@ private:
   // only the tangential spring in a contact's history, and indexes the records with int
   // (what vectorizes), so up to 134 million particles and ghosts on a rank.
   bool batchedPairs() const {
-    return batched_pairs_ && !cohesion_ && !bridge_ && !(contact_ && contact_->adhesive()) && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
+    return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
            history_width_ == (tangential_ ? batchedTangentialState(*tangential_) : 0) &&
            (size_t)set_.total() * kHot < (size_t)std::numeric_limits<int>::max();
   }
