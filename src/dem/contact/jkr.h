@@ -36,19 +36,20 @@ struct JkrNormal {
     return JkrNormal(parameters.adhesion_work);
   }
 
-  // The contact radius a (m) at overlap δ > δ_c: the root b = sqrt(a) of
-  // b⁴ - k R* b - R* δ = 0 (k = sqrt(2π w/E*)) on the stable branch b³ > k R*/4, by Newton
-  // from above (the quartic is convex there, so the iterates fall monotonically to it).
+  // The contact radius a (m) at overlap δ >= δ_c: b = sqrt(a) is the larger real root of
+  // b⁴ + p b + q = 0 with p = -k R*, q = -R* δ, k = sqrt(2π w/E*), by Ferrari's method: m
+  // the positive root of the resolvent m³ + R* δ m - p²/8 = 0 (Cardano; its discriminant is
+  // >= 0 for δ >= δ_c, 0 at δ_c, the quartic's double root), then
+  // b = (s + sqrt(-2m - 2p/s))/2 with s = sqrt(2m). The forms chosen avoid cancellation:
+  // under load m is small, from m = -Q/(u² + P/3 + P²/(9u²)) (u, -P/(3u) Cardano's terms).
   double contactRadius(const ContactPair &pair, double overlap) const {
-    const double r = pair.radius, k = std::sqrt(2 * M_PI * w_ / pair.young), kr = k * r;
-    double b = std::cbrt(kr) + std::sqrt(std::sqrt(r * std::max(overlap, 0.0)));
-    for (int i = 0; i < 60; ++i) {
-      const double b3 = b * b * b, f = b3 * b - kr * b - r * overlap, slope = 4 * b3 - kr;
-      if (!(f > 0) || !(slope > 0)) break;
-      const double step = f / slope;
-      b -= step;
-      if (step <= 1e-15 * b) break;
-    }
+    const double r = pair.radius, kr = std::sqrt(2 * M_PI * w_ / pair.young) * r;
+    const double big_p = r * overlap, half_q = kr * kr / 16; // resolvent m³ + P m + Q, -Q/2
+    const double disc = std::max(half_q * half_q + big_p * big_p * big_p / 27, 0.0);
+    const double u = std::cbrt(half_q + std::sqrt(disc));
+    const double m = big_p >= 0 ? 2 * half_q / (u * u + big_p / 3 + big_p * big_p / (9 * u * u)) : u - big_p / (3 * u);
+    const double s = std::sqrt(2 * m);
+    const double b = 0.5 * (s + std::sqrt(std::max(2 * kr / s - 2 * m, 0.0)));
     return b * b;
   }
   double kappa(const ContactPair &pair) const { return 4.0 / 3.0 * pair.young * std::sqrt(pair.radius); }
