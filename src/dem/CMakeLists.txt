@@ -3,6 +3,8 @@
 add_library(tsunagi_dem
   contact/damping.cpp
   contact/registry.cpp
+  contact/rolling_registry.cpp
+  contact/cohesion_registry.cpp
   particle_store.cpp
   halo.cpp
   neighbor_list.cpp
@@ -13,6 +15,7 @@ add_library(tsunagi_dem
   dem_checkpoint.cpp
   dem_bridges.cpp
   dem_friction.cpp
+  dem_cohesion_rolling.cpp
   agglomerates.cpp
   bed_height.cpp
   particle_finite.cpp

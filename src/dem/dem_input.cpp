@@ -197,100 +197,12 @@ PetscErrorCode DemSolver::readParameters(OptionRegistry &options) {
   PetscCall(readTangential(options, input.normal, normal));
 
   std::string cohesion;
-  PetscCall(options.getChoice("-dem_cohesion", "none", {"none", "constant", "vdw", "liquid_bridge"},
-                              "cohesion (constant: a constant adhesion force, the setting of the dynamic adhesion "
-                              "force model; vdw: van der Waals, Hamaker A R*/(6 h^2); liquid_bridge: pendular "
-                              "bridges, capillary and viscous, formed on contact)",
-                              &cohesion));
-  PetscCheck(cohesion == "none" || uniform_grain, comm_, PETSC_ERR_SUP,
-             "-dem_cohesion with species of different -dem_coarse_grain factors: the cohesion's similarity rule "
-             "needs one l for all species");
-  if (cohesion != "none" || options.helpRequested()) {
-    std::string scaling;
-    PetscCall(options.getChoice("-dem_cohesion_scaling", "none", cohesionScalingNames(),
-                                "rescaling of the attraction for -dem_stiffness_scale (dafm: F sqrt(s), linear "
-                                "contacts; rps: F sqrt(s) linear, F s^(2/5) Hertz)",
-                                &scaling));
-    const double exponent = std::visit([](const auto &n) { return std::decay_t<decltype(n)>::exponent; },
-                                       contact_->normal);
-    std::optional<double> factor = attractionScale(scaling, stiffness_scale_, exponent, &message);
-    PetscCheck(factor, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-    // Friction and rolling resistance under a rescaled attraction F_R = λ F_O. In a resting
-    // adhesive contact the repulsive force f balances the attraction (plus any load W), so a
-    // Coulomb limit or rolling torque on f is λ times the original's: a softened cohesive
-    // particle would slide and roll λ^-1 times more easily. "original" gives them
-    // f + (F_O - F_R) = f + (1/λ - 1) F_R, which at rest is the original's W + F_O (the
-    // rolling arrest of dem_cohesion.py: within 2 % of the original at E x 1e-2, where
-    // "scaled", f alone, rolls 6 times as far). The RPS paper's own rule for rolling
-    // resistance is not confirmed (docs/physics.md §2): the test decides here.
-    if (*factor != 1.0 || options.helpRequested()) {
-      std::string rule;
-      PetscCall(options.getChoice("-dem_cohesion_friction", "original", {"original", "scaled"},
-                                  "what friction and rolling resistance see of a rescaled attraction: the original "
-                                  "contact's normal force (original) or the repulsive force alone (scaled)",
-                                  &rule));
-      if (rule == "original") friction_restore_ = 1.0 / *factor - 1.0;
-    }
-    PetscReal adhesion = 0, hamaker = 0, h_min = 4e-10;
-    if (cohesion == "constant" || options.helpRequested())
-      PetscCall(options.getReal("-dem_adhesion_force", adhesion, "N",
-                                "adhesion force F_ad of the particles at their original stiffness", &adhesion,
-                                Bound::closed(0, 1e3)));
-    if (cohesion == "vdw" || options.helpRequested()) {
-      PetscCall(options.getReal("-dem_hamaker", hamaker, "J", "Hamaker constant A of the particles' material",
-                                &hamaker, Bound::closed(0, 1e-17)));
-      PetscCall(options.getReal("-dem_vdw_min_separation", h_min, "m",
-                                "minimum separation h_min of the van der Waals force (its value in contact)", &h_min,
-                                Bound::leftOpen(0, 1e-6)));
-    }
-    const double l = coarse_grain_;
-    if (cohesion == "liquid_bridge" || options.helpRequested()) PetscCall(readLiquidBridge(options, *factor));
-    PetscReal range = cohesion == "vdw" ? 100 * h_min : 0;
-    if (cohesion != "liquid_bridge") // a bridge's reach is its rupture distance
-      PetscCall(options.getReal("-dem_adhesion_range", range, "m",
-                              "surface gap up to which the attraction acts (constant: default 0, in contact only; "
-                              "vdw: the cut-off, default 100 h_min)",
-                              &range, Bound::lengthOrZero()));
-    if (cohesion == "constant" || options.helpRequested()) {
-      std::optional<ConstantAdhesion> a = ConstantAdhesion::create(adhesion * *factor * l * l, range * l, &message);
-      PetscCheck(a, comm_, PETSC_ERR_USER_INPUT, "-dem_adhesion_force: %s", message.c_str());
-      if (cohesion == "constant") cohesion_ = std::make_unique<Cohesion>(Cohesion{*a});
-    }
-    if (cohesion == "vdw") {
-      std::optional<VanDerWaals> w = VanDerWaals::create(hamaker * l * l * l, h_min * l, range * l, *factor, &message);
-      PetscCheck(w, comm_, PETSC_ERR_USER_INPUT, "-dem_cohesion vdw: %s", message.c_str());
-      cohesion_ = std::make_unique<Cohesion>(Cohesion{*w});
-    }
-    if (cohesion_) cohesion_range_ = wall_cohesion_range_ = cohesion_->range();
-  }
-
-  std::string rolling;
-  PetscCall(options.getChoice("-dem_contact_rolling", "none", {"none", "constant", "epsd"},
-                              "rolling resistance (constant: directional torque mu_r R* F_n; epsd: "
-                              "elastic-plastic spring-dashpot)",
-                              &rolling));
-  if (rolling != "none" || options.helpRequested()) {
-    PetscReal mu_r = 0.05, eta_r = 0.3;
-    PetscCall(options.getReal("-dem_rolling_friction", mu_r, "", "rolling friction coefficient mu_r", &mu_r,
-                              Bound::closed(0, 10)));
-    if (rolling == "constant") {
-      std::optional<ConstantRollingResistance> r = ConstantRollingResistance::create(mu_r, &message);
-      PetscCheck(r, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-      constant_rolling_ = std::make_unique<ConstantRollingResistance>(*r);
-    }
-    if (rolling == "epsd" || options.helpRequested()) {
-      PetscCall(options.getReal("-dem_rolling_damping", eta_r, "",
-                                "damping ratio of the epsd rolling dashpot (0: none, 1: critical)", &eta_r,
-                                Bound::closed(0, 10)));
-      std::optional<ElasticPlasticRolling> r = ElasticPlasticRolling::create(mu_r, eta_r, &message);
-      PetscCheck(r, comm_, PETSC_ERR_USER_INPUT, "%s", message.c_str());
-      if (rolling == "epsd") epsd_rolling_ = std::make_unique<ElasticPlasticRolling>(*r);
-    }
-  }
-  // Per-contact state: the tangential law's (its stateSize()), then the rolling spring (3),
+  PetscCall(readCohesion(options, uniform_grain, &cohesion));
+  PetscCall(readRolling(options));
+  // Per-contact state: the tangential law's (its stateSize()), then the rolling model's (3: epsd's spring),
   // then the liquid bridge's volume (1; kept while the bridge spans a gap).
   rolling_offset_ = tangential_ ? tangentialStateSize(*tangential_) : 0;
-  history_width_ = rolling_offset_ + (epsd_rolling_ ? 3 : 0);
+  history_width_ = rolling_offset_ + (rolling_ ? rollingStateSize(*rolling_) : 0);
   bridge_offset_ = history_width_;
   if (bridge_) history_width_ += 1;
   if (history_width_ > 0 || options.helpRequested())

@@ -41,23 +41,15 @@ template <class NormalLaw>
       }
     }
   }
-  if (constant_rolling_ || epsd_rolling_) {
+  if (rolling_) {
     double omega_rel[3], m_p[3];
     for (int c = 0; c < 3; ++c)
       omega_rel[c] = hot[kHot * p + kHotW + c] -
                      (wall ? (wall_motion ? wall_motion[3 + c] : 0.0) : hot[kHot * o + kHotW + c]);
-    if (constant_rolling_) {
-      // Effective moment of inertia about the centres, I* = I_p I_o / (I_p + I_o).
-      const double i_p = 0.4 * a.mass[p] * a.radius[p] * a.radius[p];
-      const double i_o = wall ? 0.0 : 0.4 * a.mass[o] * a.radius[o] * a.radius[o];
-      constant_rolling_->torque(pair, f_n, wall ? i_p : i_p * i_o / (i_p + i_o), omega_rel, dt, m_p);
-    } else {
-      const double inertia = wall ? ElasticPlasticRolling::rollingInertia(a.mass[p], a.radius[p])
-                                  : ElasticPlasticRolling::rollingInertia(a.mass[p], a.radius[p], a.mass[o],
-                                                                          a.radius[o]);
-      epsd_rolling_->torque(pair, law.stiffness(pair, overlap), f_n, inertia, n, omega_rel, dt,
-                            state + rolling_offset_, m_p);
-    }
+    const RollingBodies bodies{a.mass[p], a.radius[p], wall ? 0.0 : a.mass[o], wall ? 0.0 : a.radius[o], wall};
+    visitRolling(*rolling_, [&](const auto &model) {
+      model.contactTorque(law, pair, overlap, f_n, bodies, n, omega_rel, dt, state + rolling_offset_, m_p);
+    });
     for (int c = 0; c < 3; ++c) {
       acc[kAcc * p + kAccT + c] += m_p[c];
       if (!wall) acc[kAcc * o + kAccT + c] -= m_p[c];
@@ -81,12 +73,12 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
   // costs two cache lines to read and one to write, not one per array.
   const double *hot = hot_.data();
   double *acc = acc_.data();
-  const bool friction = tangential_ || constant_rolling_ || epsd_rolling_;
+  const bool friction = tangential_ || rolling_;
   PetscInt contacts = 0;
   double max_overlap = 0;
   const PetscInt S = moduli_.species;
   const double *young = moduli_.young_pp.data(), *shear = moduli_.shear_pp.data();
-  const Cohesion *cohesion = cohesion_.get();
+  const Cohesion *cohesion = cohesion_ ? &*cohesion_ : nullptr;
   // Read once: as a member it is loaded again after every store of the loop.
   const bool bridges = bridge_ != nullptr;
   // The history of the listed pairs, read and written in list order.
@@ -405,7 +397,7 @@ template <class NormalLaw, class Shape>
 void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls,
                            const std::vector<WallCandidate> &candidates, CandidateHistory *history, double dt) {
   ParticleSet &a = set_;
-  const bool friction = tangential_ || constant_rolling_ || epsd_rolling_;
+  const bool friction = tangential_ || rolling_;
   const PetscInt W = history_width_;
   auto visit = [&](size_t c, PetscInt p, const double n[3], double overlap) {
     // The wall impulse (DemDiagnostics) takes what this contact adds to the particle's

@@ -24,12 +24,12 @@
 #include "core/output.h"
 #include "dem/bed_height.h"
 #include "dem/frozen_conduction.h"
-#include "dem/contact/cohesion.h"
+#include "dem/contact/cohesion_registry.h"
 #include "dem/contact/conduction.h"
 #include "dem/contact/gas_gap.h"
 #include "dem/contact/liquid_bridge.h"
 #include "dem/contact/registry.h"
-#include "dem/contact/rolling.h"
+#include "dem/contact/rolling_registry.h"
 #include "dem/contact/time_step.h"
 #include "dem/halo.h"
 #include "dem/neighbor_list.h"
@@ -41,6 +41,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -395,7 +396,7 @@ private:
   // only the tangential spring in a contact's history, and indexes the records with int
   // (what vectorizes), so up to 134 million particles and ghosts on a rank.
   bool batchedPairs() const {
-    return batched_pairs_ && !cohesion_ && !bridge_ && !constant_rolling_ && !epsd_rolling_ && !stress_ &&
+    return batched_pairs_ && !cohesion_ && !bridge_ && !rolling_ && !stress_ &&
            history_width_ == (tangential_ ? batchedTangentialState(*tangential_) : 0) &&
            (size_t)set_.total() * kHot < (size_t)std::numeric_limits<int>::max();
   }
@@ -410,6 +411,12 @@ private:
   // -dem_contact_tangential and its parameters (dem_friction.cpp), for the normal law named
   // `normal` (its `traits`): tangential_ and tangential_speedup_. After contact_ is made.
   PetscErrorCode readTangential(OptionRegistry &options, const std::string &normal, const NormalModelTraits &traits);
+  // -dem_cohesion and its models' options, the scaling rules and the liquid bridge's
+  // (dem_cohesion_rolling.cpp): cohesion_, its reach and friction_restore_; `name` the choice.
+  // After contact_ is made; `uniform_grain`: one -dem_coarse_grain factor for all species.
+  PetscErrorCode readCohesion(OptionRegistry &options, bool uniform_grain, std::string *name);
+  // -dem_contact_rolling and its model's options (dem_cohesion_rolling.cpp): rolling_.
+  PetscErrorCode readRolling(OptionRegistry &options);
   // Liquid bridges (dem_bridges.cpp). -dem_cohesion liquid_bridge's options; `attraction_scale`
   // the -dem_cohesion_scaling factor on the capillary force.
   PetscErrorCode readLiquidBridge(OptionRegistry &options, double attraction_scale);
@@ -535,7 +542,7 @@ private:
   // How much faster than the linear normal spring the stuck tangential spring oscillates,
   // at least 1 (sqrt(3.5 k_t/k_n) for -dem_contact_tangential linear): the step is cut by it.
   double tangential_speedup_ = 1.0;
-  std::unique_ptr<Cohesion> cohesion_;                          // null: no cohesion
+  std::optional<Cohesion> cohesion_;                            // none: no pair attraction
   double stiffness_scale_ = 1.0, contact_time_factor_ = 1.0;    // -dem_stiffness_scale s, t_c(s)/t_c(1)
   double cohesion_range_ = 0; // m: the largest gap a cohesion model or a liquid bridge acts across (0: contacts only)
   double wall_cohesion_range_ = 0; // m: the same for walls (liquid bridges do not wet the walls)
@@ -566,8 +573,7 @@ private:
   double stress_sum_[18] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double stress_time_ = 0;
   std::vector<double> ghosted_liquid_; // owned then ghosts, at the start of a force evaluation
-  std::unique_ptr<ConstantRollingResistance> constant_rolling_; // null: not this model
-  std::unique_ptr<ElasticPlasticRolling> epsd_rolling_;        // null: not this model
+  std::optional<RollingModel> rolling_; // none: no rolling resistance
   PetscInt history_slots_ = 12;
   PetscInt history_width_ = 0;  // reals of state per contact: tangential spring, rolling spring
   PetscInt rolling_offset_ = 0; // where the rolling spring starts in a slot's state

@@ -135,9 +135,8 @@ double DemSolver::shortestContactTime(const StepExtremes &extremes, double speed
 }
 
 void DemSolver::limitByContactTime(double contact_time, double speed, PetscReal *dt, std::string *limit) const {
-  // The epsd rolling spring spins a sphere on a wall at 2.37 mu_r sqrt(k_n/m) (rolling.h):
-  // faster than the normal contact oscillates when mu_r > 0.42.
-  if (epsd_rolling_) contact_time /= std::max(1.0, 2.37 * epsd_rolling_->rollingFriction());
+  // A rolling spring may spin a sphere faster than the normal contact oscillates (rolling.h).
+  if (rolling_) contact_time /= rollingStepSpeedup(*rolling_);
   // A linear tangential spring stiffer than 2/7 k_n oscillates faster than the normal one:
   // its half period π sqrt(m_t/k_t) takes the contact time's place.
   contact_time /= tangential_speedup_;

@@ -32,18 +32,53 @@
 //         not confirmed, see docs/physics.md §2. With Tsuji damping the impact is
 //         self-similar under this rule (overlaps and times scale as s^{-2/5}, speeds not),
 //         so v_c is unchanged exactly: dem_cohesion.py measures 0.08 % at s = 1e-2, 1e-4.)
+//
+// Each model states what cohesion_registry.h needs to build it by name: its one-line summary,
+// the options it reads (into CohesionParameters), the cut-off it takes unless
+// -dem_adhesion_range is given (defaultRange()), and create() from the parameters, which
+// applies the attraction's rescaling and its coarse-grain similarity rule and refuses invalid
+// values with a message.
 #include "dem/contact/contact_pair.h"
+#include "dem/contact/model_options.h"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 namespace tsunagi::dem {
 
+// What the cohesion models read; each reads its own, and all the cut-off s_c.
+struct CohesionParameters {
+  double adhesion_force = 0;     // F_ad of "constant", N, at the original stiffness
+  double hamaker = 0;            // A of "vdw", J
+  double min_separation = 4e-10; // h_min of "vdw", m
+  double range = 0;              // s_c, m (-dem_adhesion_range; its default is the model's defaultRange())
+  double attraction_scale = 1;   // λ of -dem_cohesion_scaling (set by the solver, not an option)
+  double coarse_grain = 1;       // l of -dem_coarse_grain (set by the solver, not an option)
+};
+
+// The cut-off every pair attraction reads, after its own options (its default follows them).
+inline ModelOptions<CohesionParameters> cohesionRangeOptions() {
+  return {{"-dem_adhesion_range", &CohesionParameters::range, "m",
+           "surface gap up to which the attraction acts (constant: default 0, in contact only; vdw: the cut-off, "
+           "default 100 h_min)",
+           Bound::lengthOrZero()}};
+}
+
 struct ConstantAdhesion {
+  static constexpr const char *summary = "a constant adhesion force, the setting of the dynamic adhesion force model";
+  static ModelOptions<CohesionParameters> options() {
+    return {{"-dem_adhesion_force", &CohesionParameters::adhesion_force, "N",
+             "adhesion force F_ad of the particles at their original stiffness", Bound::closed(0, 1e3)}};
+  }
+  static double defaultRange(const CohesionParameters &) { return 0.0; } // in contact only
+  // F_ad λ l² within l s_c (the coarse-grain rule of dem_input.cpp: F_ad goes as l²).
+  static std::optional<ConstantAdhesion> create(const CohesionParameters &p, std::string *message) {
+    const double l = p.coarse_grain;
+    return create(p.adhesion_force * p.attraction_scale * l * l, p.range * l, message);
+  }
   static std::optional<ConstantAdhesion> create(double force, double range, std::string *message) {
     if (!(force >= 0) || !std::isfinite(force)) {
       if (message) *message = "adhesion force F_ad = " + detail::showValue(force) + " N must be >= 0 and finite";
@@ -73,6 +108,19 @@ private:
 // interatomic distance at contact) and R* [m] the pair's effective radius (a plane: R* = R).
 // `scale` multiplies the whole force (-dem_cohesion_scaling); its range is not rescaled.
 struct VanDerWaals {
+  static constexpr const char *summary = "van der Waals, Hamaker A R*/(6 h^2)";
+  static ModelOptions<CohesionParameters> options() {
+    return {{"-dem_hamaker", &CohesionParameters::hamaker, "J", "Hamaker constant A of the particles' material",
+             Bound::closed(0, 1e-17)},
+            {"-dem_vdw_min_separation", &CohesionParameters::min_separation, "m",
+             "minimum separation h_min of the van der Waals force (its value in contact)", Bound::leftOpen(0, 1e-6)}};
+  }
+  static double defaultRange(const CohesionParameters &p) { return 100 * p.min_separation; }
+  // A l³ λ, h_min l and s_c l (the coarse-grain rule of dem_input.cpp: A goes as l³).
+  static std::optional<VanDerWaals> create(const CohesionParameters &p, std::string *message) {
+    const double l = p.coarse_grain;
+    return create(p.hamaker * l * l * l, p.min_separation * l, p.range * l, p.attraction_scale, message);
+  }
   static std::optional<VanDerWaals> create(double hamaker, double min_separation, double range, double scale,
                                            std::string *message) {
     auto fail = [&](const std::string &text) {
@@ -99,19 +147,6 @@ struct VanDerWaals {
 private:
   VanDerWaals(double scaled_hamaker, double h_min, double range) : a_(scaled_hamaker), h_min_(h_min), range_(range) {}
   double a_, h_min_, range_;
-};
-
-// One cohesion model, chosen by -dem_cohesion.
-struct Cohesion {
-  std::variant<ConstantAdhesion, VanDerWaals> model;
-  // The attraction (N, >= 0) of the pair at overlap δ (m; a gap is δ < 0).
-  double force(const ContactPair &pair, double overlap) const {
-    return std::visit([&](const auto &m) { return m.force(pair, overlap); }, model);
-  }
-  // The largest gap it acts across, m.
-  double range() const {
-    return std::visit([](const auto &m) { return m.range(); }, model);
-  }
 };
 
 // The names of -dem_cohesion_scaling, in registration order.

@@ -7,15 +7,49 @@
 // chatter at rest; the torque is therefore limited to the one that would just stop ω_rel in
 // this step, |M_r| <= I* |ω_rel| / Δt, I* the effective moment of inertia of the pair
 // (Ai et al. 2011 discuss the same remedy). ElasticPlasticRolling below is their model C.
+//
+// Each model states what rolling_registry.h needs to build it by name: its one-line summary,
+// the options it reads (into RollingParameters), create() from them, the reals of history
+// it keeps per contact (stateSize()), how much it cuts the DEM step (stepSpeedup()), and
+// contactTorque(), the one call the contact loop makes, with the same arguments for every
+// model (each takes from them what it uses).
 #include "dem/contact/contact_pair.h"
+#include "dem/contact/model_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
 
 namespace tsunagi::dem {
 
+// What the rolling models read; each reads its own.
+struct RollingParameters {
+  double friction = 0.05;     // μ_r
+  double damping_ratio = 0.3; // η_r of epsd
+};
+
+inline ModelOptions<RollingParameters> rollingFrictionOptions() {
+  return {{"-dem_rolling_friction", &RollingParameters::friction, "", "rolling friction coefficient mu_r",
+           Bound::closed(0, 10)}};
+}
+
+// The two bodies of a contact as the rolling models see them: body 1 the particle, body 2
+// its partner or a wall (`wall`; then mass_2 and radius_2 are 0 and unused).
+struct RollingBodies {
+  double mass_1, radius_1, mass_2, radius_2;
+  bool wall;
+};
+
 struct ConstantRollingResistance {
+  static constexpr const char *summary = "directional torque mu_r R* F_n";
+  static ModelOptions<RollingParameters> options() { return rollingFrictionOptions(); }
+  static std::optional<ConstantRollingResistance> create(const RollingParameters &parameters,
+                                                         std::string *message) {
+    return create(parameters.friction, message);
+  }
+  int stateSize() const { return 0; }
+  double stepSpeedup() const { return 1.0; }
   static std::optional<ConstantRollingResistance> create(double mu_r, std::string *message) {
     if (!(mu_r >= 0) || !std::isfinite(mu_r)) {
       if (message)
@@ -41,6 +75,17 @@ struct ConstantRollingResistance {
       if (stopping < magnitude) magnitude = stopping;
     }
     for (int c = 0; c < 3; ++c) m[c] = -magnitude * omega_rel[c] / rate;
+  }
+  // torque() for the contact of `bodies` with normal force `normal_force` (N), the effective
+  // moment of inertia about the centres I* = I_1 I_2 / (I_1 + I_2) (I_1 against a wall),
+  // I = (2/5) m r². The normal law, overlap, normal and history are not used.
+  template <class NormalLaw>
+  void contactTorque(const NormalLaw &, const ContactPair &pair, double, double normal_force,
+                     const RollingBodies &bodies, const double *, const double omega_rel[3], double dt, double *,
+                     double m[3]) const {
+    const double i_1 = 0.4 * bodies.mass_1 * bodies.radius_1 * bodies.radius_1;
+    const double i_2 = bodies.wall ? 0.0 : 0.4 * bodies.mass_2 * bodies.radius_2 * bodies.radius_2;
+    torque(pair, normal_force, bodies.wall ? i_1 : i_1 * i_2 / (i_1 + i_2), omega_rel, dt, m);
   }
 
 private:
@@ -76,6 +121,20 @@ private:
 // but a sphere whose centre is held spins about it (I = (2/5) m R²) at up to
 // sqrt(k_r / (0.4 m R²)) = 2.37 μ_r sqrt(k_n/m): above the normal frequency for μ_r > 0.42.
 struct ElasticPlasticRolling {
+  static constexpr const char *summary = "elastic-plastic spring-dashpot";
+  static ModelOptions<RollingParameters> options() {
+    return rollingFrictionOptions() +
+           ModelOptions<RollingParameters>{{"-dem_rolling_damping", &RollingParameters::damping_ratio, "",
+                                            "damping ratio of the epsd rolling dashpot (0: none, 1: critical)",
+                                            Bound::closed(0, 10)}};
+  }
+  static std::optional<ElasticPlasticRolling> create(const RollingParameters &parameters, std::string *message) {
+    return create(parameters.friction, parameters.damping_ratio, message);
+  }
+  int stateSize() const { return 3; } // the spring torque M_k
+  // The spring spins a sphere on a wall at 2.37 mu_r sqrt(k_n/m) (above): faster than the
+  // normal contact oscillates when mu_r > 0.42, and the step is cut by as much.
+  double stepSpeedup() const { return std::max(1.0, 2.37 * mu_r_); }
   static std::optional<ElasticPlasticRolling> create(double mu_r, double damping_ratio,
                                                      std::string *message) {
     if (!ConstantRollingResistance::create(mu_r, message)) // the same check of mu_r
@@ -131,6 +190,16 @@ struct ElasticPlasticRolling {
     }
     const double c_r = eta_r_ * 2.0 * std::sqrt(inertia * k_r);
     for (int c = 0; c < 3; ++c) m[c] = spring[c] - c_r * omega_r[c];
+  }
+  // torque() for the contact of `bodies` (its I_r by rollingInertia()) at overlap δ (m), with
+  // k_n the normal law's stiffness dF_n/dδ there; `state` the spring M_k (stateSize() reals).
+  template <class NormalLaw>
+  void contactTorque(const NormalLaw &law, const ContactPair &pair, double overlap, double normal_force,
+                     const RollingBodies &bodies, const double normal[3], const double omega_rel[3], double dt,
+                     double *state, double m[3]) const {
+    const double inertia = bodies.wall ? rollingInertia(bodies.mass_1, bodies.radius_1)
+                                       : rollingInertia(bodies.mass_1, bodies.radius_1, bodies.mass_2, bodies.radius_2);
+    torque(pair, law.stiffness(pair, overlap), normal_force, inertia, normal, omega_rel, dt, state, m);
   }
 
 private:
