@@ -43,7 +43,7 @@ TEST_CASE("Rolling registry: names, options, history, refusals", "[unit][contact
 
   CHECK(optionNames(rollingModelOptions("constant")) == std::vector<std::string>{"-dem_rolling_friction"});
   const ModelOptions<RollingParameters> epsd_options = rollingModelOptions("epsd");
-  CHECK(optionNames(epsd_options) == std::vector<std::string>{"-dem_rolling_friction", "-dem_rolling_damping"});
+  REQUIRE(optionNames(epsd_options) == std::vector<std::string>{"-dem_rolling_friction", "-dem_rolling_damping"});
   CHECK(rollingModelOptions("spin").empty());
   for (const ModelOption<RollingParameters> &option : epsd_options) {
     INFO(option.name);
