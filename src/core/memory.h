@@ -35,6 +35,14 @@ template <class T> std::size_t bytesOf(const std::vector<std::vector<T>> &v) {
   return bytes;
 }
 
+// v.resize(size), but when a vector that already holds memory outgrows it, to an eighth
+// more than `size` instead of std::vector's doubling: arrays sized anew at every list build
+// (ghosts, pairs), which a few more entries would otherwise leave twice as large as needed.
+template <class V> void resizeWithSlack(V &v, std::size_t size) {
+  if (size > v.capacity() && v.capacity() > 0) v.reserve(size + size / 8);
+  v.resize(size);
+}
+
 // What a scene holds on this rank when the run loop samples it (Simulation::memoryUse).
 struct MemoryUse {
   std::size_t particle_bytes = 0; // the particle data's containers (see above)

@@ -268,7 +268,7 @@ PetscErrorCode GhostExchange::build(MPI_Comm comm, const Decomposition &decompos
 
   // Ghosts in the order of their source ranks, then as sent.
   set->resizeGhosts((PetscInt)total);
-  shift_.resize(3 * (size_t)total);
+  resizeWithSlack(shift_, 3 * (size_t)total);
   std::vector<PetscSFNode> remote((size_t)total);
   k = 0;
   start = 0;

@@ -35,6 +35,7 @@ struct CellGrid {
   bool periodic[3] = {};       // periodic and in use
   bool pair_image[3] = {};     // periodic with < 3 cells: image chosen per pair
   double image_length[3] = {}; // length on periodic axes, 0 elsewhere: shift = m image_length
+  bool anyPeriodic() const { return periodic[0] || periodic[1] || periodic[2]; }
 };
 
 CellGrid makeGrid(const SearchBox &box, double max_cutoff, int n) {
@@ -95,11 +96,12 @@ template <int Dim, bool PairImage> struct PairFinder {
   const CellGrid &grid;
   const double *xr;                   // sorted x, y, z, radius
   const int *index;                   // original index of each sorted particle
-  const int *image;                   // 3 per sorted particle
+  const int *image;                   // 3 per sorted particle; null without periodic axes
   const unsigned char *image_in_cell; // 1 for a cell holding a particle with k != 0
   const int *cell_start;
   double skin;
   std::vector<NeighborPairRecord> *pairs;
+  std::vector<int> *pair_image; // null without periodic axes
   int *count; // count[i + 1] += 1 per pair under i
 
   // The cell loop. Cell (cx, cy, cz) visits the rows of cells at the half-stencil offsets
@@ -200,13 +202,12 @@ template <int Dim, bool PairImage> struct PairFinder {
     for (int p = begin; p < end; ++p) {
       const double xp0 = x[4 * p], xp1 = x[4 * p + 1], xp2 = x[4 * p + 2];
       const double rp = x[4 * p + 3];
-      const int *kp = image + 3 * p;
       for (int q = starts_with_own ? p + 1 : q_begin; q < q_end; ++q) {
         const double *xq = x + 4 * q;
         double sh[3] = {wrap_shift[0], wrap_shift[1], wrap_shift[2]};
         int m[3] = {wrap[0], wrap[1], wrap[2]};
         if constexpr (Outside) {
-          const int *kq = image + 3 * q;
+          const int *kp = image + 3 * p, *kq = image + 3 * q;
           if (kp[0] != kq[0] || kp[1] != kq[1] || kp[2] != kq[2]) {
             for (int a = 0; a < Dim; ++a) {
               m[a] = wrap[a] + kp[a] - kq[a];
@@ -254,27 +255,41 @@ template <int Dim, bool PairImage> struct PairFinder {
   // Lists the pair under its lower original index, with the image seen from that side.
   void record(int p, int q, const int *m) const {
     const int ip = index[p], iq = index[q];
-    if (ip < iq)
-      pairs->push_back({ip, iq, {m[0], m[1], m[2]}});
-    else
-      pairs->push_back({iq, ip, {-m[0], -m[1], -m[2]}});
+    const int sign = ip < iq ? 1 : -1;
+    pairs->push_back({std::min(ip, iq), std::max(ip, iq)});
+    if (pair_image)
+      for (int a = 0; a < 3; ++a)
+        pair_image->push_back(sign * m[a]);
     ++count[std::min(ip, iq) + 1];
   }
 };
 
 template <int Dim, bool PairImage>
-void findPairs(const CellGrid &g, const NeighborScratch &s, double skin,
-               std::vector<NeighborPairRecord> *pairs, int *count) {
+void findPairs(const CellGrid &g, NeighborScratch *s, double skin, int *count) {
+  const bool periodic = g.anyPeriodic();
   const PairFinder<Dim, PairImage> finder{g,
-                                          s.sorted_xr.data(),
-                                          s.sorted_index.data(),
-                                          s.sorted_image.data(),
-                                          s.image_in_cell.data(),
-                                          s.cell_start.data(),
+                                          s->sorted_xr.data(),
+                                          s->sorted_index.data(),
+                                          periodic ? s->sorted_image.data() : nullptr,
+                                          s->image_in_cell.data(),
+                                          s->cell_start.data(),
                                           skin,
-                                          pairs,
+                                          &s->pairs,
+                                          periodic ? &s->pair_image : nullptr,
                                           count};
   finder.run();
+}
+
+// A vector that has grown by doubling holds up to twice what it needs: keep an eighth more
+// than its size (a later build that finds a few more pairs still does not reallocate).
+template <class T> void trimCapacity(std::vector<T> *v) {
+  const size_t wanted = v->size() + v->size() / 8 + 16;
+  if (v->capacity() <= wanted + v->size() / 8)
+    return;
+  std::vector<T> fitted;
+  fitted.reserve(wanted);
+  fitted.insert(fitted.end(), v->begin(), v->end());
+  v->swap(fitted);
 }
 
 // Counting sort of the particles into cells: count, prefix sum, scatter. The scatter is
@@ -283,13 +298,17 @@ void findPairs(const CellGrid &g, const NeighborScratch &s, double skin,
 void sortIntoCells(const CellGrid &g, const double *x, const double *radius, int n,
                    NeighborScratch *s) {
   const int n_cells = g.n_cells[0] * g.n_cells[1] * g.n_cells[2];
-  s->particle_cell.resize(n);
-  s->particle_image.assign(3 * static_cast<size_t>(n), 0);
+  const bool periodic = g.anyPeriodic(); // otherwise every image count k is 0
+  resizeWithSlack(s->particle_cell, n);
+  if (periodic)
+    s->particle_image.assign(3 * static_cast<size_t>(n), 0);
+  else
+    s->particle_image.clear();
   s->cell_start.assign(n_cells + 1, 0);
   s->image_in_cell.assign(n_cells, 0);
   for (int i = 0; i < n; ++i) {
-    int c[3] = {0, 0, 0};
-    int *k = &s->particle_image[3 * static_cast<size_t>(i)];
+    int c[3] = {0, 0, 0}, k_none[3] = {0, 0, 0};
+    int *k = periodic ? &s->particle_image[3 * static_cast<size_t>(i)] : k_none;
     for (int a = 0; a < g.dim; ++a)
       locate(g, a, x[3 * i + a], &c[a], &k[a]);
     const int cell = c[0] + g.n_cells[0] * (c[1] + g.n_cells[1] * c[2]);
@@ -301,55 +320,67 @@ void sortIntoCells(const CellGrid &g, const double *x, const double *radius, int
   for (int c = 0; c < n_cells; ++c)
     s->cell_start[c + 1] += s->cell_start[c];
   s->cursor.assign(s->cell_start.begin(), s->cell_start.end() - 1);
-  s->sorted_xr.resize(4 * static_cast<size_t>(n));
-  s->sorted_index.resize(n);
-  s->sorted_image.resize(3 * static_cast<size_t>(n));
+  resizeWithSlack(s->sorted_xr, 4 * static_cast<size_t>(n));
+  resizeWithSlack(s->sorted_index, n);
+  resizeWithSlack(s->sorted_image, periodic ? 3 * static_cast<size_t>(n) : 0);
   for (int i = 0; i < n; ++i) {
     const int p = s->cursor[s->particle_cell[i]]++;
-    for (int a = 0; a < 3; ++a) {
+    for (int a = 0; a < 3; ++a)
       s->sorted_xr[4 * p + a] = x[3 * i + a];
-      s->sorted_image[3 * p + a] = s->particle_image[3 * i + a];
-    }
+    if (periodic)
+      for (int a = 0; a < 3; ++a)
+        s->sorted_image[3 * p + a] = s->particle_image[3 * i + a];
     s->sorted_xr[4 * p + 3] = radius[i];
     s->sorted_index[p] = i;
   }
 }
 
 // The CSR list from the pair records: offsets (holding the count of each row at i + 1) to
-// prefix sums, a scatter of the records into their rows, then each (short) row sorted.
+// prefix sums, a scatter of the records into their rows, then each (short) row sorted. The
+// shifts only with some periodic axis.
 void fillRows(const CellGrid &g, int n, NeighborScratch *s, NeighborList *list) {
   int *offsets = list->offsets.data();
   for (int i = 0; i < n; ++i)
     offsets[i + 1] += offsets[i];
   const size_t n_pairs = s->pairs.size();
-  list->partners.resize(n_pairs);
-  list->shift.assign(3 * n_pairs, 0.0); // a sequential fill; only images are scattered
+  const bool periodic = g.anyPeriodic();
+  resizeWithSlack(list->partners, n_pairs);
+  list->shift.assign(periodic ? 3 * n_pairs : 0, 0.0); // a sequential fill; only images are scattered
   s->cursor.assign(list->offsets.begin(), list->offsets.end() - 1);
   int *partners = list->partners.data();
   double *shift = list->shift.data();
   int *cursor = s->cursor.data();
-  for (const NeighborPairRecord &pair : s->pairs) {
+  for (size_t r = 0; r < n_pairs; ++r) {
+    const NeighborPairRecord &pair = s->pairs[r];
     const int p = cursor[pair.i]++;
     partners[p] = pair.j;
-    if (pair.image[0] | pair.image[1] | pair.image[2])
+    if (!periodic)
+      continue;
+    const int *image = &s->pair_image[3 * r];
+    if (image[0] | image[1] | image[2])
       for (int a = 0; a < 3; ++a)
-        shift[3 * p + a] = pair.image[a] * g.image_length[a];
+        shift[3 * p + a] = image[a] * g.image_length[a];
   }
   for (int i = 0; i < n; ++i) { // insertion sort: rows hold a handful of partners
     for (int p = offsets[i] + 1; p < offsets[i + 1]; ++p) {
       const int j = partners[p];
       if (partners[p - 1] < j)
         continue;
-      const double shift_j[3] = {shift[3 * p], shift[3 * p + 1], shift[3 * p + 2]};
+      double shift_j[3] = {0, 0, 0};
+      if (periodic)
+        for (int a = 0; a < 3; ++a)
+          shift_j[a] = shift[3 * p + a];
       int q = p;
       for (; q > offsets[i] && partners[q - 1] > j; --q) {
         partners[q] = partners[q - 1];
-        for (int a = 0; a < 3; ++a)
-          shift[3 * q + a] = shift[3 * (q - 1) + a];
+        if (periodic)
+          for (int a = 0; a < 3; ++a)
+            shift[3 * q + a] = shift[3 * (q - 1) + a];
       }
       partners[q] = j;
-      for (int a = 0; a < 3; ++a)
-        shift[3 * q + a] = shift_j[a];
+      if (periodic)
+        for (int a = 0; a < 3; ++a)
+          shift[3 * q + a] = shift_j[a];
     }
   }
 }
@@ -370,19 +401,23 @@ void buildNeighborList(const double *x, const double *radius, int n, const Searc
   // Pairs, counted per lower index i into offsets[i + 1].
   list->offsets.assign(n + 1, 0);
   s.pairs.clear();
+  s.pair_image.clear();
   s.pairs.reserve(4 * static_cast<size_t>(n)); // no-op once a build has sized it
   const bool pair_image = g.pair_image[0] || g.pair_image[1] || g.pair_image[2];
   int *count = list->offsets.data();
   if (g.dim == 2)
-    pair_image ? findPairs<2, true>(g, s, skin, &s.pairs, count)
-               : findPairs<2, false>(g, s, skin, &s.pairs, count);
+    pair_image ? findPairs<2, true>(g, &s, skin, count) : findPairs<2, false>(g, &s, skin, count);
   else
-    pair_image ? findPairs<3, true>(g, s, skin, &s.pairs, count)
-               : findPairs<3, false>(g, s, skin, &s.pairs, count);
+    pair_image ? findPairs<3, true>(g, &s, skin, count) : findPairs<3, false>(g, &s, skin, count);
+  trimCapacity(&s.pairs);
+  trimCapacity(&s.pair_image);
   fillRows(g, n, &s, list);
 
   list->skin = skin;
-  list->reference_positions.assign(x, x + 3 * static_cast<size_t>(n));
+  if (list->keep_reference_positions)
+    list->reference_positions.assign(x, x + 3 * static_cast<size_t>(n));
+  else
+    list->reference_positions.clear();
 }
 
 bool needsRebuild(const double *x, int n, const SearchBox &box, const NeighborList &list) {
@@ -425,7 +460,7 @@ std::size_t NeighborList::bytes() const {
   return bytesOf(offsets) + bytesOf(partners) + bytesOf(shift) + bytesOf(reference_positions) +
          bytesOf(s.sorted_xr) + bytesOf(s.sorted_index) + bytesOf(s.sorted_image) + bytesOf(s.particle_cell) +
          bytesOf(s.particle_image) + bytesOf(s.cell_start) + bytesOf(s.image_in_cell) + bytesOf(s.pairs) +
-         bytesOf(s.cursor);
+         bytesOf(s.pair_image) + bytesOf(s.cursor);
 }
 
 } // namespace tsunagi::dem

@@ -39,16 +39,16 @@ struct SearchBox {
 };
 
 namespace detail {
-// One pair as the cell search finds it: the lower index, the higher index and the image
-// count m along each axis.
+// One pair as the cell search finds it: the lower index and the higher index (its image
+// counts m, when some axis is periodic, in NeighborScratch::pair_image).
 struct NeighborPairRecord {
   int i, j;
-  int image[3];
 };
 
 // Work arrays of buildNeighborList, kept between builds so that a rebuild allocates
 // nothing once the sizes have settled.
 struct NeighborScratch {
+  // The image arrays stay empty when no axis is periodic (every k and m is 0).
   std::vector<double> sorted_xr;   // 4 per particle in cell order: x, y, z, radius
   std::vector<int> sorted_index;   // original index of each sorted particle
   std::vector<int> sorted_image;   // 3 per sorted particle: k with x = wrapped x + k L
@@ -57,6 +57,7 @@ struct NeighborScratch {
   std::vector<int> cell_start;     // particles of cell c: sorted [cell_start[c], cell_start[c+1])
   std::vector<unsigned char> image_in_cell; // 1 for a cell with some k != 0
   std::vector<NeighborPairRecord> pairs;
+  std::vector<int> pair_image;     // 3 per pair: its m, seen from the lower index
   std::vector<int> cursor;
 };
 } // namespace detail
@@ -64,13 +65,17 @@ struct NeighborScratch {
 // Half neighbour list in CSR form: for particle i, partners[offsets[i] .. offsets[i+1]) are
 // the j > i within cutoff_ij = r_i + r_j + skin, in ascending order; shift[3 p .. 3 p + 3)
 // is the image vector (m) to ADD to x_j, j = partners[p], so that (x_j - x_i) + shift is
-// the minimum-image separation.
+// the minimum-image separation. With no periodic axis every shift is 0 and `shift` is left
+// empty.
 struct NeighborList {
   std::vector<int> offsets; // n + 1 after a build
   std::vector<int> partners;
-  std::vector<double> shift;               // 3 per pair, m
+  std::vector<double> shift;               // 3 per pair, m; empty without periodic axes
   double skin = 0;                         // m
   std::vector<double> reference_positions; // 3n: positions when built (for needsRebuild)
+  // false: a build leaves reference_positions empty, for a caller that keeps its own and
+  // does not call needsRebuild (3 reals a particle less).
+  bool keep_reference_positions = true;
 
   // Empties the list (keeping its memory); needsRebuild is then true for any n.
   void clear();
@@ -117,7 +122,7 @@ void buildNeighborList(const double *x, const double *radius, int n, const Searc
 // periodic axes (a particle that wrapped by whole box lengths has not moved). Also true
 // when the list was built for a different n or was cleared. The box must be the one the
 // list was built with, and the radii must not have changed (a caller that changes them
-// rebuilds).
+// rebuilds). Needs keep_reference_positions.
 bool needsRebuild(const double *x, int n, const SearchBox &box, const NeighborList &list);
 
 } // namespace tsunagi::dem

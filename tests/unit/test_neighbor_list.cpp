@@ -86,12 +86,13 @@ std::string show(const Pair &p) {
 }
 
 // The pairs of a list, checking its structure on the way: row bounds, j > i, rows in
-// strictly ascending order (so no pair twice).
-std::vector<Pair> listedPairs(const NeighborList &list, int n) {
+// strictly ascending order (so no pair twice), shifts only with a periodic axis.
+std::vector<Pair> listedPairs(const NeighborList &list, int n, const SearchBox &box) {
   REQUIRE(list.offsets.size() == static_cast<size_t>(n) + 1);
   REQUIRE(list.offsets[0] == 0);
   REQUIRE(list.offsets[n] == static_cast<int>(list.partners.size()));
-  REQUIRE(list.shift.size() == 3 * list.partners.size());
+  const bool periodic = box.periodic[0] || box.periodic[1] || (box.dim == 3 && box.periodic[2]);
+  REQUIRE(list.shift.size() == (periodic ? 3 * list.partners.size() : 0));
   REQUIRE(list.size() == static_cast<int>(list.partners.size()));
   bool monotone = true;
   for (int i = 0; i < n; ++i)
@@ -104,7 +105,10 @@ std::vector<Pair> listedPairs(const NeighborList &list, int n) {
       const int j = list.partners[p];
       if (!(j > i && j < n) || (p > list.offsets[i] && !(list.partners[p - 1] < j)))
         ordered = false;
-      pairs.push_back({i, j, {list.shift[3 * p], list.shift[3 * p + 1], list.shift[3 * p + 2]}});
+      if (periodic)
+        pairs.push_back({i, j, {list.shift[3 * p], list.shift[3 * p + 1], list.shift[3 * p + 2]}});
+      else
+        pairs.push_back({i, j, {0, 0, 0}});
     }
   }
   CHECK(ordered);
@@ -191,7 +195,7 @@ void checkAgainstBruteForce(const Config &c, NeighborList *list) {
   INFO(c.name);
   const int n = static_cast<int>(c.r.size());
   buildNeighborList(c.x.data(), c.r.data(), n, c.box, c.skin, list);
-  std::vector<Pair> found = listedPairs(*list, n);
+  std::vector<Pair> found = listedPairs(*list, n, c.box);
   std::vector<Pair> expected = bruteForcePairs(c.x, c.r, c.box, c.skin);
   std::sort(found.begin(), found.end());
   std::sort(expected.begin(), expected.end());
@@ -210,6 +214,14 @@ void checkAgainstBruteForce(const Config &c, NeighborList *list) {
   CHECK(list->skin == c.skin);
   CHECK(list->reference_positions == c.x);
   CHECK_FALSE(needsRebuild(c.x.data(), n, c.box, *list));
+  // Without the reference positions: the same list.
+  NeighborList bare;
+  bare.keep_reference_positions = false;
+  buildNeighborList(c.x.data(), c.r.data(), n, c.box, c.skin, &bare);
+  CHECK(bare.reference_positions.empty());
+  CHECK(bare.offsets == list->offsets);
+  CHECK(bare.partners == list->partners);
+  CHECK(bare.shift == list->shift);
 }
 
 } // namespace
