@@ -34,7 +34,7 @@ template <class T> std::vector<double> asReals(const std::vector<T> &v, size_t n
 
 PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
   PetscFunctionBeginUser;
-  // The contacts' history into the slots (what a build does first; the next build does it
+  // The contacts' history to their keepers (what a build does first; the next build does it
   // again, so the run goes on unchanged).
   PetscCall(storeHistories());
   const size_t n = (size_t)set_.local, K = (size_t)set_.history_slots, W = (size_t)set_.history_width;
@@ -71,17 +71,22 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     PetscInt64 offset;
     PetscCall(rankOffset(comm_, (PetscInt64)n, &offset));
     std::vector<double> where, keys, state;
-    for (size_t q = 0; q < K * n; ++q) {
-      if (set_.history_key[q] == kFreeSlot) continue;
-      where.push_back((double)((PetscInt64)K * offset + (PetscInt64)q));
-      keys.push_back(keyToReal(set_.history_key[q]));
-      state.insert(state.end(), set_.history_state.begin() + (std::ptrdiff_t)(W * q),
-                   set_.history_state.begin() + (std::ptrdiff_t)(W * (q + 1)));
+    const std::vector<PetscInt> &start = set_.history_start;
+    for (size_t p = 0; p < n; ++p) {
+      PetscInt64 slot = (PetscInt64)K * (offset + (PetscInt64)p); // a particle's contacts fill its first slots
+      for (PetscInt e = start[p]; e < start[p + 1]; ++e) {
+        if (set_.history_key[(size_t)e] == kFreeSlot) continue;
+        where.push_back((double)slot++);
+        keys.push_back(keyToReal(set_.history_key[(size_t)e]));
+        state.insert(state.end(), set_.history_state.begin() + (std::ptrdiff_t)(W * (size_t)e),
+                     set_.history_state.begin() + (std::ptrdiff_t)(W * (size_t)(e + 1)));
+      }
     }
     PetscCall(file.writeRankValues("history_slot", where));
     PetscCall(file.writeRankValues("history_key", keys));
     PetscCall(file.writeRankValues("history_state", state));
   }
+  set_.releaseHistory(); // the candidates keep the history
   // Per rank: its sums of the last evaluation (the stress's contact part, the virial, too).
   std::vector<double> state = {wall_impulse_[0], wall_impulse_[1], wall_impulse_[2], wall_heat_, conduction_rate_,
                                (double)contacts_, max_overlap_};
@@ -172,8 +177,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     PetscCall(file.readRankValues("scalar_" + scalar_fields_[f], &values));
     a.scalars[f].assign(values.begin(), values.end());
   }
-  a.history_key.assign((size_t)K * n, kFreeSlot);
-  a.history_state.assign((size_t)(W * K) * n, 0.0);
+  a.releaseHistory();
   if (K > 0) {
     // The slots in use, at their file positions less this rank's offset in the file (on the
     // same layout; otherwise rank 0 holds every particle in the file's order).
@@ -184,12 +188,22 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     PetscCall(read("history_slot", &where));
     PetscCall(read("history_key", &keys));
     PetscCall(read("history_state", &state));
+    // Each particle's contacts in the order of their slots (ParticleSet's history entries).
+    std::vector<std::pair<PetscInt64, size_t>> slots; // slot of this rank's particles, entry in the file
     for (size_t u = 0; u < where.size(); ++u) {
       const PetscInt64 q = (PetscInt64)where[u] - (PetscInt64)K * offset;
       PetscCheck(q >= 0 && q < (PetscInt64)(K * (PetscInt)n), PETSC_COMM_SELF, PETSC_ERR_FILE_READ,
                  "The checkpoint %s is damaged: a contact-history slot lies outside its particles", file.path().c_str());
-      a.history_key[(size_t)q] = realToKey(keys[u]);
-      std::copy_n(state.begin() + (std::ptrdiff_t)(W * u), W, a.history_state.begin() + (std::ptrdiff_t)(W * q));
+      slots.push_back({q, u});
+    }
+    std::sort(slots.begin(), slots.end());
+    a.history_start.assign(n + 1, 0);
+    for (const auto &slot : slots) ++a.history_start[(size_t)(slot.first / K) + 1];
+    for (size_t p = 0; p < n; ++p) a.history_start[p + 1] += a.history_start[p];
+    for (const auto &slot : slots) {
+      a.history_key.push_back(realToKey(keys[slot.second]));
+      a.history_state.insert(a.history_state.end(), state.begin() + (std::ptrdiff_t)(W * slot.second),
+                             state.begin() + (std::ptrdiff_t)(W * (slot.second + 1)));
     }
   }
   if (continue_series) PetscCall(file.readSeries("output_series", &output_series_));
@@ -215,7 +229,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   bool frozen;
   PetscCall(readFrozenState(file, &frozen));
   PetscCall(file.popGroup());
-  PetscCall(store_.replaceLocal(a, (PetscInt64)next_id[0]));
+  PetscCall(store_.setNextId((PetscInt64)next_id[0]));
 
   if (same_layout) {
     // The lists of the last build, then the current positions (ghosts follow their owners).
@@ -224,7 +238,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     std::copy(position.begin(), position.end(), a.position.begin());
     shear_offset_ = shear_now;
     PetscCall(halo_.updateGhosts(&a, shearDrift()));
-    PetscCall(store_.globalCount(&particle_count_));
+    PetscCall(countParticles(&particle_count_));
     std::copy(values.begin(), values.begin() + 3, wall_impulse_);
     wall_heat_ = values[3];
     conduction_rate_ = values[4];

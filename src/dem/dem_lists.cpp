@@ -3,6 +3,8 @@
 // themselves, and the per-particle history slots that carry each contact through a build.
 #include "dem/dem_solver.h"
 
+#include "core/memory.h"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -97,11 +99,25 @@ void DemSolver::sortByCell() {
   permute(set_.species, 1);
   if (!set_.external_force.empty()) permute(set_.external_force, kExternalWidth);
   for (std::vector<PetscReal> &scalar : set_.scalars) permute(scalar, 1);
-  const size_t K = (size_t)set_.history_slots;
-  if (K > 0) {
-    permute(set_.history_key, K);
-    permute(set_.history_state, (size_t)set_.history_width * K);
+  std::vector<PetscInt> &start = set_.history_start;
+  if (start.empty()) return;
+  // The history entries by particle in the new order.
+  const size_t W = (size_t)set_.history_width;
+  std::vector<PetscInt> new_start((size_t)n + 1, 0);
+  for (size_t q = 0; q < keys.size(); ++q) {
+    const PetscInt p = keys[q].second;
+    new_start[q + 1] = new_start[q] + (start[(size_t)p + 1] - start[(size_t)p]);
   }
+  std::vector<PetscInt64> key(set_.history_key.size());
+  std::vector<PetscReal> state(set_.history_state.size());
+  for (size_t q = 0; q < keys.size(); ++q) {
+    const size_t from = (size_t)start[(size_t)keys[q].second], count = (size_t)(new_start[q + 1] - new_start[q]);
+    std::copy_n(&set_.history_key[from], count, &key[(size_t)new_start[q]]);
+    std::copy_n(&set_.history_state[W * from], W * count, &state[W * (size_t)new_start[q]]);
+  }
+  start.swap(new_start);
+  set_.history_key.swap(key);
+  set_.history_state.swap(state);
 }
 
 void DemSolver::wrapPeriodic(PetscReal *position, PetscInt n, PetscReal *velocity) const {
@@ -148,7 +164,7 @@ PetscErrorCode DemSolver::migrateAndSort() {
   // by a fixed vector, which a wrap would break.
   wrapPeriodic(set_.position.data(), set_.local, set_.velocity.data());
   PetscInt before, after;
-  PetscCall(store_.globalCount(&before));
+  PetscCall(countParticles(&before));
   set_.resizeGhosts(0);
   PetscMPIInt ranks;
   PetscCallMPI(MPI_Comm_size(comm_, &ranks));
@@ -161,12 +177,18 @@ PetscErrorCode DemSolver::migrateAndSort() {
     PetscCall(store_.globalCount(&after));
     PetscCheck(after == before, comm_, PETSC_ERR_PLIB, "Particle migration lost particles: %d before, %d after",
                (int)before, (int)after);
-    PetscCall(store_.readInto(&set_));
+    PetscCall(store_.moveInto(&set_));
   } else {
     after = set_.local;
   }
   particle_count_ = after;
   sortByCell();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode DemSolver::countParticles(PetscInt *count) {
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(&set_.local, count, 1, MPIU_INT, MPI_SUM, comm_));
   PetscFunctionReturn(0);
 }
 
@@ -191,6 +213,7 @@ PetscErrorCode DemSolver::buildLists() {
     search.hi[a] += ghost_width_;
   }
   const PetscInt n = set_.total();
+  neighbors_.keep_reference_positions = false; // reference_positions_ holds the owned ones
   // Pairs within the cohesion's (or the gas conduction's) range too; skin_ stays the move
   // allowed between builds.
   buildNeighborList(set_.position.data(), set_.radius.data(), (int)n, search, skin_ + listRange(), &neighbors_);
@@ -211,10 +234,12 @@ PetscErrorCode DemSolver::buildLists() {
     }
   }
   offsets[n] = kept;
-  partners.resize((size_t)kept);
-  neighbors_.shift.clear();
+  partners.resize((size_t)kept); // no shifts: the search box has no periodic axis
   findWallCandidates();
   loadHistories();
+  // The force loop's records are sized to the particles at every evaluation: room for these.
+  resizeWithSlack(hot_, kHot * (size_t)n);
+  resizeWithSlack(acc_, kAcc * (size_t)n);
   reference_positions_.assign(set_.position.begin(), set_.position.begin() + 3 * set_.local);
   PetscFunctionReturn(0);
 }
@@ -264,17 +289,31 @@ template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
 PetscErrorCode DemSolver::storeHistories() {
   PetscFunctionBeginUser;
   if (history_width_ == 0) PetscFunctionReturn(0);
-  const PetscInt W = history_width_;
-  std::fill(set_.history_key.begin(), set_.history_key.end(), kFreeSlot);
+  const PetscInt W = history_width_, K = set_.history_slots;
+  // Room for each keeper's contacts in force, then each contact into the first entry of its
+  // keeper that is free or has its key (the first K of them, as K slots would take them).
+  std::vector<PetscInt> &start = set_.history_start;
+  start.assign((size_t)set_.local + 1, 0);
+  forEachCandidateHistory([&](PetscInt p, PetscInt64, const PetscReal *, const char *touching) {
+    if (*touching) ++start[(size_t)p + 1];
+  });
+  for (PetscInt p = 0; p < set_.local; ++p) start[(size_t)p + 1] += start[(size_t)p];
+  std::vector<PetscInt64> &keys = set_.history_key;
+  keys.assign((size_t)start[(size_t)set_.local], kFreeSlot);
+  set_.history_state.assign((size_t)W * keys.size(), 0.0);
   PetscInt64 overflow = -1;
   forEachCandidateHistory([&](PetscInt p, PetscInt64 key, const PetscReal *state, const char *touching) {
     if (!*touching) return;
-    const PetscInt k = historySlot(p, key);
-    if (k < 0) {
-      overflow = std::max(overflow, (PetscInt64)set_.id[(size_t)p]);
-      return;
+    PetscInt e = start[(size_t)p];
+    while (keys[(size_t)e] != key && keys[(size_t)e] != kFreeSlot) ++e; // e < start[p + 1]: p's count has this one
+    if (keys[(size_t)e] == kFreeSlot) {
+      if (e - start[(size_t)p] == K) {
+        overflow = std::max(overflow, (PetscInt64)set_.id[(size_t)p]);
+        return;
+      }
+      keys[(size_t)e] = key;
     }
-    std::copy_n(state, W, &set_.history_state[(size_t)(W * (set_.history_slots * p + k))]);
+    std::copy_n(state, W, &set_.history_state[(size_t)(W * e)]);
   });
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &overflow, 1, MPIU_INT64, MPI_MAX, comm_));
   PetscCheck(overflow < 0, comm_, PETSC_ERR_USER_INPUT,
@@ -284,22 +323,24 @@ PetscErrorCode DemSolver::storeHistories() {
 }
 
 void DemSolver::loadHistories() {
-  const PetscInt W = history_width_, K = set_.history_slots;
+  const PetscInt W = history_width_;
   pair_history_.reset(neighbors_.partners.size(), W);
   plane_history_.reset(plane_candidates_.size(), W);
   box_history_.reset(box_candidates_.size(), W);
   cylinder_history_.reset(cylinder_candidates_.size(), W);
-  if (W == 0) return;
-  // Every contact in force at the build is a candidate now (it is within reach).
-  forEachCandidateHistory([&](PetscInt p, PetscInt64 key, PetscReal *state, char *touching) {
-    const PetscInt64 *keys = &set_.history_key[(size_t)(K * p)];
-    for (PetscInt k = 0; k < K; ++k)
-      if (keys[k] == key) {
-        std::copy_n(&set_.history_state[(size_t)(W * (K * p + k))], W, state);
-        *touching = 1;
-        return;
-      }
-  });
+  const std::vector<PetscInt> &start = set_.history_start;
+  if (W > 0 && !start.empty()) {
+    // Every contact in force at the build is a candidate now (it is within reach).
+    forEachCandidateHistory([&](PetscInt p, PetscInt64 key, PetscReal *state, char *touching) {
+      for (PetscInt e = start[(size_t)p]; e < start[(size_t)p + 1]; ++e)
+        if (set_.history_key[(size_t)e] == key) {
+          std::copy_n(&set_.history_state[(size_t)(W * e)], W, state);
+          *touching = 1;
+          return;
+        }
+    });
+  }
+  set_.releaseHistory(); // the candidates hold it until the next build
 }
 
 double DemSolver::rebuildLimit2() const {
@@ -315,21 +356,6 @@ PetscErrorCode DemSolver::rebuildNeeded(bool mine, bool *needed) {
   PetscCallMPI(MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_LOR, comm_));
   *needed = any != 0;
   PetscFunctionReturn(0);
-}
-
-PetscInt DemSolver::historySlot(PetscInt p, PetscInt64 key) {
-  const PetscInt K = set_.history_slots, W = set_.history_width;
-  PetscInt64 *keys = &set_.history_key[(size_t)(K * p)];
-  PetscInt free = -1;
-  for (PetscInt k = 0; k < K; ++k) {
-    if (keys[k] == key) return k;
-    if (keys[k] == kFreeSlot && free < 0) free = k;
-  }
-  if (free >= 0) {
-    keys[free] = key;
-    for (PetscInt c = 0; c < W; ++c) set_.history_state[(size_t)(W * (K * p + free) + c)] = 0.0;
-  }
-  return free;
 }
 
 } // namespace tsunagi::dem

@@ -523,7 +523,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 }
 
 std::size_t DemSolver::memoryBytes() const {
-  return store_.bytes(set_.local) + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
+  return store_.bytes() + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
          bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + pair_history_.bytes() + plane_history_.bytes() +
          box_history_.bytes() + cylinder_history_.bytes() +
          bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) + bytesOf(ghosted_liquid_) +

@@ -115,12 +115,13 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
   PetscCall(store_.create(comm, dim_, history_width_ > 0 ? history_slots_ : 0, history_width_,
                           embedding.external_force, scalar_fields_));
   PetscCall(store_.add(particles, *decomposition_));
-  PetscCall(store_.readInto(&set_));
+  PetscCall(store_.moveInto(&set_));
   PetscCall(rebuild(0.0));
   // The first forces now, so that a problem they reveal (too few history slots) stops the
   // run before it writes anything.
   PetscCall(computeForces(0.0));
   PetscCall(storeHistories());
+  set_.releaseHistory(); // the candidates keep it
   forces_current_ = true;
   // The conductances too, for the first step's conduction limit (a held bed has no other).
   PetscCall(conductHeat(0.0));

@@ -322,6 +322,8 @@ private:
   PetscErrorCode checkSkin(double r_max) const;
   // The owned particles (with their history slots) wrapped, migrated and sorted by cell.
   PetscErrorCode migrateAndSort();
+  // The owned particles of all ranks (collective).
+  PetscErrorCode countParticles(PetscInt *count);
   // Ghosts, neighbour list and wall candidates from the current positions, the candidates'
   // history from the slots; the positions become the reference of the next build.
   PetscErrorCode buildLists();
@@ -474,11 +476,9 @@ private:
   // here, not in the force loop, so that it is right after a restart too, whose forces come
   // from the checkpoint without a force evaluation.
   PetscErrorCode contactCounts(std::vector<PetscReal> *counts);
-  // The history slot of particle p for partner `key`, taken if new; -1 if all are in use.
-  PetscInt historySlot(PetscInt p, PetscInt64 key);
-  // Before a build: the history of every contact in force into its keeper's slots (an error
-  // naming -dem_history_slots if a particle has more contacts than slots). After a build:
-  // the slots' history into the new candidates' arrays.
+  // Before a build: the history of every contact in force to its keeper (ParticleSet's
+  // history entries; an error naming -dem_history_slots if a particle has more contacts than
+  // slots). After a build: that history into the new candidates' arrays, and the entries freed.
   PetscErrorCode storeHistories();
   void loadHistories();
   // Calls f(keeper, key, candidate's history) for every candidate of every list; the key

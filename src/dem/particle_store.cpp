@@ -58,11 +58,18 @@ void Decomposition::blockBounds(const int block[3], double lo[3], double hi[3]) 
 void ParticleSet::resizeGhosts(PetscInt ghosts) {
   ghost = ghosts;
   const size_t n = (size_t)(local + ghost);
-  for (std::vector<PetscReal> *v : {&position, &velocity, &angular_velocity, &force, &torque}) v->resize(3 * n);
-  radius.resize(n);
-  mass.resize(n);
-  id.resize(n);
-  species.resize(n);
+  for (std::vector<PetscReal> *v : {&position, &velocity, &angular_velocity, &force, &torque})
+    resizeWithSlack(*v, 3 * n);
+  resizeWithSlack(radius, n);
+  resizeWithSlack(mass, n);
+  resizeWithSlack(id, n);
+  resizeWithSlack(species, n);
+}
+
+void ParticleSet::releaseHistory() {
+  std::vector<PetscInt>().swap(history_start);
+  std::vector<PetscInt64>().swap(history_key);
+  std::vector<PetscReal>().swap(history_state);
 }
 
 ParticleStore::~ParticleStore() { DMDestroy(&swarm_); }
@@ -183,7 +190,7 @@ PetscErrorCode ParticleStore::restoreArrays(ParticleArrays *arrays) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleStore::readInto(ParticleSet *set) {
+PetscErrorCode ParticleStore::moveInto(ParticleSet *set) {
   ParticleArrays a;
   PetscFunctionBeginUser;
   PetscCall(getArrays(&a));
@@ -201,22 +208,36 @@ PetscErrorCode ParticleStore::readInto(ParticleSet *set) {
   std::copy(a.mass, a.mass + n, set->mass.begin());
   std::copy(a.id, a.id + n, set->id.begin());
   std::copy(a.species, a.species + n, set->species.begin());
-  set->history_key.assign(a.history_key, a.history_key + K * n);
-  set->history_state.assign(a.history_state, a.history_state + W * K * n);
+  set->releaseHistory();
+  if (K > 0) { // the slots in use, in slot order
+    set->history_start.assign(n + 1, 0);
+    for (size_t p = 0; p < n; ++p)
+      set->history_start[p + 1] = set->history_start[p] +
+                                  (PetscInt)std::count_if(a.history_key + K * p, a.history_key + K * (p + 1),
+                                                          [](PetscInt64 key) { return key != kFreeSlot; });
+    set->history_key.reserve((size_t)set->history_start[n]);
+    set->history_state.reserve(W * (size_t)set->history_start[n]);
+    for (size_t q = 0; q < K * n; ++q) {
+      if (a.history_key[q] == kFreeSlot) continue;
+      set->history_key.push_back(a.history_key[q]);
+      set->history_state.insert(set->history_state.end(), a.history_state + W * q, a.history_state + W * (q + 1));
+    }
+  }
   if (external_force_) set->external_force.assign(a.external_force, a.external_force + kExternalWidth * n);
   else set->external_force.clear();
   set->scalars.resize(scalar_fields_.size());
   for (size_t s = 0; s < scalar_fields_.size(); ++s) set->scalars[s].assign(a.scalars[s], a.scalars[s] + n);
   PetscCall(restoreArrays(&a));
+  // The set holds them now: the swarm keeps only its buffer until the next migration.
+  PetscCall(DMSwarmSetLocalSizes(swarm_, 0, kSwarmBuffer));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
   ParticleArrays a;
   PetscFunctionBeginUser;
+  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, kSwarmBuffer));
   PetscCall(getArrays(&a));
-  PetscCheck(a.count == set.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
-             "ParticleStore::writeFrom: the set holds %d particles, the swarm %d", (int)set.local, (int)a.count);
   const size_t n = (size_t)a.count, K = (size_t)history_slots_, W = (size_t)history_width_;
   std::copy_n(set.position.begin(), 3 * n, a.position);
   std::copy_n(set.velocity.begin(), 3 * n, a.velocity);
@@ -227,8 +248,20 @@ PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
   std::copy_n(set.mass.begin(), n, a.mass);
   std::copy_n(set.id.begin(), n, a.id);
   std::copy_n(set.species.begin(), n, a.species);
-  std::copy_n(set.history_key.begin(), K * n, a.history_key);
-  std::copy_n(set.history_state.begin(), W * K * n, a.history_state);
+  if (K > 0) { // the set's entries in use into the first slots
+    std::fill_n(a.history_key, K * n, kFreeSlot);
+    std::fill_n(a.history_state, W * K * n, 0.0);
+    for (size_t p = 0; p < n && !set.history_start.empty(); ++p) {
+      size_t k = 0;
+      for (PetscInt e = set.history_start[p]; e < set.history_start[p + 1]; ++e) {
+        if (set.history_key[(size_t)e] == kFreeSlot) continue;
+        PetscCheck(k < K, PETSC_COMM_SELF, PETSC_ERR_PLIB, "ParticleStore::writeFrom: more contacts than slots");
+        a.history_key[K * p + k] = set.history_key[(size_t)e];
+        std::copy_n(&set.history_state[W * (size_t)e], W, &a.history_state[W * (K * p + k)]);
+        ++k;
+      }
+    }
+  }
   if (external_force_) std::copy_n(set.external_force.begin(), kExternalWidth * n, a.external_force);
   for (size_t s = 0; s < scalar_fields_.size(); ++s) std::copy_n(set.scalars[s].begin(), n, a.scalars[s]);
   PetscCall(restoreArrays(&a));
@@ -245,10 +278,9 @@ PetscErrorCode rankOffset(MPI_Comm comm, PetscInt64 mine, PetscInt64 *before) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleStore::replaceLocal(const ParticleSet &set, PetscInt64 next_id) {
+PetscErrorCode ParticleStore::setNextId(PetscInt64 next_id) {
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, kSwarmBuffer));
-  PetscCall(writeFrom(set));
+  PetscCall(DMSwarmSetLocalSizes(swarm_, 0, kSwarmBuffer)); // the set holds the particles
   next_id_ = next_id;
   PetscFunctionReturn(0);
 }
@@ -313,10 +345,16 @@ PetscErrorCode ParticleStore::migrate(const Decomposition &decomposition) {
 
 namespace tsunagi::dem {
 
+std::size_t ParticleStore::bytes() const {
+  PetscInt local = 0;
+  if (!swarm_ || DMSwarmGetLocalSize(swarm_, &local)) return 0;
+  return (std::size_t)(local + kSwarmBuffer) * bytes_per_point_;
+}
+
 std::size_t ParticleSet::bytes() const {
   return bytesOf(position) + bytesOf(velocity) + bytesOf(angular_velocity) + bytesOf(force) + bytesOf(torque) +
-         bytesOf(radius) + bytesOf(mass) + bytesOf(id) + bytesOf(species) + bytesOf(history_key) +
-         bytesOf(history_state) + bytesOf(external_force) + bytesOf(scalars);
+         bytesOf(radius) + bytesOf(mass) + bytesOf(id) + bytesOf(species) + bytesOf(history_start) +
+         bytesOf(history_key) + bytesOf(history_state) + bytesOf(external_force) + bytesOf(scalars);
 }
 
 } // namespace tsunagi::dem

@@ -22,7 +22,9 @@
 // In 2D (dim = 2) the z entries stay at the plane's z and spin has only its z component.
 //
 // Ownership: a particle lives on the rank whose subdomain of the Decomposition holds its
-// centre. migrate() sets DMSwarm_rank from the position and calls DMSwarmMigrate (BASIC
+// centre. The swarm holds the particles only on their way to their rank (add, then migrate,
+// then moveInto a ParticleSet, which then owns them; writeFrom before the next migration):
+// in between it keeps no copy, only its buffer. migrate() sets DMSwarm_rank from the position and calls DMSwarmMigrate (BASIC
 // migration sends each point straight to that rank however far it moved; it does not keep
 // the order of the points). The PIC layer on a DMDA is not used: in 3.18 it silently loses
 // points that jump more than one subdomain (docs/design.md §12).
@@ -91,11 +93,14 @@ constexpr size_t kExternalWidth = 8, kExternalUsed = 7, kExternalF = 0, kExterna
 // The particles a rank works on between two neighbour-list builds: its own (`local`, first)
 // followed by ghost copies of particles of other ranks and of periodic images (`ghost`).
 // Plain contiguous arrays, so that the force loop indexes owned and ghost particles alike;
-// the DMSwarm of the ParticleStore holds the owned particles for migration and output and
-// is brought up to date only when the neighbour list is rebuilt (ParticleStore::writeFrom).
-// History slots exist for the owned particles only: a contact between an owned particle
-// and a ghost is computed on the rank that owns the partner with the smaller id, which is
-// also the partner that keeps the history (dem_solver.cpp).
+// the DMSwarm of the ParticleStore carries the owned particles to their ranks when the
+// neighbour list is rebuilt (ParticleStore::writeFrom, migrate, moveInto).
+// Per-particle contact history exists for the owned particles only, and only while a list
+// build carries it across migration and the re-sort (between builds each contact's history
+// sits with its list candidate): a contact between an owned particle and a ghost is computed
+// on the rank that owns the partner with the smaller id, which is also the partner that
+// keeps the history (dem_lists.cpp). The set holds it compactly (the contacts in force, in
+// the order of their slots); the swarm, whose fields have one width, in history_slots slots.
 struct ParticleSet {
   PetscInt local = 0, ghost = 0;
   PetscInt history_slots = 0, history_width = 0;
@@ -103,14 +108,20 @@ struct ParticleSet {
   std::vector<PetscReal> radius, mass;                                        // local + ghost
   std::vector<PetscInt64> id;                                                 // local + ghost
   std::vector<PetscInt> species;                                              // local + ghost
-  std::vector<PetscInt64> history_key;   // history_slots per owned particle
-  std::vector<PetscReal> history_state; // history_width history_slots per owned particle
+  // Owned particle p's contacts are entries history_start[p] .. history_start[p + 1] (at
+  // most history_slots): the partner's key (kFreeSlot: an entry not used) and history_width
+  // reals of state each. All three empty between builds.
+  std::vector<PetscInt> history_start;  // local + 1
+  std::vector<PetscInt64> history_key;  // one per entry
+  std::vector<PetscReal> history_state; // history_width per entry
   std::vector<PetscReal> external_force; // kExternalWidth per owned particle; empty when not used
   std::vector<std::vector<PetscReal>> scalars; // per scalar field of the store, one per owned particle
 
   PetscInt total() const { return local + ghost; }
   // Keeps the owned particles and makes room for `ghosts` ghost entries after them.
   void resizeGhosts(PetscInt ghosts);
+  // Frees the per-particle history (its memory too).
+  void releaseHistory();
   std::size_t bytes() const; // of the arrays' capacities
 };
 
@@ -141,20 +152,20 @@ public:
   PetscErrorCode globalCount(PetscInt *count) const;
   PetscErrorCode getArrays(ParticleArrays *arrays);
   PetscErrorCode restoreArrays(ParticleArrays *arrays);
-  // Copies the owned particles into `set` (no ghosts), and back. writeFrom needs set.local
-  // equal to the local count of the swarm (particles are neither made nor lost in between).
-  PetscErrorCode readInto(ParticleSet *set);
+  // Moves the swarm's particles into `set` as its owned ones (no ghosts), leaving the swarm
+  // empty; writeFrom fills the swarm with the owned particles of `set` (for a migration).
+  PetscErrorCode moveInto(ParticleSet *set);
   PetscErrorCode writeFrom(const ParticleSet &set);
-  // Replaces this rank's particles by the owned ones of `set` (a restart), and sets the id
-  // the next added particle gets; nothing migrates.
-  PetscErrorCode replaceLocal(const ParticleSet &set, PetscInt64 next_id);
+  // A restart: `set` holds this rank's particles, and the next added particle gets id
+  // `next_id`; the swarm is emptied.
+  PetscErrorCode setNextId(PetscInt64 next_id);
   PetscInt64 nextId() const { return next_id_; }
   PetscInt historySlots() const { return history_slots_; }
   DM swarm() const { return swarm_; }
   int dim() const { return dim_; }
-  // Bytes of the swarm's fields (DMSwarm's own included) for `local` points and the buffer
-  // kept beyond them; `local` is the swarm's local size (the ParticleSet's owned count).
-  std::size_t bytes(PetscInt local) const { return swarm_ ? (std::size_t)(local + kSwarmBuffer) * bytes_per_point_ : 0; }
+  // Bytes of the swarm's fields (DMSwarm's own included) for the points it holds now and
+  // the buffer kept beyond them.
+  std::size_t bytes() const;
 
 private:
   DM swarm_ = nullptr;
