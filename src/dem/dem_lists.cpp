@@ -172,12 +172,19 @@ PetscErrorCode DemSolver::migrateAndSort() {
   // copies of every field and DMSwarm's migration) would leave the set as it was. It cost
   // about 3 % of a softened coupled bed, whose list is rebuilt every 20 steps.
   if (ranks > 1) {
-    PetscCall(store_.writeFrom(set_));
+    // Only the particles that leave this rank go through the swarm; the others stay in the
+    // set, in their order, and the arrivals come after them.
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm_, &rank));
+    std::vector<char> leaving((size_t)set_.local);
+    for (PetscInt p = 0; p < set_.local; ++p) leaving[(size_t)p] = decomposition_->owner(&set_.position[3 * (size_t)p]) != rank;
+    PetscCall(store_.writeFrom(set_, &leaving));
+    set_.removeOwned(leaving);
     PetscCall(store_.migrate(*decomposition_));
-    PetscCall(store_.globalCount(&after));
+    PetscCall(store_.moveInto(&set_, true));
+    PetscCall(countParticles(&after));
     PetscCheck(after == before, comm_, PETSC_ERR_PLIB, "Particle migration lost particles: %d before, %d after",
                (int)before, (int)after);
-    PetscCall(store_.moveInto(&set_));
   } else {
     after = set_.local;
   }

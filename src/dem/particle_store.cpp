@@ -72,6 +72,48 @@ void ParticleSet::releaseHistory() {
   std::vector<PetscReal>().swap(history_state);
 }
 
+void ParticleSet::removeOwned(const std::vector<char> &remove) {
+  const size_t n = (size_t)local;
+  size_t kept = 0;
+  auto compact = [&](auto &v, size_t width) {
+    if (v.size() < width * n) return; // a field the scene does not use
+    kept = 0;
+    for (size_t p = 0; p < n; ++p) {
+      if (remove[p]) continue;
+      if (kept != p) std::copy_n(&v[width * p], width, &v[width * kept]);
+      ++kept;
+    }
+    v.resize(width * kept);
+  };
+  for (std::vector<PetscReal> *v : {&position, &velocity, &angular_velocity, &force, &torque}) compact(*v, 3);
+  compact(radius, 1);
+  compact(mass, 1);
+  compact(id, 1);
+  compact(species, 1);
+  compact(external_force, kExternalWidth);
+  for (std::vector<PetscReal> &scalar : scalars) compact(scalar, 1);
+  if (!history_start.empty()) { // the kept particles' entries, in order
+    const size_t W = (size_t)history_width;
+    size_t entries = 0, q = 0;
+    for (size_t p = 0; p < n; ++p) {
+      const size_t begin = (size_t)history_start[p], end = (size_t)history_start[p + 1];
+      history_start[q] = (PetscInt)entries;
+      if (remove[p]) continue;
+      for (size_t e = begin; e < end; ++e, ++entries) {
+        history_key[entries] = history_key[e];
+        std::copy_n(&history_state[W * e], W, &history_state[W * entries]);
+      }
+      ++q;
+    }
+    history_start[q] = (PetscInt)entries;
+    history_start.resize(q + 1);
+    history_key.resize(entries);
+    history_state.resize(W * entries);
+  }
+  local = (PetscInt)kept;
+  ghost = 0;
+}
+
 ParticleStore::~ParticleStore() { DMDestroy(&swarm_); }
 
 PetscErrorCode ParticleStore::create(MPI_Comm comm, int dim, PetscInt history_slots, PetscInt history_width,
@@ -190,80 +232,93 @@ PetscErrorCode ParticleStore::restoreArrays(ParticleArrays *arrays) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleStore::moveInto(ParticleSet *set) {
+PetscErrorCode ParticleStore::moveInto(ParticleSet *set, bool append) {
   ParticleArrays a;
   PetscFunctionBeginUser;
   PetscCall(getArrays(&a));
   const size_t n = (size_t)a.count, K = (size_t)history_slots_, W = (size_t)history_width_;
-  set->local = a.count;
+  const size_t first = append ? (size_t)set->local : 0; // where the swarm's particles go
+  if (!append) set->releaseHistory();
+  set->local = (PetscInt)(first + n);
   set->history_slots = history_slots_;
   set->history_width = history_width_;
   set->resizeGhosts(0);
-  std::copy(a.position, a.position + 3 * n, set->position.begin());
-  std::copy(a.velocity, a.velocity + 3 * n, set->velocity.begin());
-  std::copy(a.angular_velocity, a.angular_velocity + 3 * n, set->angular_velocity.begin());
-  std::copy(a.force, a.force + 3 * n, set->force.begin());
-  std::copy(a.torque, a.torque + 3 * n, set->torque.begin());
-  std::copy(a.radius, a.radius + n, set->radius.begin());
-  std::copy(a.mass, a.mass + n, set->mass.begin());
-  std::copy(a.id, a.id + n, set->id.begin());
-  std::copy(a.species, a.species + n, set->species.begin());
-  set->releaseHistory();
-  if (K > 0) { // the slots in use, in slot order
-    set->history_start.assign(n + 1, 0);
+  std::copy(a.position, a.position + 3 * n, set->position.begin() + 3 * first);
+  std::copy(a.velocity, a.velocity + 3 * n, set->velocity.begin() + 3 * first);
+  std::copy(a.angular_velocity, a.angular_velocity + 3 * n, set->angular_velocity.begin() + 3 * first);
+  std::copy(a.force, a.force + 3 * n, set->force.begin() + 3 * first);
+  std::copy(a.torque, a.torque + 3 * n, set->torque.begin() + 3 * first);
+  std::copy(a.radius, a.radius + n, set->radius.begin() + first);
+  std::copy(a.mass, a.mass + n, set->mass.begin() + first);
+  std::copy(a.id, a.id + n, set->id.begin() + first);
+  std::copy(a.species, a.species + n, set->species.begin() + first);
+  if (K > 0) { // the slots in use, in slot order, after the set's entries
+    std::vector<PetscInt> &start = set->history_start;
+    start.resize(first + 1, 0);
+    start.resize(first + n + 1);
     for (size_t p = 0; p < n; ++p)
-      set->history_start[p + 1] = set->history_start[p] +
-                                  (PetscInt)std::count_if(a.history_key + K * p, a.history_key + K * (p + 1),
-                                                          [](PetscInt64 key) { return key != kFreeSlot; });
-    set->history_key.reserve((size_t)set->history_start[n]);
-    set->history_state.reserve(W * (size_t)set->history_start[n]);
+      start[first + p + 1] = start[first + p] + (PetscInt)std::count_if(a.history_key + K * p, a.history_key + K * (p + 1),
+                                                                        [](PetscInt64 key) { return key != kFreeSlot; });
+    set->history_key.reserve((size_t)start[first + n]);
+    set->history_state.reserve(W * (size_t)start[first + n]);
     for (size_t q = 0; q < K * n; ++q) {
       if (a.history_key[q] == kFreeSlot) continue;
       set->history_key.push_back(a.history_key[q]);
       set->history_state.insert(set->history_state.end(), a.history_state + W * q, a.history_state + W * (q + 1));
     }
   }
-  if (external_force_) set->external_force.assign(a.external_force, a.external_force + kExternalWidth * n);
-  else set->external_force.clear();
+  if (!append) set->external_force.clear();
+  if (external_force_)
+    set->external_force.insert(set->external_force.end(), a.external_force, a.external_force + kExternalWidth * n);
   set->scalars.resize(scalar_fields_.size());
-  for (size_t s = 0; s < scalar_fields_.size(); ++s) set->scalars[s].assign(a.scalars[s], a.scalars[s] + n);
+  for (size_t s = 0; s < scalar_fields_.size(); ++s) {
+    if (!append) set->scalars[s].clear();
+    set->scalars[s].insert(set->scalars[s].end(), a.scalars[s], a.scalars[s] + n);
+  }
   PetscCall(restoreArrays(&a));
   // The set holds them now: the swarm keeps only its buffer until the next migration.
   PetscCall(DMSwarmSetLocalSizes(swarm_, 0, kSwarmBuffer));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set) {
+PetscErrorCode ParticleStore::writeFrom(const ParticleSet &set, const std::vector<char> *leaving) {
   ParticleArrays a;
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmSetLocalSizes(swarm_, set.local, kSwarmBuffer));
+  std::vector<size_t> chosen; // the set's particles the swarm gets, in order
+  for (size_t p = 0; p < (size_t)set.local; ++p)
+    if (!leaving || (*leaving)[p]) chosen.push_back(p);
+  PetscCall(DMSwarmSetLocalSizes(swarm_, (PetscInt)chosen.size(), kSwarmBuffer));
   PetscCall(getArrays(&a));
-  const size_t n = (size_t)a.count, K = (size_t)history_slots_, W = (size_t)history_width_;
-  std::copy_n(set.position.begin(), 3 * n, a.position);
-  std::copy_n(set.velocity.begin(), 3 * n, a.velocity);
-  std::copy_n(set.angular_velocity.begin(), 3 * n, a.angular_velocity);
-  std::copy_n(set.force.begin(), 3 * n, a.force);
-  std::copy_n(set.torque.begin(), 3 * n, a.torque);
-  std::copy_n(set.radius.begin(), n, a.radius);
-  std::copy_n(set.mass.begin(), n, a.mass);
-  std::copy_n(set.id.begin(), n, a.id);
-  std::copy_n(set.species.begin(), n, a.species);
+  const size_t n = chosen.size(), K = (size_t)history_slots_, W = (size_t)history_width_;
+  auto put = [&](const auto &from, auto *to, size_t width) {
+    for (size_t q = 0; q < n; ++q) std::copy_n(&from[width * chosen[q]], width, &to[width * q]);
+  };
+  put(set.position, a.position, 3);
+  put(set.velocity, a.velocity, 3);
+  put(set.angular_velocity, a.angular_velocity, 3);
+  put(set.force, a.force, 3);
+  put(set.torque, a.torque, 3);
+  put(set.radius, a.radius, 1);
+  put(set.mass, a.mass, 1);
+  put(set.id, a.id, 1);
+  put(set.species, a.species, 1);
   if (K > 0) { // the set's entries in use into the first slots
     std::fill_n(a.history_key, K * n, kFreeSlot);
     std::fill_n(a.history_state, W * K * n, 0.0);
-    for (size_t p = 0; p < n && !set.history_start.empty(); ++p) {
+    for (size_t q = 0; q < n && !set.history_start.empty(); ++q) {
+      const size_t p = chosen[q];
       size_t k = 0;
       for (PetscInt e = set.history_start[p]; e < set.history_start[p + 1]; ++e) {
         if (set.history_key[(size_t)e] == kFreeSlot) continue;
         PetscCheck(k < K, PETSC_COMM_SELF, PETSC_ERR_PLIB, "ParticleStore::writeFrom: more contacts than slots");
-        a.history_key[K * p + k] = set.history_key[(size_t)e];
-        std::copy_n(&set.history_state[W * (size_t)e], W, &a.history_state[W * (K * p + k)]);
+        a.history_key[K * q + k] = set.history_key[(size_t)e];
+        std::copy_n(&set.history_state[W * (size_t)e], W, &a.history_state[W * (K * q + k)]);
         ++k;
       }
     }
   }
-  if (external_force_) std::copy_n(set.external_force.begin(), kExternalWidth * n, a.external_force);
-  for (size_t s = 0; s < scalar_fields_.size(); ++s) std::copy_n(set.scalars[s].begin(), n, a.scalars[s]);
+  if (external_force_) put(set.external_force, a.external_force, kExternalWidth);
+  for (size_t s = 0; s < scalar_fields_.size(); ++s) put(set.scalars[s], a.scalars[s], 1);
   PetscCall(restoreArrays(&a));
   PetscFunctionReturn(0);
 }

@@ -22,9 +22,9 @@
 // In 2D (dim = 2) the z entries stay at the plane's z and spin has only its z component.
 //
 // Ownership: a particle lives on the rank whose subdomain of the Decomposition holds its
-// centre. The swarm holds the particles only on their way to their rank (add, then migrate,
-// then moveInto a ParticleSet, which then owns them; writeFrom before the next migration):
-// in between it keeps no copy, only its buffer. migrate() sets DMSwarm_rank from the position and calls DMSwarmMigrate (BASIC
+// centre. The swarm holds particles only on their way to their rank (add, then migrate,
+// then moveInto a ParticleSet, which then owns them; at a later migration only those that
+// leave the rank go through it): in between it keeps no copy, only its buffer. migrate() sets DMSwarm_rank from the position and calls DMSwarmMigrate (BASIC
 // migration sends each point straight to that rank however far it moved; it does not keep
 // the order of the points). The PIC layer on a DMDA is not used: in 3.18 it silently loses
 // points that jump more than one subdomain (docs/design.md §12).
@@ -122,6 +122,9 @@ struct ParticleSet {
   void resizeGhosts(PetscInt ghosts);
   // Frees the per-particle history (its memory too).
   void releaseHistory();
+  // Drops the owned particles that `remove` marks (one flag per owned particle), keeping the
+  // others in their order; no ghosts after.
+  void removeOwned(const std::vector<char> &remove);
   std::size_t bytes() const; // of the arrays' capacities
 };
 
@@ -152,10 +155,11 @@ public:
   PetscErrorCode globalCount(PetscInt *count) const;
   PetscErrorCode getArrays(ParticleArrays *arrays);
   PetscErrorCode restoreArrays(ParticleArrays *arrays);
-  // Moves the swarm's particles into `set` as its owned ones (no ghosts), leaving the swarm
-  // empty; writeFrom fills the swarm with the owned particles of `set` (for a migration).
-  PetscErrorCode moveInto(ParticleSet *set);
-  PetscErrorCode writeFrom(const ParticleSet &set);
+  // Moves the swarm's particles into `set` as its owned ones, after those it has (`append`)
+  // or in their place, with no ghosts, leaving the swarm empty. writeFrom fills the swarm
+  // with the owned particles of `set` that `leaving` marks (all when null), for a migration.
+  PetscErrorCode moveInto(ParticleSet *set, bool append = false);
+  PetscErrorCode writeFrom(const ParticleSet &set, const std::vector<char> *leaving = nullptr);
   // A restart: `set` holds this rank's particles, and the next added particle gets id
   // `next_id`; the swarm is emptied.
   PetscErrorCode setNextId(PetscInt64 next_id);
