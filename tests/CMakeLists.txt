@@ -151,13 +151,11 @@ tsunagi_regression(coupled_jet_bed coupled_jet_bed.py 900)
 set_tests_properties(coupled_jet_bed PROPERTIES PROCESSORS 2)
 tsunagi_regression(coupled_fluidization coupled_fluidization.py 900 --curve-only)
 # Bubbling beds against experiment: the jet bed of Tsuji et al. (1993) with its linear spring (the
-# bubble period, rise and pressure spectrum against the measured scatter of packings), and one
-# bubble from a gas pulse into a bed at U_mf against Davidson-Harrison (2D, one size; 3D and the
-# second size in the validation report).
-tsunagi_regression(jet_bed_bubbles jet_bed_bubbles.py 900)
-set_tests_properties(jet_bed_bubbles PROPERTIES PROCESSORS 2)
-tsunagi_regression(single_bubble single_bubble.py 900 --pulse 0.65 --end-time 1.2 --tolerance 0.3)
-set_tests_properties(single_bubble PROPERTIES PROCESSORS 2)
+# bubble period, rise and pressure spectrum against the measured scatter of packings) and one
+# bubble from a gas pulse into a bed at U_mf against Davidson-Harrison run in the validation
+# report only (tools/validation.py: jet_bed_bubbles, single_bubble_2d/3d): 108 and 117 s of both
+# cores each in the fresh-clone run of 2026-12-25, which took the suite to 1337 s against its
+# 20 minutes. tools/bubbles.py itself is tested by `bubbles` below.
 # The Muller et al. (2008) MRI bubbling bed, U0 = 0.6 m/s on 2 ranks, averaged over 1-2 s: void
 # fraction and particle velocity across the width within mean + 3 sigma of 12 measured 1 s averages
 # (the script's docstring), the pressure drop against the weight, particles and solid volume kept,

@@ -3,10 +3,12 @@
 
 1. Memory (summary.json "memory", core/memory.h). A particle-only pour of frictional spheres
    (d = 2 mm, random at solid fraction 0.3) at two sizes, N and 4 N, 200 steps each:
-   - the particle data's bytes per particle agree between the sizes within 10 % (the
-     containers grow with N, the fixed part is small), and lie between 0.5 and 4 kB (the
-     swarm's fields alone are 536 B with 12 history slots of a 3-real tangential spring:
-     a report of less is wrong, of much more a leak);
+   - the particle data grows with N: its marginal bytes per particle from N to 4 N agree with
+     the 4 N figure within 10 %, and what does not grow (the batched kernel's 144 kB block,
+     scratch) is below 0.5 MB; the figure lies between 340 B and 4 kB (the working set's
+     position, velocity, spin, force, torque, radius, mass, id and species, 152 B, and the
+     force loop's records, 192 B, are always held: a report of less is wrong, of much more
+     a leak);
    - the heap increase of the whole run, from N to 4 N, grows by the particle data's
      bytes within 10 % (measured 2 %; leaving the neighbour list out of the count, 15 % of
      it, fails this): the accounted containers are what a particle costs;
@@ -94,9 +96,15 @@ def main():
     print("  pour: %d particles %.0f B each (heap +%.2f MB), %d particles %.0f B each (heap +%.2f MB)" % (
         n_small, small["bytes_per_particle"], small["heap_increase_bytes"] / 1e6, n_large,
         large["bytes_per_particle"], large["heap_increase_bytes"] / 1e6))
-    checks.less("bytes per particle, N and 4 N: relative difference",
-                abs(large["bytes_per_particle"] / small["bytes_per_particle"] - 1), 0.10)
-    checks.at_least("bytes per particle (at least the swarm's fields)", large["bytes_per_particle"], 536, "B")
+    total_small, total_large = small["bytes_per_particle"] * n_small, large["bytes_per_particle"] * n_large
+    marginal = (total_large - total_small) / (n_large - n_small)
+    print("  pour: marginal %.0f B a particle, fixed part %.0f kB" % (marginal, (total_small - marginal * n_small) / 1e3))
+    checks.less("bytes per particle at 4 N against the marginal bytes from N to 4 N: relative difference",
+                abs(large["bytes_per_particle"] / marginal - 1), 0.10)
+    checks.less("the particle data's fixed part (not growing with N)", (total_small - marginal * n_small) / 1e6, 0.5,
+                " MB")
+    checks.at_least("bytes per particle (at least the working set and the force records)", large["bytes_per_particle"],
+                    340, "B")
     checks.less("bytes per particle (no more than 4 kB)", large["bytes_per_particle"], 4000, "B")
     grown_heap = large["heap_increase_bytes"] - small["heap_increase_bytes"]
     grown_particles = large["particle_bytes"] - small["particle_bytes"]
