@@ -117,7 +117,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     // keeps its fields (and their roots) in registers across the models.
     const ContactPair pair = recordPair(hot, kHot * i, kHot * j, S, young, shear);
     if constexpr (NormalLaw::adhesive) { // a gap: only a contact that has touched holds, up to the law's reach
-      if (!(overlap > 0) && !(pair_history_.touching[(size_t)q] && overlap > -law.reach(pair))) {
+      if (!law.holds(pair, overlap, pair_history_.touching[(size_t)q])) {
         pair_history_.release((size_t)q, W);
         return;
       }
@@ -155,6 +155,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
     if (bridges) ruptureBridge(i, j, (size_t)q);
     pair_history_.release((size_t)q, W);
   };
+  const double range = std::max(cohesion_range_, adhesionRange()); // the gaps visited
   if (stress_) {
     // The pair's force on j is what this visit adds to j's record.
     double virial[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -165,10 +166,10 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) virial[3 * a + b] += d * normal[a] * (acc[kAcc * j + kAccF + b] - before[b]);
     };
-    forEachPairContact(measured, miss, std::max(cohesion_range_, adhesionRange()));
+    forEachPairContact(measured, miss, range);
     for (int k = 0; k < 9; ++k) virial_[k] += virial[k];
   } else {
-    forEachPairContact(visit, miss, std::max(cohesion_range_, adhesionRange()));
+    forEachPairContact(visit, miss, range);
   }
   contacts_ += contacts;
   max_overlap_ = std::max(max_overlap_, max_overlap);
@@ -311,9 +312,7 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
     const ContactPair pair = recordPair(hot, ai, aj, S, young, shear);
     // Touching at a point (overlap 0) or NaN: no force, and the history is released; an
     // adhesive law's contact that touched holds across a gap up to its reach.
-    if constexpr (NormalLaw::adhesive)
-      batch.touching[b] = overlap > 0 || (was_touching[batch.slot[b]] && overlap > -local_law.reach(pair));
-    else batch.touching[b] = overlap > 0;
+    batch.touching[b] = local_law.holds(pair, overlap, NormalLaw::adhesive && was_touching[batch.slot[b]]);
     // Each reading of the records once (a gather of 8 for each): p's and o's below are these.
     const double v_i[3] = {hot[ai + kHotV], hot[ai + kHotV + 1], hot[ai + kHotV + 2]};
     const double v_j[3] = {hot[aj + kHotV], hot[aj + kHotV + 1], hot[aj + kHotV + 2]};
@@ -429,7 +428,7 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
       return;
     }
     const WallContact contact = wallContact(law, walls[(size_t)candidates[c].wall], p, n, overlap);
-    if (NormalLaw::adhesive && !(overlap > 0) && !(history->touching[c] && overlap > -law.reach(contact.pair))) {
+    if (!law.holds(contact.pair, overlap, NormalLaw::adhesive && history->touching[c])) {
       history->release(c, W); // a gap: only a contact that has touched holds, up to the law's reach
       return;
     }

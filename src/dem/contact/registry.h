@@ -80,6 +80,12 @@ template <class Normal, class Damping> struct ResolvedNormalLaw {
     if constexpr (adhesive) return normal.reach(pair);
     else return 0.0;
   }
+  // Whether a contact at overlap δ acts: its surfaces overlap or, for an adhesive law, it has
+  // touched (`touched`: its history's flag) and the gap is within reach().
+  bool holds(const ContactPair &pair, double overlap, bool touched) const {
+    if constexpr (adhesive) return overlap > 0 || (touched && overlap > -reach(pair));
+    else return overlap > 0;
+  }
   // The overlap of the Hertz contact with this contact's radius a: a²/R* (δ itself if the
   // law is not adhesive).
   double contactOverlap(const ContactPair &pair, double overlap) const {
