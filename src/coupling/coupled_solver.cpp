@@ -289,7 +289,7 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
 
 PetscErrorCode CoupledSolver::updateVoidFraction() {
   PetscFunctionBeginUser;
-  PetscCall(projection_.projectVolume(dem_.particles(), solid_));
+  PetscCall(projection_.projectVolume(dem_.particles(), solid_, &particleWeights()));
   PetscCall(projection_.voidFraction(solid_, eps_min_, eps_, &bounded_));
   bounded_total_ += bounded_;
   if (!two_way_) {
@@ -412,7 +412,6 @@ PetscErrorCode CoupledSolver::computeDrag() {
 PetscErrorCode CoupledSolver::setParticleForcing() {
   PetscFunctionBeginUser;
   const fluid::MacGrid &grid = fluid_.grid();
-  const fluid::GridSpec &g = grid.spec();
   const int dim = grid.dim();
   const dem::ParticleSet &set = dem_.particles();
   // One-way: the gas never felt the drag, the particles see its velocity at the step's end.
@@ -430,25 +429,8 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
   // particles receive the reaction of the gas's pressure impulse, not a later pressure's.
   PetscCall(DMGlobalToLocal(grid.cellDM(), fluid_.stepMeanPressure(), INSERT_VALUES, pressure_local_));
   PetscCall(grid.getReadView(grid.cellDM(), pressure_local_, true, &p));
-  // ∂p/∂x_d at the low face of cell (i,j,k) along d, from the two cells it separates; a face
-  // on a wall (no cell outside) takes the gradient of the first face inside. The cell's
-  // gradient is the mean of its two faces'.
-  auto faceGradient = [&](int d, int i, int j, int k) {
-    int n[3] = {i, j, k};
-    if (!g.periodic[(size_t)d]) {
-      if (g.cells[(size_t)d] < 2) return 0.0;
-      n[d] = std::clamp(n[d], 1, (int)g.cells[(size_t)d] - 1);
-    }
-    int low[3] = {n[0], n[1], n[2]};
-    low[d] -= 1;
-    return (p(n[0], n[1], n[2]) - p(low[0], low[1], low[2])) / grid.spacing(d);
-  };
-  auto cellGradient = [&](int d, const int c[3]) {
-    int high[3] = {c[0], c[1], c[2]};
-    high[d] += 1;
-    return 0.5 * (faceGradient(d, c[0], c[1], c[2]) + faceGradient(d, high[0], high[1], high[2]));
-  };
-  std::vector<CellWeight> weights;
+  if (!model_b_) cellPressureGradients(p); // model B: the gas carries the whole pressure gradient
+  const ParticleWeights *weights = model_b_ ? nullptr : &particleWeights();
   std::vector<PetscReal> &external = dem_.externalForces();
   PetscCheck(particle_beta_.size() == (size_t)set.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "CoupledSolver: the particles changed between the drag and the forcing");
@@ -459,11 +441,12 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
     PetscReal *e = &external[dem::kExternalWidth * P];
     for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
     double grad[3] = {0, 0, 0};
-    if (!model_b_) { // model B: the gas carries the whole pressure gradient
-      kernel_.weights(cells_, x, r, &weights);
-      for (const CellWeight &w : weights)
-        for (int d = 0; d < dim; ++d) grad[d] += w.weight * cellGradient(d, w.cell);
-    }
+    if (weights)
+      for (int m = weights->offset[P]; m < weights->offset[P + 1]; ++m) {
+        const CellWeight &w = weights->entries[(size_t)m];
+        const PetscInt at = p.offset(w.cell[0], w.cell[1], w.cell[2]);
+        for (int d = 0; d < dim; ++d) grad[d] += w.weight * cell_gradient_[d][(size_t)at];
+      }
     for (int d = 0; d < dim; ++d) {
       const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return ubar[d](i, j, k); });
       e[dem::kExternalF + d] = -volume * grad[d] - particle_gas_density_[P] * volume * gravity_[(size_t)d];
@@ -477,13 +460,59 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
   PetscFunctionReturn(0);
 }
 
+const ParticleWeights &CoupledSolver::particleWeights() {
+  if (!weights_current_) projection_.weigh(dem_.particles(), &weights_);
+  return weights_;
+}
+
+void CoupledSolver::cellPressureGradients(const fluid::ArrayView &p) {
+  const fluid::MacGrid &grid = fluid_.grid();
+  const fluid::GridSpec &g = grid.spec();
+  const size_t cells = (size_t)(p.size[0] * p.size[1] * p.size[2]);
+  for (int d = 0; d < grid.dim(); ++d) {
+    cell_gradient_[d].resize(cells);
+    const PetscInt first = p.start[d], end = p.start[d] + p.size[d], stride = p.stride(d), n = g.cells[(size_t)d];
+    const double h = grid.spacing(d);
+    // ∂p/∂x_d at the low face of cell c (along d) of the row at `at` (the offset of the
+    // row's cell c_at): from the two cells it separates; a face on a wall (no cell outside)
+    // takes the gradient of the first face inside. False if the view lacks one of the cells.
+    auto faceGradient = [&](PetscInt c, PetscInt c_at, PetscInt at, double *gradient) {
+      if (!g.periodic[(size_t)d]) {
+        if (n < 2) {
+          *gradient = 0.0;
+          return true;
+        }
+        c = std::clamp(c, (PetscInt)1, n - 1);
+      }
+      if (c - 1 < first || c >= end) return false;
+      *gradient = (p.data[at + (c - c_at) * stride] - p.data[at + (c - 1 - c_at) * stride]) / h;
+      return true;
+    };
+    for (PetscInt k = p.start[2]; k < p.start[2] + p.size[2]; ++k)
+      for (PetscInt j = p.start[1]; j < p.start[1] + p.size[1]; ++j)
+        for (PetscInt i = p.start[0]; i < p.start[0] + p.size[0]; ++i) {
+          const PetscInt at = p.offset(i, j, k), c = d == 0 ? i : d == 1 ? j : k;
+          double below = 0, above = 0;
+          const bool has_below = faceGradient(c, c, at, &below), has_above = faceGradient(c + 1, c, at, &above);
+          // The outermost ghost layer has one face: a particle that drifted out of its block
+          // by up to half a skin reaches it with its kernel.
+          cell_gradient_[d][(size_t)at] = has_below && has_above ? 0.5 * (below + above)
+                                          : has_below              ? below
+                                          : has_above              ? above
+                                                                   : 0.0;
+        }
+  }
+}
+
 PetscErrorCode CoupledSolver::exchangeWithGas(fluid::GasScalar &gas, const std::vector<double> &conductance,
                                               const std::vector<double> &surface, std::vector<double> *gain) {
   PetscFunctionBeginUser;
   const dem::ParticleSet &set = dem_.particles();
-  PetscCall(projection_.project(set, [&](PetscInt p) { return conductance[(size_t)p]; }, exchange_conductance_));
+  const ParticleWeights &weights = particleWeights();
   PetscCall(projection_.project(
-      set, [&](PetscInt p) { return conductance[(size_t)p] * surface[(size_t)p]; }, exchange_value_));
+      set, [&](PetscInt p) { return conductance[(size_t)p]; }, exchange_conductance_, &weights));
+  PetscCall(projection_.project(
+      set, [&](PetscInt p) { return conductance[(size_t)p] * surface[(size_t)p]; }, exchange_value_, &weights));
   // The temperature's capacity per cell is ε ρ c_p: the mass weight (ε with the constant density).
   const Vec weight = &gas == fluid_.temperature() ? fluid_.massWeight() : fluid_.voidFraction();
   PetscCall(gas.exchange(exchange_conductance_, exchange_value_, weight, cell_volume_));
@@ -503,13 +532,13 @@ PetscErrorCode CoupledSolver::gatherAtParticles(fluid::GasScalar &gas, std::vect
   PetscCall(gas.fieldLocal(&local));
   fluid::ArrayView q;
   PetscCall(grid.getReadView(grid.cellDM(), local, true, &q));
-  std::vector<CellWeight> weights;
+  const ParticleWeights &weights = particleWeights();
   values->assign((size_t)set.local, 0.0);
-  for (PetscInt p = 0; p < set.local; ++p) {
-    const size_t P = (size_t)p;
-    kernel_.weights(cells_, &set.position[3 * P], set.radius[P], &weights);
-    for (const CellWeight &w : weights) (*values)[P] += w.weight * q(w.cell[0], w.cell[1], w.cell[2]);
-  }
+  for (size_t p = 0; p < (size_t)set.local; ++p)
+    for (int m = weights.offset[p]; m < weights.offset[p + 1]; ++m) {
+      const CellWeight &w = weights.entries[(size_t)m];
+      (*values)[p] += w.weight * q(w.cell[0], w.cell[1], w.cell[2]);
+    }
   PetscCall(grid.restoreReadView(local, &q));
   PetscFunctionReturn(0);
 }
@@ -639,6 +668,8 @@ PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
 
 PetscErrorCode CoupledSolver::step(PetscReal time, PetscReal dt) {
   PetscFunctionBeginUser;
+  projection_.weigh(dem_.particles(), &weights_);
+  weights_current_ = true;
   if (last_dt_ > 0) PetscCall(updateVoidFraction()); // the first was made in setUp
   PetscCall(computeDrag());
   PetscCall(fluid_.advance(time, dt));
@@ -658,6 +689,7 @@ PetscErrorCode CoupledSolver::step(PetscReal time, PetscReal dt) {
     n = std::max<PetscInt>(1, (PetscInt)steps);
   }
   const double dt_particles = dt / (double)n;
+  weights_current_ = false;
   for (PetscInt s = 0; s < n; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
   dem_steps_ += n;
   last_dt_ = dt;

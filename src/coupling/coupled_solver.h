@@ -156,6 +156,13 @@ private:
                                  const std::vector<double> &surface, std::vector<double> *gain);
   // Σ_c w_pc q_c of each owned particle (the projection kernel's weights).
   PetscErrorCode gatherAtParticles(fluid::GasScalar &gas, std::vector<double> *values);
+  // The owned particles' kernel weights at their present positions: within a step those
+  // computed at its start (the particles move only in the DEM steps at its end), computed
+  // anew at any other time.
+  const ParticleWeights &particleWeights();
+  // (∇p)_c along d at every cell of the ghosted view `p`: the mean of its two faces'
+  // gradients (at the view's edge the one face it holds), for model A's pressure force.
+  void cellPressureGradients(const fluid::ArrayView &p);
   // What each owned particle's transfer laws see of the gas: its viscosity and conductivity
   // (the given constants, or Sutherland's law at the gas temperature there, gas_scalar.h) and
   // the particle Reynolds number with that viscosity and the ε and slip of step 2.
@@ -177,6 +184,9 @@ private:
   ProjectionKernel kernel_;
   CellGrid cells_; // the gas cells as the kernels see them
   SolidProjection projection_;
+  ParticleWeights weights_;
+  bool weights_current_ = false; // weights_ are of the particles' present positions (within step)
+  std::vector<double> cell_gradient_[3]; // cellPressureGradients', in the ghosted view's layout
   PetscInt interval_ = 10;
   double dem_limit_ = 0;   // the DEM's stable step at the last stableTimeStep (s)
   PetscInt dem_steps_ = 0;

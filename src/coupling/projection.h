@@ -130,9 +130,15 @@ struct ProjectionKernel {
     return k;
   }
 
-  // Appends the weights of a particle at x with radius r to `out` (cleared first).
+  // The weights of a particle at x with radius r into `out` (cleared first).
   void weights(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
     out->clear();
+    append(grid, x, r, out);
+  }
+
+  // The same, appended to `out`.
+  void append(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
+    const size_t first = out->size();
     int centre[3];
     grid.cellContaining(x, centre);
     if (kind == ProjectionKind::pcm) {
@@ -182,7 +188,7 @@ struct ProjectionKernel {
           out->push_back({{axis[0].cell[mi], axis[1].cell[mj], axis[2].cell[mk]}, w});
           total += w;
         }
-    for (CellWeight &w : *out) w.weight /= total; // the caps sum to 1 up to rounding
+    for (size_t m = first; m < out->size(); ++m) (*out)[m].weight /= total; // the caps sum to 1 up to rounding
   }
 
   // F(s): the fraction of a sphere of radius r below a plane at signed distance s from its
@@ -191,6 +197,24 @@ struct ProjectionKernel {
     if (s <= -r) return 0.0;
     if (s >= r) return 1.0;
     return (r + s) * (r + s) * (2 * r - s) / (4 * r * r * r);
+  }
+};
+
+// The kernel weights of n particles at their positions: particle p's are
+// entries[offset[p]] .. entries[offset[p + 1] - 1]. Computed once, they serve every
+// projection and gather while the particles stay where they are (a gas step's).
+struct ParticleWeights {
+  std::vector<int> offset;
+  std::vector<CellWeight> entries;
+  size_t particles() const { return offset.empty() ? 0 : offset.size() - 1; }
+  void compute(const ProjectionKernel &kernel, const CellGrid &grid, size_t n, const double *x, const double *r) {
+    offset.resize(n + 1);
+    entries.clear();
+    offset[0] = 0;
+    for (size_t p = 0; p < n; ++p) {
+      kernel.append(grid, &x[3 * p], r[p], &entries);
+      offset[p + 1] = (int)entries.size();
+    }
   }
 };
 

@@ -36,17 +36,28 @@ PetscErrorCode SolidProjection::setUp(const fluid::MacGrid &grid, const Projecti
   PetscFunctionReturn(0);
 }
 
+void SolidProjection::weigh(const dem::ParticleSet &particles, ParticleWeights *weights) const {
+  weights->compute(kernel_, cells_, (size_t)particles.local, particles.position.data(), particles.radius.data());
+}
+
 PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
-                                        const std::function<double(PetscInt)> &quantity, Vec out) {
+                                        const std::function<double(PetscInt)> &quantity, Vec out,
+                                        const ParticleWeights *weights) {
   fluid::ArrayView view;
   PetscFunctionBeginUser;
+  if (!weights) {
+    weigh(particles, &weights_);
+    weights = &weights_;
+  }
+  PetscCheck(weights->particles() == (size_t)particles.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "SolidProjection: the weights are of other particles");
   PetscCall(VecSet(local_, 0.0));
   PetscCall(grid_->getView(grid_->cellDM(), local_, true, &view));
   PetscInt outside = -1;
   for (PetscInt p = 0; p < particles.local && outside < 0; ++p) {
     const double q = quantity(p);
-    kernel_.weights(cells_, &particles.position[3 * p], particles.radius[p], &weights_);
-    for (const CellWeight &w : weights_) {
+    for (int m = weights->offset[(size_t)p]; m < weights->offset[(size_t)p + 1]; ++m) {
+      const CellWeight &w = weights->entries[(size_t)m];
       bool in = true;
       for (int a = 0; a < 3; ++a) in = in && w.cell[a] >= view.start[a] && w.cell[a] < view.start[a] + view.size[a];
       if (!in) {
@@ -70,18 +81,20 @@ PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
 
 static double sphereVolume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
 
-PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles, Vec solid) {
+PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles, Vec solid,
+                                              const ParticleWeights *weights) {
   PetscFunctionBeginUser;
-  PetscCall(project(particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]); }, solid));
+  PetscCall(project(particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]); }, solid, weights));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SolidProjection::solidVelocity(const dem::ParticleSet &particles, Vec solid, Vec velocity[3]) {
   PetscFunctionBeginUser;
+  weigh(particles, &weights_);
   for (int d = 0; d < grid_->dim(); ++d) {
     PetscCall(project(
         particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]) * particles.velocity[3 * p + d]; },
-        velocity[d]));
+        velocity[d], &weights_));
     // Momentum per solid volume where there is solid.
     PetscInt n;
     const PetscScalar *s;

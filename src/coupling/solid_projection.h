@@ -39,11 +39,14 @@ public:
   // are `depth` deep (a quasi-2D bed of spheres: one particle diameter, say).
   PetscErrorCode setUp(const fluid::MacGrid &grid, const ProjectionKernel &kernel, double depth = 1.0);
   // Σ_p w_pc q_p into the global cell vector `out` (per cell, not per volume), q_p =
-  // quantity(p) for the owned particles p.
+  // quantity(p) for the owned particles p. `weights`: the particles' kernel weights at their
+  // present positions (ParticleWeights); null: computed here.
   PetscErrorCode project(const dem::ParticleSet &particles, const std::function<double(PetscInt)> &quantity,
-                         Vec out);
+                         Vec out, const ParticleWeights *weights = nullptr);
   // Σ_p w_pc V_p into the global cell vector `solid` (m³ per cell).
-  PetscErrorCode projectVolume(const dem::ParticleSet &particles, Vec solid);
+  PetscErrorCode projectVolume(const dem::ParticleSet &particles, Vec solid, const ParticleWeights *weights = nullptr);
+  // The owned particles' kernel weights at their present positions.
+  void weigh(const dem::ParticleSet &particles, ParticleWeights *weights) const;
   // The solid velocity of each cell, Σ_p w_pc V_p v_p / Σ_p w_pc V_p (0 in cells without
   // solid), component d into velocity[d] (global cell vectors, d < grid dim); `solid` is
   // projectVolume's result for the same particles.
@@ -59,7 +62,7 @@ private:
   CellGrid cells_;
   double depth_ = 1.0;
   Vec local_ = nullptr;
-  std::vector<CellWeight> weights_;
+  ParticleWeights weights_; // project's when it is given none
 };
 
 } // namespace tsunagi::coupling

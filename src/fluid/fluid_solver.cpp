@@ -616,10 +616,12 @@ PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate, VoidFractionC
   // Operators weighted by ε: the pressure one is rebuilt before the next projection (then
   // with the drag mobility if there is one), the implicit viscous ones now.
   pressure_stale_ = true;
-  if (params_.implicit_viscous) {
+  if (params_.implicit_viscous) { // the diffusion's work, under its stage
+    PetscCall(PetscLogStagePush(stage_diffusion_));
     PetscCall(grid_.getReadView(grid_.cellDM(), void_fraction_local_, true, &view));
     for (int d = 0; d < grid_.dim(); ++d) PetscCall(viscous_.assembleOperator(d, view));
     PetscCall(grid_.restoreReadView(void_fraction_local_, &view));
+    PetscCall(PetscLogStagePop());
   }
   PetscFunctionReturn(0);
 }

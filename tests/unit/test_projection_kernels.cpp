@@ -131,3 +131,32 @@ TEST_CASE("Projection kernels that reach past the ghost cells are refused", "[un
   CHECK(message.find("pcm, divided, gaussian") != std::string::npos);
   CHECK(ProjectionKernel::create("pcm", 0, g, 0.5, 2, &message)); // pcm never reaches out
 }
+
+TEST_CASE("ParticleWeights holds each particle's kernel weights, in order", "[unit][projection]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const CellGrid g = grid3(true);
+  for (const char *name : {"pcm", "divided", "gaussian"}) {
+    const ProjectionKernel k = kernel(name, 0.006, g, 0.004);
+    const size_t n = 200;
+    std::vector<double> x(3 * n), r(n);
+    for (size_t p = 0; p < n; ++p) {
+      x[3 * p] = u(rng) * 0.1, x[3 * p + 1] = u(rng) * 0.08, x[3 * p + 2] = u(rng) * 0.06;
+      r[p] = 0.001 + 0.003 * u(rng);
+    }
+    ParticleWeights all;
+    all.compute(k, g, n, x.data(), r.data());
+    REQUIRE(all.particles() == n);
+    REQUIRE((size_t)all.offset[n] == all.entries.size());
+    std::vector<CellWeight> one;
+    for (size_t p = 0; p < n; ++p) {
+      k.weights(g, &x[3 * p], r[p], &one);
+      REQUIRE((size_t)(all.offset[p + 1] - all.offset[p]) == one.size());
+      for (size_t m = 0; m < one.size(); ++m) {
+        const CellWeight &a = all.entries[(size_t)all.offset[p] + m];
+        for (int c = 0; c < 3; ++c) CHECK(a.cell[c] == one[m].cell[c]);
+        CHECK(a.weight == one[m].weight); // the same arithmetic: equal, not close
+      }
+    }
+  }
+}
