@@ -569,7 +569,10 @@ public:
         .set("pair_kernel", solver_.dem().pairKernel())
         .set("stiffness_scale", solver_.dem().stiffnessScale())
         .set("contact_time_factor", solver_.dem().contactTimeFactor())
-        .set("original_particles", d.original_particles);
+        .set("original_particles", d.original_particles)
+        .set("dem_step_limits", solver_.demStepLimits().json())
+        .set("dem_step_over_its_limit_mean", solver_.meanDemStepRatio())
+        .set("dem_step_over_its_limit_max", solver_.maxDemStepRatio());
     summary->set("coupled", coupled);
     PetscFunctionReturn(0);
   }

@@ -297,6 +297,7 @@ def measure(out, args):
     wall = summary.get("cumulative_wall_time_s", summary["wall_time_s"]) - args.start_wall
     m = dict(wall_time_s=wall, cpu_time_s=cpu, dp_mean=float(np.mean(dp)), dp_std=float(np.std(dp)),
              dp_frequency=dominant_frequency(t[w], dp), dp_mean_se=benchlib.batch_error(dp))
+    m["step_set_by"] = step_set_by(summary)
     box, vertical = plotlib.scene_box(out), vertical_axis(out, args.vertical)
     heights = [h for _, h in bed_heights(out, args.vertical, args.average_from)]
     if not heights:
@@ -318,6 +319,24 @@ def measure(out, args):
     m["vertical"] = vertical
     m["out"] = out
     return m
+
+
+def step_set_by(summary):
+    """What set the run's steps (summary.json of its last part): the limit that set most gas
+    steps, and for a coupled run most DEM steps, with the DEM step's mean share of its own
+    stable step (well below 1: the contacts do not set the cost, and a softer contact will not
+    pay)."""
+    def most(counts):
+        key = max(counts, key=counts.get)
+        return "%s (%.0f %%)" % (key, 100.0 * counts[key] / sum(counts.values()))
+    parts = []
+    if summary.get("time_step_limits"):
+        parts.append(most(summary["time_step_limits"]))
+    coupled = summary.get("coupled", {})
+    if coupled.get("dem_step_limits"):
+        parts.append("DEM: %s, %.2f of its stable step" % (most(coupled["dem_step_limits"]),
+                                                          coupled.get("dem_step_over_its_limit_mean", float("nan"))))
+    return "; ".join(parts)
 
 
 def profile(m, height):
@@ -459,6 +478,7 @@ def main():
         if m is not None:
             row["wall_time_s"] = m["wall_time_s"]
             row["cpu_time_s"] = m["cpu_time_s"]
+            row["step_set_by"] = m["step_set_by"]
             # From the CPU times where both runs have them (runs of an older tradeoff.py do
             # not), else from the wall times.
             row["speed_up_by"] = "cpu" if m["cpu_time_s"] and ref["cpu_time_s"] else "wall"
@@ -472,7 +492,7 @@ def main():
                 row["profile%d_error" % (i + 1)] = profile_error(m, ref, h)
         rows.append(row)
     fields = ["knob", "value", "status", "wall_time_s", "cpu_time_s", "speed_up", "speed_up_by", "wall_speed_up"] + \
-             [k for key, _ in METRICS for k in (key, key + "_error")] + ["profile1_error", "profile2_error"]
+             [k for key, _ in METRICS for k in (key, key + "_error")] + ["profile1_error", "profile2_error", "step_set_by"]
     with open(os.path.join(args.work, "tradeoff.csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         writer.writeheader()
@@ -491,19 +511,19 @@ def main():
                  else "n/a", ref["dp_frequency"], ref["wall_time_s"], heights[0], heights[1], ref["bubble_diameter"],
                  ref["bubble_rise_velocity"], ref["bubble_frequency"], bubble_height), "",
              "| knob | value | wall time (s) | CPU time (s) | speed-up | mean dp | std dp | bed height | frequency | "
-             "profile 1 | profile 2 | bubble D | rise velocity | bubble frequency | dp and height within %g %% |"
-             % (100 * criterion), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "profile 1 | profile 2 | bubble D | rise velocity | bubble frequency | dp and height within %g %% | "
+             "step set by |" % (100 * criterion), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] != "ok":
-            lines.append("| %s | %s | %s |%s" % (r["knob"], r["value"], r["status"], "  |" * 12))
+            lines.append("| %s | %s | %s |%s" % (r["knob"], r["value"], r["status"], "  |" * 13))
             continue
         within = abs(r["dp_mean_error"]) <= criterion and abs(r["bed_height_error"]) <= criterion
-        lines.append("| %s | %s | %.1f | %s | %.2f%s | %s | %s | %s | %s | %.1f %% | %.1f %% | %s | %s | %s | %s |" % (
+        lines.append("| %s | %s | %.1f | %s | %.2f%s | %s | %s | %s | %s | %.1f %% | %.1f %% | %s | %s | %s | %s | %s |" % (
             r["knob"], r["value"], r["wall_time_s"], "%.1f" % r["cpu_time_s"] if r["cpu_time_s"] else "n/a",
             r["speed_up"], "" if r["speed_up_by"] == "cpu" else " (wall)", pct(r["dp_mean_error"]), pct(r["dp_std_error"]),
             pct(r["bed_height_error"]), pct(r["dp_frequency_error"]), 100 * r["profile1_error"],
             100 * r["profile2_error"], pct(r["bubble_diameter_error"]), pct(r["bubble_rise_velocity_error"]),
-            pct(r["bubble_frequency_error"]), "yes" if within else "no"))
+            pct(r["bubble_frequency_error"]), "yes" if within else "no", r.get("step_set_by", "")))
     lines.append("")
     lines.append("Speed-up: from the CPU times of the run and the reference (all ranks), or from the wall times "
                  "where a run has no CPU time recorded (marked wall).")

@@ -16,6 +16,7 @@ add_library(tsunagi_core
   memory.cpp
   output.cpp
   progress.cpp
+  step_limits.cpp
   run_loop.cpp)
 target_include_directories(tsunagi_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tsunagi_core PUBLIC PkgConfig::PETSC PkgConfig::HDF5 PkgConfig::YAML MPI::MPI_CXX)

@@ -14,14 +14,14 @@ ProgressLine::ProgressLine(MPI_Comm comm, bool quiet, double start_time, double 
   PetscTime(&wall_start_);
 }
 
-void ProgressLine::update(PetscInt step, double time, double dt, const std::string &note) {
+void ProgressLine::update(PetscInt step, double time, double dt, const std::string &limit, const std::string &note) {
   if (!active_) return;
   PetscLogDouble now;
   PetscTime(&now);
   const double interval = terminal_ ? 0.25 : 5.0;
   if (now - wall_last_ < interval) return;
   wall_last_ = now;
-  print(step, time, dt, false, note);
+  print(step, time, dt, false, limit, note);
 }
 
 void ProgressLine::finish(PetscInt step, double time) {
@@ -29,7 +29,8 @@ void ProgressLine::finish(PetscInt step, double time) {
   print(step, time, 0, true);
 }
 
-void ProgressLine::print(PetscInt step, double time, double dt, bool final_line, const std::string &note) {
+void ProgressLine::print(PetscInt step, double time, double dt, bool final_line, const std::string &limit,
+                         const std::string &note) {
   PetscLogDouble now;
   PetscTime(&now);
   const double elapsed = now - wall_start_;
@@ -44,8 +45,9 @@ void ProgressLine::print(PetscInt step, double time, double dt, bool final_line,
     std::printf("%sstep %8d  t = %.6e s  done in %.1f s wall\n", terminal_ ? "\r" : "", (int)step,
                 time, elapsed);
   else
-    std::printf("%sstep %8d  t = %.6e s  dt = %.3e s  %5.1f %%  ETA %s%s%s", terminal_ ? "\r" : "",
-                (int)step, time, dt, 100.0 * fraction, eta, note.empty() ? "" : "  ", note.c_str());
+    std::printf("%sstep %8d  t = %.6e s  dt = %.3e s%s%s%s  %5.1f %%  ETA %s%s%s", terminal_ ? "\r" : "",
+                (int)step, time, dt, limit.empty() ? "" : " (", limit.c_str(), limit.empty() ? "" : ")",
+                100.0 * fraction, eta, note.empty() ? "" : "  ", note.c_str());
   if (!terminal_ && !final_line) std::printf("\n");
   std::fflush(stdout);
 }

@@ -11,12 +11,14 @@ namespace tsunagi {
 class ProgressLine {
 public:
   ProgressLine(MPI_Comm comm, bool quiet, double start_time, double end_time);
-  // `note`: what the scene adds (e.g. its particle count); must be cheap and local.
-  void update(PetscInt step, double time, double dt, const std::string &note = "");
+  // `limit`: what set this step (step_limits.h); `note`: what the scene adds (e.g. its
+  // particle count); must be cheap and local.
+  void update(PetscInt step, double time, double dt, const std::string &limit, const std::string &note = "");
   void finish(PetscInt step, double time);
 
 private:
-  void print(PetscInt step, double time, double dt, bool final_line, const std::string &note = "");
+  void print(PetscInt step, double time, double dt, bool final_line, const std::string &limit = "",
+             const std::string &note = "");
   bool active_ = false;
   bool terminal_ = false;
   double start_time_, end_time_;

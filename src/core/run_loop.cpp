@@ -3,6 +3,7 @@
 #include "core/checkpoint_case.h"
 #include "core/log_stage.h"
 #include "core/progress.h"
+#include "core/step_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -395,6 +396,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
 
   ProgressLine progress(comm, settings.quiet, start_time, settings.end_time);
   bool warned = false; // -dt_guard false: one warning, at the first step above a limit
+  StepLimitCount limits;
   while (s.time < settings.end_time - time_tolerance) {
     if (settings.max_steps > 0 && s.step >= settings.max_steps) break;
     std::string limit;
@@ -419,21 +421,26 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
                  formatReal(settings.dt_fixed).c_str(), limit.c_str(), safeValue(stable_dt).c_str(),
                  (int)s.step, formatReal(s.time).c_str(), safeValue(stable_dt).c_str());
       s.dt = settings.dt_fixed;
+      limit = "-dt";
     } else {
       s.dt = stable_dt;
-      if (settings.dt_max > 0) s.dt = std::min(s.dt, (double)settings.dt_max);
+      limit = stepLimitKey(limit);
+      if (settings.dt_max > 0 && settings.dt_max < s.dt) s.dt = settings.dt_max, limit = "-dt_max";
     }
     // Land exactly on output times; split the last stretch in two rather than leave a sliver.
     const double remaining = s.next_output - s.time;
+    const double before_landing = s.dt;
     if (s.dt >= remaining - time_tolerance) s.dt = remaining;
     else if (s.dt > 0.5 * remaining && settings.dt_fixed == 0) s.dt = 0.5 * remaining;
+    if (s.dt < before_landing) limit = "landing on an output time";
+    limits.add(limit);
 
     PetscCall(simulation.advance(s.time, s.dt));
     ++s.step;
     s.time = (std::fabs(s.time + s.dt - s.next_output) <= time_tolerance) ? s.next_output : s.time + s.dt;
     PetscCall(stopIfNotFinite(comm, simulation, s.time, s.step, s.last_output_time,
                               checkpoints.empty() ? restart_path : checkpoints.back()));
-    progress.update(s.step, s.time, s.dt, simulation.progressNote());
+    progress.update(s.step, s.time, s.dt, limit, simulation.progressNote());
 
     if (s.time >= s.next_output - time_tolerance) {
       PetscCall(output());
@@ -468,6 +475,7 @@ PetscErrorCode runLoop(MPI_Comm comm, const RunSettings &settings, Simulation &s
   PetscCall(PetscTime(&wall_end));
   summary->set("status", "completed");
   summary->set("steps", s.step);
+  summary->set("time_step_limits", limits.json()); // this run's steps per limit that set them
   summary->set("end_time", s.time);
   summary->set("outputs", s.output_index);
   summary->set("checkpoints_written", checkpoints_written);

@@ -261,6 +261,7 @@ PetscErrorCode CoupledSolver::stableTimeStep(PetscReal *dt, std::string *limit) 
   PetscCall(fluid_.stableTimeStep(&dt_gas, &gas_limit));
   PetscCall(dem_.stableTimeStep(&dt_dem, &dem_limit));
   dem_limit_ = dt_dem;
+  dem_limit_text_ = dem_limit;
   // With the interval chosen from the limits, the DEM takes as many steps as the gas step needs.
   const double dt_particles = interval_ > 0 ? interval_ * dt_dem : INFINITY;
   // Drag held over a gas step overshoots once Δt β_p/m_p > 1: keep below it.
@@ -692,6 +693,11 @@ PetscErrorCode CoupledSolver::step(PetscReal time, PetscReal dt) {
   weights_current_ = false;
   for (PetscInt s = 0; s < n; ++s) PetscCall(dem_.advance(time + (double)s * dt_particles, dt_particles));
   dem_steps_ += n;
+  dem_step_limits_.add(interval_ > 0 ? "the gas step / -coupling_interval" : "DEM " + stepLimitKey(dem_limit_text_), n);
+  const double ratio = dt_particles / dem_limit_;
+  dem_ratio_sum_ += ratio * (double)n;
+  dem_ratio_max_ = std::max(dem_ratio_max_, ratio);
+  dem_ratio_steps_ += n;
   last_dt_ = dt;
   PetscFunctionReturn(0);
 }

@@ -53,6 +53,7 @@
 // projection and interpolation of a rank's particles stay in its ghosted region.
 // Fluid torque on the particles is neglected (as in Tsuji et al. 1993).
 #include "core/options.h"
+#include "core/step_limits.h"
 #include "coupling/drag.h"
 #include "coupling/drying.h"
 #include "coupling/heat_transfer.h"
@@ -124,6 +125,13 @@ public:
   bool hasMass() const { return mass_; }
   double depth() const { return depth_; } // m, 2D (0 in 3D)
   PetscInt demSteps() const { return dem_steps_; } // DEM steps taken so far
+  // This run's DEM steps per what set them: the gas step over -coupling_interval, or the DEM's
+  // own limit (-coupling_interval 0).
+  const StepLimitCount &demStepLimits() const { return dem_step_limits_; }
+  // The DEM step over the DEM's own stable step, this run's mean and largest: well below 1,
+  // the contacts do not set the cost (a softer contact would not pay).
+  double meanDemStepRatio() const { return dem_ratio_steps_ > 0 ? dem_ratio_sum_ / (double)dem_ratio_steps_ : 0.0; }
+  double maxDemStepRatio() const { return dem_ratio_max_; }
   PetscInt boundedCellSteps() const { return bounded_total_; } // cell-steps with a bounded void fraction so far
   // Checkpoint/restart (core/checkpoint.h): the gas, the particles and what the next step
   // reads of the last one (group /coupling). readCheckpoint follows a setUp with the same options.
@@ -190,6 +198,10 @@ private:
   PetscInt interval_ = 10;
   double dem_limit_ = 0;   // the DEM's stable step at the last stableTimeStep (s)
   PetscInt dem_steps_ = 0;
+  std::string dem_limit_text_; // what set the DEM's stable step at the last stableTimeStep
+  StepLimitCount dem_step_limits_;
+  double dem_ratio_sum_ = 0, dem_ratio_max_ = 0; // of (gas step / n) / the DEM's stable step
+  PetscInt dem_ratio_steps_ = 0;
   bool gas_implicit_ = true, particles_implicit_ = false; // -coupling_scheme
   bool two_way_ = true; // false: the gas does not feel the particles (one-way, for verification)
   bool model_b_ = false; // -coupling_model B

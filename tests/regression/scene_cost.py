@@ -161,6 +161,18 @@ def main():
                     1e-6)
     checks.less("a refused setting (-dem_dt_fraction 0.5 > 0.2) is a row marked failed",
                 0.0 if refused and refused["status"].startswith("failed") else 1.0, 0.5)
+    done = [r for r in rows.values() if r["status"] == "ok"]
+    checks.less("tradeoff.csv says what set the steps (step_set_by, gas and DEM) in every completed row",
+                0.0 if done and all("DEM: " in r.get("step_set_by", "") for r in done) else 1.0, 0.5)
+    reference_summary = os.path.join(work, "reference", "summary.json")
+    if os.path.isfile(reference_summary):
+        with open(reference_summary) as f:
+            reference_run = json.load(f)
+        checks.less("summary.json: the steps per limit that set them add up to the steps (difference)",
+                    abs(sum(reference_run.get("time_step_limits", {}).values()) - reference_run["steps"]), 0.5)
+        coupled = reference_run["coupled"]
+        checks.less("summary.json: the DEM steps per limit add up to the DEM steps (difference)",
+                    abs(sum(coupled.get("dem_step_limits", {}).values()) - coupled["dem_steps"]), 0.5)
     checks.less("tradeoff.png and tradeoff.md written",
                 0.0 if all(os.path.isfile(os.path.join(work, n)) for n in ("tradeoff.png", "tradeoff.md")) else 1.0,
                 0.5)

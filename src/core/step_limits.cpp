@@ -1,0 +1,26 @@
+#include "core/step_limits.h"
+
+namespace tsunagi {
+
+std::string stepLimitKey(const std::string &text) {
+  size_t end = text.size();
+  for (const char *stop : {" (", " = ", "; "}) end = std::min(end, text.find(stop));
+  while (end > 0 && text[end - 1] == ' ') --end;
+  return text.substr(0, end);
+}
+
+JsonObject StepLimitCount::json() const {
+  JsonObject object;
+  for (const auto &[key, count] : counts_) object.set(key, count);
+  return object;
+}
+
+std::string StepLimitCount::mostFrequent() const {
+  std::string best;
+  PetscInt most = 0;
+  for (const auto &[key, count] : counts_)
+    if (count > most) best = key, most = count;
+  return best;
+}
+
+} // namespace tsunagi
