@@ -181,7 +181,7 @@ template <class NormalLaw> void DemSolver::pairForces(const NormalLaw &law, doub
 // them (the force on j, the torques on i and j, the spring, the overlap relative to the
 // smaller radius, whether they touch).
 struct DemSolver::ContactBatch {
-  // 1024 candidates (about 500 contacts in a dense bed; 168 kB with the contacts' arrays):
+  // 1024 candidates (about 500 contacts in a dense bed; 144 kB with the contacts' arrays):
   // on the dem_settle bed of 10,000, 2000 steps took 2.04-2.07 s, against 2.08-2.17 s with
   // 512 and 2.01-2.24 s with 2048 (alternated; the loops' start and end against the cache).
   static constexpr int kCapacity = 1024;
