@@ -62,9 +62,7 @@ template <class Index>
   const double r_a = hot[a + kHotR], r_b = hot[b + kHotR], m_a = hot[a + kHotM], m_b = hot[b + kHotM];
   pair.radius = r_a * r_b / (r_a + r_b);
   pair.mass = m_a * m_b / (m_a + m_b);
-  // In the index's width: a narrower integer would make the batched kernel's vectors twice
-  // as many lanes wide, and spill.
-  const Index s_ab = (Index)hot[a + kHotSpecies] * (Index)species + (Index)hot[b + kHotSpecies];
+  const PetscInt s_ab = (PetscInt)hot[a + kHotSpecies] * species + (PetscInt)hot[b + kHotSpecies];
   pair.young = young[s_ab];
   pair.shear = shear[s_ab];
   return pair;

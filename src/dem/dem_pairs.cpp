@@ -187,12 +187,12 @@ struct DemSolver::ContactBatch {
   static constexpr int kCapacity = 1024;
   static constexpr int kLanes = 8; // doubles in an AVX-512 vector; kCapacity is a multiple
   int size = 0;
-  std::int64_t first[kCapacity], second[kCapacity], slot[kCapacity];
+  int first[kCapacity], second[kCapacity], slot[kCapacity];
   double distance2[kCapacity];
   double force_j[3][kCapacity], torque_i[3][kCapacity], torque_j[3][kCapacity], relative_overlap[kCapacity];
   static constexpr int kMaxState = 4; // the largest fixed_state of a tangential model
   double spring[kMaxState][kCapacity];
-  std::int64_t touching[kCapacity];
+  bool touching[kCapacity];
   // The block of candidates the distance test takes: row, squared distance, in range.
   int candidate_row[kCapacity], candidate_hit[kCapacity];
   double candidate_distance2[kCapacity];
@@ -213,7 +213,7 @@ void DemSolver::batchedPairForces(const NormalLaw &law, const Friction &friction
   int *__restrict row_of = batch.candidate_row;
   double *__restrict distance2 = batch.candidate_distance2;
   int *__restrict hit = batch.candidate_hit;
-  std::int64_t *__restrict first = batch.first, *__restrict second = batch.second, *__restrict slot = batch.slot;
+  int *__restrict first = batch.first, *__restrict second = batch.second, *__restrict slot = batch.slot;
   double *__restrict pair_distance2 = batch.distance2;
   const char *touching = pair_history_.touching.data(); // which pairs' histories to release
   // An adhesive law's contacts that have touched hold across gaps up to its reach.
@@ -303,7 +303,7 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
   // loop's (pairForces' visit and frictionForces), through the same functions.
 #pragma GCC ivdep
   for (int b = 0; b < n_padded; ++b) {
-    const std::int64_t ai = kHot * batch.first[b], aj = kHot * batch.second[b];
+    const int ai = (int)kHot * batch.first[b], aj = (int)kHot * batch.second[b];
     const double distance = std::sqrt(batch.distance2[b]), inverse = 1.0 / distance;
     double normal[3]; // from i to j
     for (int c = 0; c < 3; ++c) normal[c] = (hot[aj + kHotX + c] - hot[ai + kHotX + c]) * inverse;
@@ -339,7 +339,7 @@ void DemSolver::flushContactBatch(const NormalLaw &law, const Friction &friction
         w_p[c] = i_keeps ? w_i[c] : w_j[c];
         w_o[c] = i_keeps ? w_j[c] : w_i[c];
       }
-      const std::int64_t s = kState * batch.slot[b];
+      const int s = kState * batch.slot[b];
       double state[kState], f_o[3], n_x_f[3];
       for (int c = 0; c < kState; ++c) state[c] = spring[s + c];
       detail::contactFriction(friction_model, pair, local_law.contactOverlap(pair, overlap),
