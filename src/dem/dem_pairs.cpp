@@ -192,6 +192,8 @@ struct DemSolver::ContactBatch {
   double force_j[3][kCapacity], torque_i[3][kCapacity], torque_j[3][kCapacity], relative_overlap[kCapacity];
   static constexpr int kMaxState = 4; // the largest fixed_state of a tangential model
   double spring[kMaxState][kCapacity];
+  // One byte: it makes GCC vectorize the kernel 64 contacts wide (eight vectors per value),
+  // whose independent gathers overlap; 8 wide was 10-15 % slower (benchmarks/README.md).
   bool touching[kCapacity];
   // The block of candidates the distance test takes: row, squared distance, in range.
   int candidate_row[kCapacity], candidate_hit[kCapacity];
