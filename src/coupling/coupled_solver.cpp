@@ -336,6 +336,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
   }
   particle_beta_.assign((size_t)set.local, 0.0);
   particle_gas_density_.assign((size_t)set.local, rho);
+  face_stencils_.resize((size_t)dim * (size_t)set.local);
   fluid::ArrayView density;
   const Vec density_local = fluid_.densityLocal();
   if (density_local) PetscCall(grid.getReadView(grid.cellDM(), density_local, true, &density));
@@ -364,7 +365,7 @@ PetscErrorCode CoupledSolver::computeDrag() {
           }
           const double gas_density = particle_gas_density_[(size_t)p];
           double slip2 = 0;
-          InterpolationStencil faces[3]; // for the gas velocity here and the spread below
+          InterpolationStencil *faces = &face_stencils_[(size_t)dim * (size_t)p]; // kept for step 4
           for (int d = 0; d < dim; ++d) {
             faces[d] = stencilAt(face_lattice_[d], x);
             const double gas = interpolateAt(faces[d], [&](int i, int j, int k) { return u[d](i, j, k); });
@@ -437,7 +438,7 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
              "CoupledSolver: the particles changed between the drag and the forcing");
   for (PetscInt q = 0; q < set.local; ++q) {
     const size_t P = (size_t)q;
-    const double *x = &set.position[3 * P], *v = &set.velocity[3 * P];
+    const double *v = &set.velocity[3 * P];
     const double r = set.radius[P], volume = 4.0 / 3.0 * pi * r * r * r, b = particle_beta_[P];
     PetscReal *e = &external[dem::kExternalWidth * P];
     for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
@@ -449,7 +450,8 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
         for (int d = 0; d < dim; ++d) grad[d] += w.weight * cell_gradient_[d][(size_t)at];
       }
     for (int d = 0; d < dim; ++d) {
-      const double gas = interpolate(face_lattice_[d], x, [&](int i, int j, int k) { return ubar[d](i, j, k); });
+      const double gas = interpolateAt(face_stencils_[(size_t)dim * P + (size_t)d],
+                                       [&](int i, int j, int k) { return ubar[d](i, j, k); });
       e[dem::kExternalF + d] = -volume * grad[d] - particle_gas_density_[P] * volume * gravity_[(size_t)d];
       if (particles_implicit_) e[dem::kExternalU + d] = gas;
       else e[dem::kExternalF + d] += b * (gas - v[d]);

@@ -225,6 +225,9 @@ private:
   Vec bed_solid_ = nullptr;        // bedSurfaceHeight's projection of the particles (cellDM)
   double bed_surface_ratio_ = 0.5; // -monitor_bed_surface_ratio
   std::vector<double> particle_beta_; // β_p of the owned particles at step 2 (their order then)
+  // Each owned particle's stencils on the face lattices at step 2, dim per particle: the
+  // drag's interpolation and spread, and step 4's interpolation (the particles have not moved).
+  std::vector<InterpolationStencil> face_stencils_;
   // With -heat: the convection law, and ε and |u - v| at each owned particle at step 2.
   bool heat_ = false, mass_ = false;
   HeatTransferLaw heat_law_;
