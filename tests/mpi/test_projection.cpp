@@ -56,9 +56,17 @@ TEST_CASE("Projection recovers the solenoidal part to second order", "[mpi]") {
   CHECK(coarse / fine > 3.0); // second order: 4 in the limit
 }
 
-TEST_CASE("GAMG and geometric multigrid give the same projection as BoomerAMG", "[mpi]") {
+// The answer must not depend on the solver a user picks beyond its tolerance (docs/solver-tuning.md
+// lists what each costs): the preconditioners of the tuning table and another Krylov method.
+TEST_CASE("Every pressure solver choice gives the projection of the default BoomerAMG", "[mpi]") {
   const double reference = helmholtzError(32);
-  for (const char *solver : {"-fluid_pressure_pc_type gamg", "-fluid_pressure_pc_type mg"}) {
+  for (const char *solver :
+       {"-fluid_pressure_pc_type gamg", "-fluid_pressure_pc_type mg",
+        "-fluid_pressure_pc_type bjacobi -fluid_pressure_sub_pc_type icc",
+        "-fluid_pressure_pc_type lu -fluid_pressure_pc_factor_mat_solver_type mumps",
+        "-fluid_pressure_pc_type cholesky -fluid_pressure_pc_factor_mat_solver_type mumps",
+        "-fluid_pressure_ksp_type gmres", "-fluid_pressure_pc_hypre_boomeramg_coarsen_type HMIS "
+                                          "-fluid_pressure_pc_hypre_boomeramg_strong_threshold 0.5"}) {
     INFO(solver);
     CHECK(helmholtzError(32, solver) == Approx(reference).epsilon(1e-6));
   }
