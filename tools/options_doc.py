@@ -51,7 +51,8 @@ of a KSP or PC can be given under them, and an option that the solver does not r
 refused like any other:
 
 - `-fluid_pressure_ksp_*`, `-fluid_pressure_pc_*`: the pressure Poisson solve (default CG with
-  hypre BoomerAMG; `-fluid_pressure_pc_type gamg` and `mg` work too);
+  hypre BoomerAMG; `-fluid_pressure_pc_type gamg`, `mg` and direct solvers work too; what each
+  costs: docs/solver-tuning.md);
 - `-fluid_momentum_ksp_*`, `-fluid_momentum_pc_*`: the implicit viscous solves
   (`-fluid_viscous implicit`; default CG with Jacobi).
 

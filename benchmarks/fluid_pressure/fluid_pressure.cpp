@@ -83,6 +83,9 @@ PetscErrorCode run() {
       {"hypre BoomerAMG (default)", ""},
       {"GAMG", "-fluid_pressure_pc_type gamg"},
       {"geometric MG (DMDA, Galerkin)", "-fluid_pressure_pc_type mg"},
+      {"BoomerAMG, one forward sweep down, one backward up",
+       "-fluid_pressure_pc_hypre_boomeramg_relax_type_down SOR/Jacobi "
+       "-fluid_pressure_pc_hypre_boomeramg_relax_type_up backward-SOR/Jacobi"},
   };
   std::vector<Result> results;
   for (const auto &solver : solvers)

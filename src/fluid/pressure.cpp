@@ -5,6 +5,8 @@
 #include "fluid/stencil.h"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace tsunagi::fluid {
 
@@ -59,7 +61,7 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(PCSetType(pc, PCHYPRE));
   PetscCall(PCHYPRESetType(pc, "boomeramg"));
   PetscCall(KSPSetFromOptions(ksp_));
-  PetscCall(configureSingularAmg());
+  PetscCall(configureAmg());
   PetscCall(KSPGetTolerances(ksp_, &rtol_, &atol_, nullptr, nullptr));
   PetscCheck(rebuild_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "PressureSolver: rebuild_every must be >= 1");
   rebuild_every_ = rebuild_every;
@@ -67,26 +69,42 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode PressureSolver::configureSingularAmg() {
+PetscErrorCode PressureSolver::configureAmg() {
   PC pc;
-  PetscBool is_hypre, given;
+  PetscBool is_hypre;
   PetscFunctionBeginUser;
-  if (!null_space_) PetscFunctionReturn(0);
   PetscCall(KSPGetPC(ksp_, &pc));
   PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCHYPRE, &is_hypre));
   if (!is_hypre) PetscFunctionReturn(0);
+  // Only PCHYPRE's options reach BoomerAMG's smoothers: each default below is set there
+  // unless the user gave the option, and removed again so that it is not taken for the user's.
+  auto given = [](const char *name) {
+    PetscBool has = PETSC_FALSE;
+    PetscOptionsHasName(nullptr, nullptr, name, &has);
+    return has == PETSC_TRUE;
+  };
+  std::vector<std::pair<const char *, const char *>> defaults;
+  // One forward hybrid Gauss-Seidel sweep down the V-cycle and one backward sweep up: a
+  // symmetric cycle, as CG needs, with one sweep per level and direction where PETSc's
+  // symmetric-SOR/Jacobi does two. The same iterations and 0.69-0.80 of the solve time
+  // (docs/solver-tuning.md).
+  const char *all = "-fluid_pressure_pc_hypre_boomeramg_relax_type_all",
+             *down = "-fluid_pressure_pc_hypre_boomeramg_relax_type_down",
+             *up = "-fluid_pressure_pc_hypre_boomeramg_relax_type_up",
+             *coarse = "-fluid_pressure_pc_hypre_boomeramg_relax_type_coarse";
+  if (!given(all) && !given(down) && !given(up)) {
+    defaults.push_back({down, "SOR/Jacobi"});
+    defaults.push_back({up, "backward-SOR/Jacobi"});
+  }
   // Without an outlet the operator is singular, and so is BoomerAMG's coarsest matrix: its
   // default direct solve there returns a round-off null-space component of either sign,
   // which CG finds indefinite (DIVERGED_INDEFINITE_PC) on a fully periodic box depending on
-  // the last bits of ε. Smoothing on the coarsest level instead is well defined. Only
-  // PCHYPRE's options reach this setting; set it there unless the user gave it, and remove
-  // it again so that it is not taken for the user's.
-  const char *name = "-fluid_pressure_pc_hypre_boomeramg_relax_type_coarse";
-  PetscCall(PetscOptionsHasName(nullptr, nullptr, name, &given));
-  if (given) PetscFunctionReturn(0);
-  PetscCall(PetscOptionsSetValue(nullptr, name, "symmetric-SOR/Jacobi"));
+  // the last bits of ε. Smoothing on the coarsest level instead is well defined.
+  if (null_space_ && !given(all) && !given(coarse)) defaults.push_back({coarse, "symmetric-SOR/Jacobi"});
+  if (defaults.empty()) PetscFunctionReturn(0);
+  for (const auto &[name, value] : defaults) PetscCall(PetscOptionsSetValue(nullptr, name, value));
   PetscCall(PCSetFromOptions(pc));
-  PetscCall(PetscOptionsClearValue(nullptr, name));
+  for (const auto &[name, value] : defaults) PetscCall(PetscOptionsClearValue(nullptr, name));
   PetscFunctionReturn(0);
 }
 

@@ -82,8 +82,9 @@ public:
   PetscErrorCode readCheckpoint(CheckpointReader &file);
 
 private:
-  // Coarsest-level smoothing for BoomerAMG on a singular (outlet-free) operator.
-  PetscErrorCode configureSingularAmg();
+  // BoomerAMG's smoothers unless the user chose them: a forward sweep down and a backward
+  // one up, and smoothing on the coarsest level of a singular (outlet-free) operator.
+  PetscErrorCode configureAmg();
   PetscErrorCode configureMultigrid();
   // The next assemble() sets the preconditioner up: the set-up's, then every rebuild_every_.
   bool rebuildsNext() const { return assemblies_ <= 1 || (assemblies_ - 1) % rebuild_every_ == 0; }
