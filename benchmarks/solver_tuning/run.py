@@ -113,8 +113,9 @@ def write(args, table):
         writer = csv.DictWriter(f, fieldnames=list(table[0].keys()))
         writer.writeheader()
         writer.writerows(table)
-    lines = ["Case `%s`, %g s, %d rank(s), %d alternated pairs per choice; the default is CG + BoomerAMG, "
-             "rtol 1e-8, the preconditioner rebuilt every 10 assemblies." % (
+    lines = ["Case `%s`, %g s, %d rank(s), %d alternated pairs per choice; the default is the code's own at the "
+             "time of the run (CG + BoomerAMG, rtol 1e-8, the preconditioner set up every 10 assemblies; the rows "
+             "of 2026-12-25 against PETSc's symmetric-SOR/Jacobi smoother, the default until then)." % (
                  os.path.relpath(args.case, ROOT), args.end_time, args.ranks, args.repeats), "",
              "| choice | pressure stage / default (median, min-max) | whole run CPU / default | iterations per solve "
              "(default) | mean pressure drop vs default |", "|---|---|---|---|---|"]
@@ -137,7 +138,7 @@ def write(args, table):
     ax.axvline(1.0, color="k", lw=0.8)
     ax.set_yticks(list(y))
     ax.set_yticklabels([r["choice"] for r in table], fontsize=8)
-    ax.set_xlabel("pressure stage time / default (median of alternated pairs, min-max)")
+    ax.set_xlabel("pressure stage time / default\n(median of alternated pairs, min-max)", fontsize=9)
     ax.set_title(os.path.basename(args.case), fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "solver_tuning.png"), dpi=120)
