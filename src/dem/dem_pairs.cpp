@@ -457,8 +457,11 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
 void DemSolver::packHotRecords(size_t n, const PetscReal *__restrict x, const PetscReal *__restrict v,
                                const PetscReal *__restrict w, const PetscReal *__restrict r,
                                const PetscReal *__restrict m, const PetscInt64 *__restrict id,
-                               const PetscInt *__restrict species, double *__restrict hot) {
+                               const PetscInt *__restrict species, double *__restrict hot,
+                               double *__restrict acc) {
   for (size_t p = 0; p < n; ++p) {
+    if (acc)
+      for (size_t c = 0; c < kAcc; ++c) acc[kAcc * p + c] = 0.0; // in the same pass: one sweep, not two
     double *h = &hot[kHot * p];
     for (int c = 0; c < 3; ++c) {
       h[kHotX + c] = x[3 * p + c];
@@ -472,21 +475,22 @@ void DemSolver::packHotRecords(size_t n, const PetscReal *__restrict x, const Pe
   }
 }
 
-void DemSolver::loadHotRecords() {
+void DemSolver::loadHotRecords(bool zero_accumulators) {
   const ParticleSet &a = set_;
   const size_t total = (size_t)a.total();
   hot_.resize(kHot * total);
+  if (zero_accumulators) acc_.resize(kAcc * total);
   packHotRecords(total, a.position.data(), a.velocity.data(), a.angular_velocity.data(), a.radius.data(),
-                 a.mass.data(), a.id.data(), a.species.data(), hot_.data());
+                 a.mass.data(), a.id.data(), a.species.data(), hot_.data(),
+                 zero_accumulators ? acc_.data() : nullptr);
 }
 
 PetscErrorCode DemSolver::computeForces(double dt) {
   PetscFunctionBeginUser;
   ParticleSet &a = set_;
   const size_t total = (size_t)a.total();
-  loadHotRecords();
+  loadHotRecords(true);
   if (contact_output_) keepContactInputs(dt);
-  acc_.assign(kAcc * total, 0.0);
   contacts_ = 0;
   max_overlap_ = 0;
   std::fill(std::begin(virial_), std::end(virial_), 0.0);

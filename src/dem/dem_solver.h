@@ -285,13 +285,15 @@ private:
   // Forces and torques at the current positions, ghost contributions returned to their
   // owners; `dt` advances the tangential springs (0 for a first evaluation).
   PetscErrorCode computeForces(double dt);
-  // hot_ from the particle set (owned and ghosts): what the pair loops read.
-  void loadHotRecords();
-  // Its kernel: n records of kHot from the particle arrays.
+  // hot_ from the particle set (owned and ghosts): what the pair loops read; with
+  // zero_accumulators also acc_ sized and zeroed, in the same pass (a force evaluation's).
+  void loadHotRecords(bool zero_accumulators = false);
+  // Its kernel: n records of kHot from the particle arrays, and n of kAcc zeroed if acc.
   static void packHotRecords(size_t n, const PetscReal *__restrict x, const PetscReal *__restrict v,
                              const PetscReal *__restrict w, const PetscReal *__restrict r,
                              const PetscReal *__restrict m, const PetscInt64 *__restrict id,
-                             const PetscInt *__restrict species, double *__restrict hot);
+                             const PetscInt *__restrict species, double *__restrict hot,
+                             double *__restrict acc);
   // Calls visit(i, j, q, normal from i to j, overlap) for each listed pair in contact or, with
   // range > 0, with a surface gap below range (overlap <= 0 then); each once, q its index in
   // the neighbour list; and miss(i, j, q) for each listed pair beyond.

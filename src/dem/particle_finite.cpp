@@ -36,6 +36,13 @@ void proposeNonFiniteParticles(DemSolver &dem, int category, NonFiniteSearch *se
       {"the particle angular velocity w_z", w + 2, 3}};
   if (dem.hasHeat()) quantities.push_back({"the particle temperature", dem.temperatures().data(), 1});
   if (dem.hasMoisture()) quantities.push_back({"the particle moisture", dem.moistures().data(), 1});
+  // This runs after every step: first one contiguous pass over each array (almost always all
+  // finite), the search per quantity only if one holds a NaN or an infinity.
+  bool all_finite = firstNonFinite(x, 3 * n) == 3 * n && firstNonFinite(v, 3 * n) == 3 * n &&
+                    firstNonFinite(w, 3 * n) == 3 * n;
+  for (size_t q = 9; q < quantities.size() && all_finite; ++q)
+    all_finite = firstNonFinite(quantities[q].values, n, quantities[q].stride) == n;
+  if (all_finite) return;
   for (size_t q = 0; q < quantities.size(); ++q) {
     const ParticleQuantity &quantity = quantities[q];
     if (firstNonFinite(quantity.values, n, quantity.stride) == n) continue;
