@@ -28,21 +28,21 @@ void proposeNonFiniteParticles(DemSolver &dem, int category, NonFiniteSearch *se
   const PetscInt n = set.local;
   if (n == 0) return;
   const PetscReal *x = set.position.data(), *v = set.velocity.data(), *w = set.angular_velocity.data();
+  const PetscReal *temperature = dem.hasHeat() ? dem.temperatures().data() : nullptr;
+  const PetscReal *moisture = dem.hasMoisture() ? dem.moistures().data() : nullptr;
+  // This runs after every step: first one contiguous pass over each array (almost always all
+  // finite), the search per quantity only if one holds a NaN or an infinity.
+  if (firstNonFinite(x, 3 * n) == 3 * n && firstNonFinite(v, 3 * n) == 3 * n && firstNonFinite(w, 3 * n) == 3 * n &&
+      (!temperature || firstNonFinite(temperature, n) == n) && (!moisture || firstNonFinite(moisture, n) == n))
+    return;
   std::vector<ParticleQuantity> quantities = {
       {"the particle position x", x, 3},          {"the particle position y", x + 1, 3},
       {"the particle position z", x + 2, 3},      {"the particle velocity v_x", v, 3},
       {"the particle velocity v_y", v + 1, 3},    {"the particle velocity v_z", v + 2, 3},
       {"the particle angular velocity w_x", w, 3}, {"the particle angular velocity w_y", w + 1, 3},
       {"the particle angular velocity w_z", w + 2, 3}};
-  if (dem.hasHeat()) quantities.push_back({"the particle temperature", dem.temperatures().data(), 1});
-  if (dem.hasMoisture()) quantities.push_back({"the particle moisture", dem.moistures().data(), 1});
-  // This runs after every step: first one contiguous pass over each array (almost always all
-  // finite), the search per quantity only if one holds a NaN or an infinity.
-  bool all_finite = firstNonFinite(x, 3 * n) == 3 * n && firstNonFinite(v, 3 * n) == 3 * n &&
-                    firstNonFinite(w, 3 * n) == 3 * n;
-  for (size_t q = 9; q < quantities.size() && all_finite; ++q)
-    all_finite = firstNonFinite(quantities[q].values, n, quantities[q].stride) == n;
-  if (all_finite) return;
+  if (temperature) quantities.push_back({"the particle temperature", temperature, 1});
+  if (moisture) quantities.push_back({"the particle moisture", moisture, 1});
   for (size_t q = 0; q < quantities.size(); ++q) {
     const ParticleQuantity &quantity = quantities[q];
     if (firstNonFinite(quantity.values, n, quantity.stride) == n) continue;
