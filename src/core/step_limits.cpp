@@ -15,12 +15,4 @@ JsonObject StepLimitCount::json() const {
   return object;
 }
 
-std::string StepLimitCount::mostFrequent() const {
-  std::string best;
-  PetscInt most = 0;
-  for (const auto &[key, count] : counts_)
-    if (count > most) best = key, most = count;
-  return best;
-}
-
 } // namespace tsunagi

@@ -20,8 +20,6 @@ public:
   void add(const std::string &key, PetscInt steps = 1) { counts_[key] += steps; }
   // {"CFL limit": 812, "5 x contact-time limit": 140}: steps per limit.
   JsonObject json() const;
-  // The limit that set the most steps ("" before any).
-  std::string mostFrequent() const;
 
 private:
   std::map<std::string, PetscInt> counts_;

@@ -162,8 +162,7 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
     message += " (the largest particle, radius " + std::to_string(r_max) +
                " m, is a coarse grain of -dem_coarse_grain l times its original's: a smaller l, or larger cells)";
   PetscCheck(kernel, comm_, PETSC_ERR_USER_INPUT, "-coupling_projection: %s", message.c_str());
-  kernel_ = *kernel;
-  PetscCall(projection_.setUp(grid, kernel_, g.dim == 2 ? depth_ : 1.0));
+  PetscCall(projection_.setUp(grid, *kernel, g.dim == 2 ? depth_ : 1.0));
   cell_volume_ = projection_.cellVolume();
 
   PetscCall(options.getInt("-coupling_interval", interval_,

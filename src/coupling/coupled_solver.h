@@ -189,7 +189,6 @@ private:
   fluid::FluidSolver fluid_;
   dem::DemSolver dem_;
   DragLaw drag_law_;
-  ProjectionKernel kernel_;
   CellGrid cells_; // the gas cells as the kernels see them
   SolidProjection projection_;
   ParticleWeights weights_;

@@ -16,12 +16,12 @@ TEST_CASE("A step limit's key is its name without values or advice", "[unit][ste
   CHECK(stepLimitKey("") == "");
 }
 
-TEST_CASE("Step limits are counted per key, the most frequent named", "[unit][step_limits]") {
+TEST_CASE("Step limits are counted per key", "[unit][step_limits]") {
   StepLimitCount count;
-  CHECK(count.mostFrequent().empty());
+  CHECK(count.json().str().find("limit") == std::string::npos);
   count.add("CFL limit");
   count.add("viscous limit", 3);
   count.add("CFL limit");
-  CHECK(count.mostFrequent() == "viscous limit");
+  CHECK(count.json().str().find("\"viscous limit\": 3") != std::string::npos);
   CHECK(count.json().str().find("\"CFL limit\": 2") != std::string::npos);
 }
