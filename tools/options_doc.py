@@ -51,8 +51,9 @@ of a KSP or PC can be given under them, and an option that the solver does not r
 refused like any other:
 
 - `-fluid_pressure_ksp_*`, `-fluid_pressure_pc_*`: the pressure Poisson solve (default CG with
-  hypre BoomerAMG; `-fluid_pressure_pc_type gamg`, `mg` and direct solvers work too; what each
-  costs: docs/solver-tuning.md);
+  hypre BoomerAMG, or on one rank with a small grid and an outlet PETSc's sparse Cholesky;
+  `-fluid_pressure_pc_type gamg`, `mg` and direct solvers work too; what each costs and when
+  the default is which: docs/solver-tuning.md);
 - `-fluid_momentum_ksp_*`, `-fluid_momentum_pc_*`: the implicit viscous solves
   (`-fluid_viscous implicit`; default CG with Jacobi).
 

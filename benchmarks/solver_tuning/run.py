@@ -6,7 +6,8 @@
 
 Each choice (CHOICES below: preconditioners, BoomerAMG's main knobs, the Krylov method, the
 tolerance, the preconditioner's rebuild interval) runs the case alternated with the default
-(CG + BoomerAMG), `--repeats` pairs, so that a machine whose speed drifts shares the drift
+(CG + PETSc's sparse Cholesky on one rank for this small grid, BoomerAMG on more ranks:
+docs/solver-tuning.md), `--repeats` pairs, so that a machine whose speed drifts shares the drift
 between the two. Per run: the "Fluid pressure" stage of -log_view (the pressure assembly,
 set-up and solves), the process's CPU time (all ranks), the mean iterations of a pressure
 solve (monitor.csv pressure_iterations: the last solve before each row) and the mean pressure drop over the run (monitor.csv
@@ -27,6 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 CHOICES = [
+    ("BoomerAMG", "-fluid_pressure_pc_type hypre"),
     ("gamg", "-fluid_pressure_pc_type gamg"),
     ("geometric mg", "-fluid_pressure_pc_type mg"),
     ("block Jacobi ICC(0)", "-fluid_pressure_pc_type bjacobi -fluid_pressure_sub_pc_type icc"),

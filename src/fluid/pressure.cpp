@@ -5,6 +5,7 @@
 #include "fluid/stencil.h"
 
 #include <cmath>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,7 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(grid.createCellLayoutDM(1, 1, DMDA_STENCIL_STAR, &dm_));
   PetscCall(DMDASetInterpolationType(dm_, DMDA_Q0)); // cell-centred multigrid transfer
   PetscCall(DMCreateMatrix(dm_, &matrix_));
+  PetscCall(setOperatorPattern());
   PetscCall(MatSetOption(matrix_, MAT_SYMMETRIC, PETSC_TRUE));
   PetscCall(DMCreateGlobalVector(dm_, &rhs_));
   PetscCall(VecDuplicate(rhs_, &phi_));
@@ -58,14 +60,48 @@ PetscErrorCode PressureSolver::create(const MacGrid &grid, const BoundaryConditi
   PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE)); // the last pressure is a good guess
   PC pc;
   PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PCSetType(pc, PCHYPRE));
-  PetscCall(PCHYPRESetType(pc, "boomeramg"));
+  bool direct;
+  PetscCall(directByDefault(&direct));
+  if (direct) {
+    PetscCall(PCSetType(pc, PCCHOLESKY));
+  } else {
+    PetscCall(PCSetType(pc, PCHYPRE));
+    PetscCall(PCHYPRESetType(pc, "boomeramg"));
+  }
   PetscCall(KSPSetFromOptions(ksp_));
   PetscCall(configureAmg());
   PetscCall(KSPGetTolerances(ksp_, &rtol_, &atol_, nullptr, nullptr));
   PetscCheck(rebuild_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "PressureSolver: rebuild_every must be >= 1");
   rebuild_every_ = rebuild_every;
   PetscCall(configureMultigrid());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PressureSolver::directByDefault(bool *direct) const {
+  PetscMPIInt ranks;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)dm_), &ranks));
+  // PETSc's own sparse Cholesky (sequential) in the cells' natural order, x fastest: its
+  // factor holds about N b entries, b the cells of one row (2D) or one layer (3D) of the
+  // grid. Measured in coupled beds on one rank (docs/solver-tuning.md), it took 0.55-0.69
+  // of BoomerAMG's pressure time on 2D grids of 1350 to 21,600 cells (N b up to 1.3e6) and
+  // 0.9 on a 3D grid of 2916 (N b 0.94e6). Beyond the measured fill, and on several ranks,
+  // a periodic axis (whose wrap-around entries widen the band) or a singular operator (no
+  // outlet), BoomerAMG.
+  const MacGrid &grid = *grid_;
+  double cells = 1.0, band = 1.0;
+  bool periodic = false;
+  for (int a = 0; a < grid.dim(); ++a) {
+    cells *= grid.spec().cells[a];
+    if (a < grid.dim() - 1) band *= grid.spec().cells[a];
+    periodic = periodic || grid.spec().periodic[a];
+  }
+  // Options for BoomerAMG given without -fluid_pressure_pc_type still choose it.
+  char *all = nullptr;
+  PetscCall(PetscOptionsGetAll(nullptr, &all));
+  const bool amg_options = std::strstr(all, "-fluid_pressure_pc_hypre_") != nullptr;
+  PetscCall(PetscFree(all));
+  *direct = ranks == 1 && !null_space_ && !periodic && cells * band <= 1.5e6 && !amg_options;
   PetscFunctionReturn(0);
 }
 
@@ -145,49 +181,72 @@ PetscErrorCode PressureSolver::configureMultigrid() {
   PetscFunctionReturn(0);
 }
 
+int PressureSolver::operatorRow(const Index &c, const ArrayView *eps, const ArrayView *mobility,
+                                Index columns[7], double values[7]) const {
+  const MacGrid &grid = *grid_;
+  int n = 1;
+  double diagonal = 0.0;
+  for (int a = 0; a < grid.dim(); ++a) {
+    const double inv_h2 = 1.0 / (grid.spacing(a) * grid.spacing(a));
+    for (int high = 0; high < 2; ++high) {
+      Index face = c, neighbour = c;
+      face[a] += high;
+      neighbour[a] += high ? 1 : -1;
+      // Face weight ε_f m_f / h² of -∇·(ε m ∇φ); m = 1 without a mobility.
+      const double m = mobility ? mobility[a](face) : 1.0;
+      const double w = eps ? faceVoidFraction(*eps, face, a) * m * inv_h2 : 0.0;
+      const bool outside = !grid.spec().periodic[a] &&
+                           (neighbour[a] < 0 || neighbour[a] >= grid.spec().cells[a]);
+      if (!outside) {
+        diagonal += w;
+        columns[n] = neighbour;
+        values[n++] = -w;
+      } else if (bc_->side(a, high).type == BoundaryType::Outlet) {
+        diagonal += 2.0 * w; // φ_ghost = 2 φ_b - φ_c
+      } // else: zero flux through a wall or inlet
+    }
+  }
+  columns[0] = c;
+  values[0] = diagonal;
+  return n;
+}
+
+PetscErrorCode PressureSolver::setOperatorPattern() {
+  PetscInt x0, y0, z0, nx, ny, nz;
+  PetscFunctionBeginUser;
+  PetscCall(DMDAGetGhostCorners(dm_, &x0, &y0, &z0, &nx, &ny, &nz));
+  // The index of a cell in this rank's ghosted numbering, which the matrix's local-to-global
+  // map (from DMCreateMatrix) takes to the global one; periodic neighbours are ghosts too.
+  const auto local = [&](const Index &c) { return ((c[2] - z0) * ny + (c[1] - y0)) * nx + (c[0] - x0); };
+  std::vector<PetscInt> rows, columns;
+  forEachIndex(grid_->ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
+    Index entries[7];
+    double unused[7];
+    const int n = operatorRow({i, j, k}, nullptr, nullptr, entries, unused);
+    for (int m = 0; m < n; ++m) {
+      rows.push_back(local(entries[0]));
+      columns.push_back(local(entries[m]));
+    }
+  });
+  coo_values_.resize(rows.size());
+  PetscCall(MatSetPreallocationCOOLocal(matrix_, (PetscCount)rows.size(), rows.data(), columns.data()));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *mobility) {
   PetscFunctionBeginUser;
-  const MacGrid &grid = *grid_;
-  const int dim = grid.dim();
-  const IndexBox box = grid.ownedCells();
-  PetscCall(MatZeroEntries(matrix_));
-  for (PetscInt k = box.lo[2]; k < box.hi[2]; ++k)
-    for (PetscInt j = box.lo[1]; j < box.hi[1]; ++j)
-      for (PetscInt i = box.lo[0]; i < box.hi[0]; ++i) {
-        const std::array<PetscInt, 3> c = {i, j, k};
-        MatStencil row = {k, j, i, 0}, columns[7];
-        PetscScalar values[7];
-        PetscInt n = 1;
-        double diagonal = 0.0;
-        for (int a = 0; a < dim; ++a) {
-          const double inv_h2 = 1.0 / (grid.spacing(a) * grid.spacing(a));
-          for (int high = 0; high < 2; ++high) {
-            std::array<PetscInt, 3> face = c, neighbour = c;
-            face[a] += high;
-            neighbour[a] += high ? 1 : -1;
-            // Face weight ε_f m_f / h² of -∇·(ε m ∇φ); m = 1 without a mobility.
-            const double m = mobility ? mobility[a](face) : 1.0;
-            const double w = faceVoidFraction(eps, face, a) * m * inv_h2;
-            const bool outside = !grid.spec().periodic[a] &&
-                                 (neighbour[a] < 0 || neighbour[a] >= grid.spec().cells[a]);
-            if (!outside) {
-              diagonal += w;
-              columns[n] = {neighbour[2], neighbour[1], neighbour[0], 0};
-              values[n++] = -w;
-            } else if (bc_->side(a, high).type == BoundaryType::Outlet) {
-              diagonal += 2.0 * w; // φ_ghost = 2 φ_b - φ_c
-            } // else: zero flux through a wall or inlet
-          }
-        }
-        columns[0] = row;
-        values[0] = diagonal;
-        // ADD (onto the zeroed matrix): along a periodic axis of 2 cells both neighbours are the
-        // same cell, and its two couplings must sum (INSERT kept one: the operator then did not
-        // match the divergence, and the projection left the flow far from divergence-free).
-        PetscCall(MatSetValuesStencil(matrix_, 1, &row, n, columns, values, ADD_VALUES));
-      }
-  PetscCall(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
+  // The values in the order of setOperatorPattern(); PETSc writes them straight into its
+  // rows (a repeated entry, as along a periodic axis of 2 cells where both neighbours are
+  // one cell, is summed) and assembles. One MatSetValuesStencil per row cost about half of
+  // the pressure stage of a small coupled bed.
+  std::size_t next = 0;
+  forEachIndex(grid_->ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
+    Index unused[7];
+    double values[7];
+    const int n = operatorRow({i, j, k}, &eps, mobility, unused, values);
+    for (int m = 0; m < n; ++m) coo_values_[next++] = values[m];
+  });
+  PetscCall(MatSetValuesCOO(matrix_, coo_values_.data(), INSERT_VALUES));
   // A coupled run rebuilds the operator every stage (ε and the drag mobility change); the
   // preconditioner's set-up (BoomerAMG) then cost more than the solves (measured: 68 % of the
   // pressure time of the jet bed on 2 ranks). The operator changes little from one stage to

@@ -32,6 +32,7 @@
 #include <petscksp.h>
 
 #include <array>
+#include <vector>
 
 namespace tsunagi::fluid {
 
@@ -85,7 +86,15 @@ private:
   // BoomerAMG's smoothers unless the user chose them: a forward sweep down and a backward
   // one up, and smoothing on the coarsest level of a singular (outlet-free) operator.
   PetscErrorCode configureAmg();
+  // Whether the default preconditioner is a direct factorization (small grids, one rank).
+  PetscErrorCode directByDefault(bool *direct) const;
   PetscErrorCode configureMultigrid();
+  // Row c of the operator -∇·(ε m ∇): its columns (c first, then the neighbours inside the
+  // box or across a periodic side) and values (zero without eps); returns their count.
+  using CellIndex = std::array<PetscInt, 3>;
+  int operatorRow(const CellIndex &c, const ArrayView *eps, const ArrayView *mobility, CellIndex columns[7],
+                  double values[7]) const;
+  PetscErrorCode setOperatorPattern(); // the operator's entries, once: assemble() fills them
   // The next assemble() sets the preconditioner up: the set-up's, then every rebuild_every_.
   bool rebuildsNext() const { return assemblies_ <= 1 || (assemblies_ - 1) % rebuild_every_ == 0; }
 
@@ -93,6 +102,7 @@ private:
   const BoundaryConditions *bc_ = nullptr;
   DM dm_ = nullptr; // star-stencil DMDA with the cell layout, for the operator and multigrid
   Mat matrix_ = nullptr;
+  std::vector<PetscScalar> coo_values_; // the operator's values in setOperatorPattern()'s order
   MatNullSpace null_space_ = nullptr;
   KSP ksp_ = nullptr;
   Vec rhs_ = nullptr, phi_ = nullptr, work_ = nullptr; // on dm_

@@ -153,3 +153,56 @@ TEST_CASE("A jet inlet imposes its patch and the outlet passes the same flux", "
   CHECK(inflow == Approx(1.375));
   CHECK(outflow == Approx(inflow).epsilon(1e-9));
 }
+
+namespace {
+
+// The velocity after the set-up's projection of a non-solenoidal field in a box with an
+// outlet at the top, at a lattice of interior points, and the pressure preconditioner used.
+std::vector<double> outletProjection(const std::string &pressure_solver, std::string *pc_type) {
+  FluidSolver solver;
+  REQUIRE(makeSolver("-fluid_grid 20,30 -fluid_extent 1,1.5 -fluid_bc_yhi outlet "
+                     "-fluid_pressure_ksp_rtol 1e-12 -fluid_initial_u \"sin(pi*x)*y\" "
+                     "-fluid_initial_v \"x*(1-x)*cos(y)\" " +
+                         pressure_solver,
+                     solver) == 0);
+  PC pc;
+  PCType type;
+  REQUIRE(KSPGetPC(solver.pressureSolver().ksp(), &pc) == 0);
+  REQUIRE(PCGetType(pc, &type) == 0);
+  *pc_type = type;
+  std::vector<std::array<double, 3>> points;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) points.push_back({0.06 + 0.12 * i, 0.09 + 0.18 * j, 0.0});
+  std::vector<std::string> names;
+  std::vector<double> values;
+  REQUIRE(solver.sample(points, &names, &values) == 0);
+  values.resize(points.size() * names.size());
+  MPI_Bcast(values.data(), (int)values.size(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  return values;
+}
+
+} // namespace
+
+// docs/solver-tuning.md: on one rank a small grid with an outlet is solved with PETSc's
+// sparse Cholesky factorization by default, elsewhere with BoomerAMG; options for BoomerAMG
+// alone choose it. Either gives the same projection to the tolerance.
+TEST_CASE("The small-grid default preconditioner depends on the ranks and gives BoomerAMG's answer", "[mpi]") {
+  PetscMPIInt ranks;
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  std::string default_type, amg_type, amg_option_type;
+  const std::vector<double> by_default = outletProjection("", &default_type);
+  const std::vector<double> amg = outletProjection("-fluid_pressure_pc_type hypre", &amg_type);
+  outletProjection("-fluid_pressure_pc_hypre_boomeramg_strong_threshold 0.5", &amg_option_type);
+  CHECK(default_type == (ranks == 1 ? PCCHOLESKY : PCHYPRE));
+  CHECK(amg_type == PCHYPRE);
+  CHECK(amg_option_type == PCHYPRE);
+  REQUIRE(by_default.size() == amg.size());
+  double largest = 0, difference = 0;
+  for (size_t q = 0; q < amg.size(); ++q) {
+    largest = std::max(largest, std::fabs(amg[q]));
+    difference = std::max(difference, std::fabs(by_default[q] - amg[q]));
+  }
+  INFO("largest value " << largest << ", largest difference " << difference);
+  CHECK(largest > 0.1);
+  CHECK(difference < 1e-8 * largest);
+}
