@@ -11,7 +11,7 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_tangential_linear.cpp unit/test_tangential_mindlin.cpp unit/test_gas_gap.cpp
                           unit/test_normal_adhesive.cpp
                           unit/test_checkpoint_checks.cpp unit/test_rolling_cohesion_registry.cpp
-                          unit/test_step_limits.cpp)
+                          unit/test_step_limits.cpp unit/test_grid_layout.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)

@@ -70,6 +70,21 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscFunctionBeginUser;
   PetscCall(logStage("Coupling", &log_stage_));
   comm_ = comm;
+  {
+    // The vertical, before the DEM reads -gravity (its default too), for the gas layout. A
+    // bad -gravity is left to the DEM's reading, which names it: no layout preference then.
+    PetscReal g[3] = {0, -9.81, 0};
+    PetscInt n = 3;
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+    const PetscErrorCode unreadable = PetscOptionsGetRealArray(nullptr, nullptr, "-gravity", g, &n, nullptr);
+    PetscCall(PetscPopErrorHandler());
+    if (unreadable) n = 0;
+    int vertical = -1;
+    double strongest = 0;
+    for (int a = 0; a < (int)n; ++a)
+      if (std::fabs(g[a]) > strongest) strongest = std::fabs(g[a]), vertical = a;
+    fluid_.preferUncutAxis(vertical);
+  }
   PetscCall(fluid_.setUp(comm, options));
   const fluid::MacGrid &grid = fluid_.grid();
   const fluid::GridSpec &g = grid.spec();

@@ -41,9 +41,14 @@ PetscErrorCode FluidSolver::readParameters(OptionRegistry &options, GridSpec *sp
   spec->dim = (int)cells.size();
   for (int a = 0; a < spec->dim; ++a) spec->cells[a] = cells[a];
   std::vector<PetscInt> processors;
-  PetscCall(options.getIntArray("-fluid_processors", {}, "MPI ranks along x,y[,z] of the gas grid (default: PETSc decides)",
+  PetscCall(options.getIntArray("-fluid_processors", {}, "MPI ranks along x,y[,z] of the gas grid (default: in a coupled scene one rank along gravity and the fewest cut faces across it, keeping 3 cells a rank; else PETSc decides)",
                                 spec->dim, spec->dim, &processors, Bound::positive()));
   for (size_t a = 0; a < processors.size(); ++a) spec->processors[a] = processors[a];
+  if (processors.empty() && uncut_axis_ >= 0 && uncut_axis_ < spec->dim) {
+    PetscMPIInt ranks;
+    PetscCallMPI(MPI_Comm_size(comm_, &ranks));
+    *spec = layoutAcross(*spec, uncut_axis_, ranks);
+  }
   std::vector<PetscReal> extent, origin;
   PetscCall(options.getRealArray("-fluid_extent", std::vector<PetscReal>(spec->dim, 1.0), "m",
                                  "size of the box along each axis", spec->dim, spec->dim, &extent,

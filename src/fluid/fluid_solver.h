@@ -69,6 +69,10 @@ public:
 
   // Reads every -fluid_* option, builds the grid, fields and solvers, sets the initial state.
   PetscErrorCode setUp(MPI_Comm comm, OptionRegistry &options);
+  // Before setUp: without -fluid_processors, cut the grid across `axis` only (a coupled bed's
+  // vertical: a settled bed fills the bottom, and a cut along the height would give one rank
+  // all of it), when every rank then keeps at least 3 cells along each cut axis.
+  void preferUncutAxis(int axis) { uncut_axis_ = axis; }
   PetscErrorCode stableTimeStep(PetscReal *dt, std::string *limit);
   PetscErrorCode advance(PetscReal time, PetscReal dt);
 
@@ -264,6 +268,7 @@ private:
   Vec cell_velocity_ = nullptr;                     // output: velocity at cell centres
   OutputSeries output_series_;
   XdmfGrid output_layout_;
+  int uncut_axis_ = -1; // preferUncutAxis()
   std::optional<std::string> extra_output_names_; // the extra output fields of the first call
 
   double time_ = 0; // time of the state in velocity_

@@ -18,4 +18,10 @@ constexpr double kMinBytesPerCell = 1000;
 // one machine exceeds that machine's physical memory.
 PetscErrorCode checkGridSize(MPI_Comm comm, const GridSpec &spec);
 
+// `spec` with its `ranks` laid out across the axes other than `uncut` (one rank along it):
+// the factorization with the fewest cut faces whose blocks keep at least 3 cells along every
+// cut axis (of equal ones, that with fewer ranks along the lower axis); `spec` unchanged, for
+// PETSc to decide, when there is none or with one rank.
+GridSpec layoutAcross(GridSpec spec, int uncut, int ranks);
+
 } // namespace tsunagi::fluid
