@@ -16,7 +16,7 @@ GridSpec grid(std::array<PetscInt, 3> cells, int dim) {
 
 } // namespace
 
-TEST_CASE("The gas layout puts every rank across the vertical", "[grid]") {
+TEST_CASE("The gas layout puts every rank across the vertical", "[unit][grid]") {
   // The jet bed, 15 x 90 cells, gravity along y: 2 and 3 ranks side by side.
   CHECK(layoutAcross(grid({15, 90, 1}, 2), 1, 2).processors == std::array<PetscInt, 3>{2, 1, 0});
   CHECK(layoutAcross(grid({15, 90, 1}, 2), 1, 3).processors == std::array<PetscInt, 3>{3, 1, 0});
@@ -28,7 +28,7 @@ TEST_CASE("The gas layout puts every rank across the vertical", "[grid]") {
   CHECK(layoutAcross(grid({40, 10, 8}, 3), 2, 2).processors == std::array<PetscInt, 3>{2, 1, 1});
 }
 
-TEST_CASE("The gas layout leaves PETSc to decide when the vertical cut is too thin", "[grid]") {
+TEST_CASE("The gas layout leaves PETSc to decide when the vertical cut is too thin", "[unit][grid]") {
   // 15 cells across cannot give 6 ranks 3 cells each; one rank: nothing to lay out.
   CHECK(layoutAcross(grid({15, 90, 1}, 2), 1, 6).processors == std::array<PetscInt, 3>{0, 0, 0});
   CHECK(layoutAcross(grid({15, 90, 1}, 2), 1, 1).processors == std::array<PetscInt, 3>{0, 0, 0});
