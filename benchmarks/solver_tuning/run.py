@@ -116,8 +116,8 @@ def write(args, table):
         writer.writeheader()
         writer.writerows(table)
     lines = ["Case `%s`, %g s, %d rank(s), %d alternated pairs per choice; the default is the code's own at the "
-             "time of the run (CG + BoomerAMG, rtol 1e-8, the preconditioner set up every 10 assemblies; the rows "
-             "of 2026-12-25 against PETSc's symmetric-SOR/Jacobi smoother, the default until then)." % (
+             "time of the run (CG, rtol 1e-8, the preconditioner set up every 10 assemblies; BoomerAMG, or PETSc's "
+             "sparse Cholesky on one rank for a small grid: docs/solver-tuning.md, ksp_view of the default run)." % (
                  os.path.relpath(args.case, ROOT), args.end_time, args.ranks, args.repeats), "",
              "| choice | pressure stage / default (median, min-max) | whole run CPU / default | iterations per solve "
              "(default) | mean pressure drop vs default |", "|---|---|---|---|---|"]
