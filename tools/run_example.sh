@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The default case end to end: set-up, build, run on 2 MPI ranks, draw its pictures (tools/plot_*.py),
+# The default case end to end: set-up, build, run on 1 or 2 MPI ranks, draw its pictures (tools/plot_*.py),
 # say where the output is.
 #   tools/run_example.sh [options file] [extra tsunagi options]
 # Default: the Tsuji et al. (1993) jet bed (examples/tsuji1993_jet.opts), 1 s of it.
@@ -10,12 +10,29 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 case_file=${1:-$root/examples/tsuji1993_jet.opts}
 shift || true
 cd "$root"
+# Ranks: TSUNAGI_RANKS, or the cores idle now (1 or 2). A rank waiting for another spins, so
+# on a core another job holds two ranks cost several times the CPU of one (benchmarks/
+# README.md, "A busy core"). Idle = the share of CPU time not used over half a second.
+idle_cores() {
+  local a b
+  read -r -a a < <(grep '^cpu ' /proc/stat)
+  sleep 0.5
+  read -r -a b < <(grep '^cpu ' /proc/stat)
+  local total=0 i
+  for i in 1 2 3 4 5 6 7 8; do total=$(( total + b[i] - a[i] )); done
+  local idle=$(( b[4] - a[4] + b[5] - a[5] ))
+  echo $(( (idle * $(nproc) + total / 2) / (total > 0 ? total : 1) ))
+}
+ranks=${TSUNAGI_RANKS:-$(idle_cores)}
+(( ranks > 2 )) && ranks=2
+(( ranks < 1 )) && ranks=1
 extra=()
 if [[ $(basename "$case_file") == tsuji1993_jet.opts && $# -eq 0 ]]; then
-  # A short default run; the bed cut down the middle so both ranks carry particles.
-  extra=(-end_time 1 -fluid_processors 2,1)
+  # A short default run; on 2 ranks the bed is cut down the middle so both carry particles.
+  extra=(-end_time 1)
 fi
-mpiexec -n 2 "$root/build/app/tsunagi" -options_file "$case_file" "${extra[@]}" "$@"
+echo "tsunagi: running on $ranks MPI rank(s) (TSUNAGI_RANKS=N to choose)"
+mpiexec -n "$ranks" "$root/build/app/tsunagi" -options_file "$case_file" "${extra[@]}" "$@"
 out=$(awk '$1 == "-output_dir" {print $2}' "$case_file" | tail -1)
 case $(basename "$case_file") in
   cavity.opts)
