@@ -3,6 +3,7 @@
 
 #include "core/log_stage.h"
 #include "core/memory.h"
+#include "core/strongest_axis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -75,15 +76,12 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
     // bad -gravity is left to the DEM's reading, which names it: no layout preference then.
     PetscReal g[3] = {0, -9.81, 0};
     PetscInt n = 3;
+    PetscBool given = PETSC_FALSE;
     PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
-    const PetscErrorCode unreadable = PetscOptionsGetRealArray(nullptr, nullptr, "-gravity", g, &n, nullptr);
+    const PetscErrorCode unreadable = PetscOptionsGetRealArray(nullptr, nullptr, "-gravity", g, &n, &given);
     PetscCall(PetscPopErrorHandler());
-    if (unreadable) n = 0;
-    int vertical = -1;
-    double strongest = 0;
-    for (int a = 0; a < (int)n; ++a)
-      if (std::fabs(g[a]) > strongest) strongest = std::fabs(g[a]), vertical = a;
-    fluid_.preferUncutAxis(vertical);
+    if (!given) n = 3; // the default above, whatever PETSc left in n
+    fluid_.preferUncutAxis(unreadable ? -1 : strongestAxis(g, (int)n));
   }
   PetscCall(fluid_.setUp(comm, options));
   const fluid::MacGrid &grid = fluid_.grid();
@@ -108,10 +106,8 @@ PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   if (heat_) embedding.gas_conductivity = fluid_.thermalParameters().conductivity; // at the reference temperature
   PetscCall(dem_.setUp(comm, options, embedding));
   gravity_ = dem_.gravity();
-  vertical_ = 1;
-  double strongest = 0;
-  for (int a = 0; a < g.dim; ++a)
-    if (std::fabs(gravity_[(size_t)a]) > strongest) strongest = std::fabs(gravity_[(size_t)a]), vertical_ = a;
+  vertical_ = strongestAxis(gravity_.data(), g.dim);
+  if (vertical_ < 0) vertical_ = 1;
 
   std::string message, name;
   PetscCall(options.getChoice("-coupling_drag", "ergun_wen_yu", dragLawNames(),

@@ -1,6 +1,7 @@
 #include "dem/halo.h"
 
 #include "core/memory.h"
+#include "core/strongest_axis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,10 +50,7 @@ double cutArea(const BlockLayoutRequest &r, const std::array<int, 3> &blocks) {
 }
 
 bool bestLayout(const BlockLayoutRequest &r, int ranks, std::array<int, 3> *best) {
-  int gravity_axis = -1;
-  double g_max = 0;
-  for (int a = 0; a < r.dim; ++a)
-    if (std::fabs(r.gravity[a]) > g_max) g_max = std::fabs(r.gravity[a]), gravity_axis = a;
+  const int gravity_axis = strongestAxis(r.gravity.data(), r.dim);
   bool found = false;
   double best_area = 0;
   for (int px = 1; px <= ranks; ++px) {

@@ -107,5 +107,4 @@ GridSpec layoutAcross(GridSpec spec, int uncut, int ranks) {
   return spec;
 }
 
-
 } // namespace tsunagi::fluid
