@@ -4,23 +4,31 @@ import csv
 import math
 import os
 import subprocess
+import time
 
 import numpy as np
 
 
-def timed_run(command, folder):
-    """Runs `command` (a list; tsunagi's -output_dir and -quiet appended) with its output in
-    folder/log.txt; returns the CPU time (user + system of the run and the processes it
-    waited for, os.wait4: other work on the machine changes it far less than the wall time).
-    Raises SystemExit naming the log if the run fails."""
-    os.makedirs(folder, exist_ok=True)
-    command = list(command) + ["-output_dir", folder, "-quiet"]
-    with open(os.path.join(folder, "log.txt"), "w") as log:
+def timed(command, log_path):
+    """Runs `command` (a list) as a whole process with its output in log_path; returns its wall
+    and CPU seconds (user + system of the run and the processes it waited for, os.wait4:
+    other work on the machine changes the CPU time far less than the wall time). Raises
+    SystemExit naming the log if the run fails."""
+    with open(log_path, "w") as log:
+        start = time.monotonic()
         process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
         _, status, usage = os.wait4(process.pid, 0)
+        wall = time.monotonic() - start
     if status != 0:
-        raise SystemExit("run failed (see %s/log.txt): %s" % (folder, " ".join(command)))
-    return usage.ru_utime + usage.ru_stime
+        raise SystemExit("run failed (see %s): %s" % (log_path, " ".join(command)))
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def timed_run(command, folder):
+    """Runs tsunagi's `command` (a list; -output_dir folder and -quiet appended) with its output
+    in folder/log.txt; returns its CPU time (timed())."""
+    os.makedirs(folder, exist_ok=True)
+    return timed(list(command) + ["-output_dir", folder, "-quiet"], os.path.join(folder, "log.txt"))[1]
 
 
 def write_tables(out, stem, header, rows, notes=""):

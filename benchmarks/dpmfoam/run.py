@@ -23,13 +23,10 @@ Writes dpmfoam_CASE.md, .csv and .png to --out (default: this folder).
 import argparse
 import glob
 import json
-import math
 import os
 import shutil
 import statistics
-import subprocess
 import sys
-import time
 
 import numpy as np
 
@@ -38,7 +35,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import openfoam_case  # noqa: E402
-from benchlib import write_tables  # noqa: E402
+from benchlib import timed, write_tables  # noqa: E402
 
 # Per case: the Tsunagi scene the settled bed comes from and the options that settle it (the
 # gas off), the matched options file, the default times, and the numbers of the scene that the
@@ -60,18 +57,6 @@ CASES = {
                      probe_heights=(0.0022, 0.15))),
 }
 MONITOR_EVERY = 0.002
-
-
-def timed(command, log_path, cwd=None):
-    """Wall and CPU seconds of `command` (a list) as a whole process; its output to log_path."""
-    with open(log_path, "w") as log:
-        start = time.monotonic()
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, cwd=cwd)
-        _, status, usage = os.wait4(process.pid, 0)
-        wall = time.monotonic() - start
-    if status != 0:
-        raise SystemExit("failed (see %s): %s" % (log_path, " ".join(command)))
-    return wall, usage.ru_utime + usage.ru_stime
 
 
 def settle(args):
