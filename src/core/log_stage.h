@@ -13,4 +13,17 @@ inline PetscErrorCode logStage(const char *name, PetscLogStage *stage) {
   PetscFunctionReturn(0);
 }
 
+// The event of that name (a part of a stage's work, a line of -log_view's event table),
+// registered on first use, as the stages are.
+inline PetscErrorCode logEvent(const char *name, PetscLogEvent *event) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventGetId(name, event));
+  if (*event < 0) {
+    static PetscClassId tsunagi_class = 0;
+    if (!tsunagi_class) PetscCall(PetscClassIdRegister("Tsunagi", &tsunagi_class));
+    PetscCall(PetscLogEventRegister(name, tsunagi_class, event));
+  }
+  PetscFunctionReturn(0);
+}
+
 } // namespace tsunagi

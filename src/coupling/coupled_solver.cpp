@@ -70,6 +70,10 @@ PetscErrorCode CoupledSolver::checkDomains(OptionRegistry &options) {
 PetscErrorCode CoupledSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscFunctionBeginUser;
   PetscCall(logStage("Coupling", &log_stage_));
+  PetscCall(logEvent("CoupWeights", &events_.weights));
+  PetscCall(logEvent("CoupVoidFrac", &events_.void_fraction));
+  PetscCall(logEvent("CoupDrag", &events_.drag));
+  PetscCall(logEvent("CoupForcing", &events_.forcing));
   comm_ = comm;
   {
     // The vertical, before the DEM reads -gravity (its default too), for the gas layout. A
@@ -344,67 +348,76 @@ PetscErrorCode CoupledSolver::computeDrag() {
     PetscCall(grid.getView(grid.faceDM(d), beta_local_[d], true, &beta[d]));
     PetscCall(grid.getView(grid.faceDM(d), beta_velocity_local_[d], true, &beta_v[d]));
   }
-  particle_beta_.assign((size_t)set.local, 0.0);
-  particle_gas_density_.assign((size_t)set.local, rho);
-  face_stencils_.resize((size_t)dim * (size_t)set.local);
+  const size_t n = (size_t)set.local;
+  particle_beta_.assign(n, 0.0);
+  particle_gas_density_.assign(n, rho);
+  particle_void_fraction_.resize(n);
+  particle_slip_.resize(n);
+  face_stencils_.resize((size_t)dim * n);
   fluid::ArrayView density;
   const Vec density_local = fluid_.densityLocal();
   if (density_local) PetscCall(grid.getReadView(grid.cellDM(), density_local, true, &density));
-  if (heat_) {
-    particle_void_fraction_.assign((size_t)set.local, 1.0);
-    particle_slip_.assign((size_t)set.local, 0.0);
+  // Three passes over the particles, each short enough for the processor to overlap
+  // particles: what each sees (ε, gas density, slip), its drag law, its spread to the faces.
+  for (size_t p = 0; p < n; ++p) {
+    const double *x = &set.position[3 * p], *v = &set.velocity[3 * p];
+    double scaled[3]; // the lattices share origin and spacing
+    scaledPosition(cell_lattice_, x, scaled);
+    double void_fraction;
+    if (eps_of_cell_) {
+      int c[3];
+      cells_.cellContaining(x, c);
+      void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
+    } else {
+      InterpolationStencil centres;
+      stencilOfScaled(cell_lattice_, scaled, &centres);
+      void_fraction = interpolateAt(centres, [&](int i, int j, int k) { return eps(i, j, k); });
+    }
+    particle_void_fraction_[p] = std::max(eps_min_, void_fraction);
+    if (density_local) {
+      int c[3];
+      cells_.cellContaining(x, c);
+      particle_gas_density_[p] = density(c[0], c[1], c[2]);
+    }
+    double slip2 = 0;
+    InterpolationStencil *faces = &face_stencils_[(size_t)dim * p]; // kept for the forcing
+    for (int d = 0; d < dim; ++d) {
+      stencilOfScaled(face_lattice_[d], scaled, &faces[d]);
+      const double gas = interpolateAt(faces[d], [&](int i, int j, int k) { return u[d](i, j, k); });
+      slip2 += (gas - v[d]) * (gas - v[d]);
+    }
+    particle_slip_[p] = std::sqrt(slip2);
   }
-  relaxation_time_ = INFINITY;
+  // Model B: the particle takes the drag law's force divided by ε. A coarse particle
+  // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε, each
+  // evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
   std::visit(
       [&](const auto &law) {
-        for (PetscInt p = 0; p < set.local; ++p) {
-          const double *x = &set.position[(size_t)(3 * p)], *v = &set.velocity[(size_t)(3 * p)];
-          double void_fraction;
-          if (eps_of_cell_) {
-            int c[3];
-            cells_.cellContaining(x, c);
-            void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
-          } else {
-            void_fraction = interpolate(cell_lattice_, x, [&](int i, int j, int k) { return eps(i, j, k); });
-          }
-          void_fraction = std::max(eps_min_, void_fraction);
-          if (density_local) {
-            int c[3];
-            cells_.cellContaining(x, c);
-            particle_gas_density_[(size_t)p] = density(c[0], c[1], c[2]);
-          }
-          const double gas_density = particle_gas_density_[(size_t)p];
-          double slip2 = 0;
-          InterpolationStencil *faces = &face_stencils_[(size_t)dim * (size_t)p]; // kept for step 4
-          for (int d = 0; d < dim; ++d) {
-            faces[d] = stencilAt(face_lattice_[d], x);
-            const double gas = interpolateAt(faces[d], [&](int i, int j, int k) { return u[d](i, j, k); });
-            slip2 += (gas - v[d]) * (gas - v[d]);
-          }
-          // Model B: the particle takes the drag law's force divided by ε. A coarse particle
-          // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε,
-          // each evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
-          const double grain = dem_.coarseGrain(p);
-          const double b = grain * grain * grain *
-                           law.beta(void_fraction, 2.0 * set.radius[(size_t)p] / grain, std::sqrt(slip2), gas_density, mu) /
-                           (model_b_ ? void_fraction : 1.0);
-          particle_beta_[(size_t)p] = b;
-          if (heat_) {
-            particle_void_fraction_[(size_t)p] = void_fraction;
-            particle_slip_[(size_t)p] = std::sqrt(slip2);
-          }
-          if (b > 0) relaxation_time_ = std::min(relaxation_time_, set.mass[(size_t)p] / b);
-          // The transpose of the interpolation: what the particle takes from a face's gas,
-          // the face gives, so the exchange conserves momentum.
-          if (two_way_)
-            for (int d = 0; d < dim; ++d)
-              forEachStencilNode(faces[d], [&](int i, int j, int k, double w) {
-              beta[d](i, j, k) += w * b / cell_volume_;
-              beta_v[d](i, j, k) += w * b * v[d] / cell_volume_;
-            });
+        for (size_t p = 0; p < n; ++p) {
+          const double grain = dem_.coarseGrain((PetscInt)p), eps_p = particle_void_fraction_[p];
+          particle_beta_[p] = grain * grain * grain *
+                              law.beta(eps_p, 2.0 * set.radius[p] / grain, particle_slip_[p],
+                                       particle_gas_density_[p], mu) /
+                              (model_b_ ? eps_p : 1.0);
         }
       },
       drag_law_);
+  double relaxation_time = INFINITY;
+  for (size_t p = 0; p < n; ++p) {
+    const double b = particle_beta_[p];
+    if (b > 0) relaxation_time = std::min(relaxation_time, set.mass[p] / b);
+    // The transpose of the interpolation: what the particle takes from a face's gas, the
+    // face gives, so the exchange conserves momentum.
+    if (two_way_)
+      for (int d = 0; d < dim; ++d) {
+        const double vd = set.velocity[3 * p + (size_t)d];
+        forEachStencilNode(face_stencils_[(size_t)dim * p + (size_t)d], [&](int i, int j, int k, double w) {
+          beta[d](i, j, k) += w * b / cell_volume_;
+          beta_v[d](i, j, k) += w * b * vd / cell_volume_;
+        });
+      }
+  }
+  relaxation_time_ = relaxation_time;
   PetscCall(grid.restoreReadView(eps_local_, &eps));
   if (density_local) PetscCall(grid.restoreReadView(density_local, &density));
   for (int d = 0; d < dim; ++d) {
@@ -681,12 +694,20 @@ PetscErrorCode CoupledSolver::advance(PetscReal time, PetscReal dt) {
 
 PetscErrorCode CoupledSolver::step(PetscReal time, PetscReal dt) {
   PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(events_.weights, 0, 0, 0, 0));
   projection_.weigh(dem_.particles(), &weights_);
   weights_current_ = true;
+  PetscCall(PetscLogEventEnd(events_.weights, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(events_.void_fraction, 0, 0, 0, 0));
   if (last_dt_ > 0) PetscCall(updateVoidFraction()); // the first was made in setUp
+  PetscCall(PetscLogEventEnd(events_.void_fraction, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(events_.drag, 0, 0, 0, 0));
   PetscCall(computeDrag());
+  PetscCall(PetscLogEventEnd(events_.drag, 0, 0, 0, 0));
   PetscCall(fluid_.advance(time, dt));
+  PetscCall(PetscLogEventBegin(events_.forcing, 0, 0, 0, 0));
   PetscCall(setParticleForcing());
+  PetscCall(PetscLogEventEnd(events_.forcing, 0, 0, 0, 0));
   if (heat_) PetscCall(exchangeHeat(dt));
   if (mass_) PetscCall(exchangeMass(dt));
   PetscInt n = interval_;

@@ -242,6 +242,11 @@ private:
   double last_dt_ = 0;                // the previous gas step (0: none yet)
   PetscInt bounded_ = 0, bounded_total_ = 0;
   PetscLogStage log_stage_ = -1; // "Coupling" in -log_view
+  // Its parts, events of -log_view: the kernel weights, the void fraction, the drag (with its
+  // spread to the gas), the particles' forcing.
+  struct Events {
+    PetscLogEvent weights = -1, void_fraction = -1, drag = -1, forcing = -1;
+  } events_;
 };
 
 } // namespace tsunagi::coupling

@@ -58,11 +58,15 @@ struct InterpolationStencil {
   double frac[3] = {0, 0, 0};
 };
 
-inline InterpolationStencil stencilAt(const StaggeredLattice &l, const double x[3]) {
-  InterpolationStencil st;
-  st.dim = l.dim;
+// Written in place: this runs for every particle and face component at every gas step, and a
+// stencil returned by value was built on the stack and copied, a store the copy could not
+// forward from. `scaled` is x in cells, (x_a - origin_a)/h_a: the lattices of one grid (its
+// centres and the faces of each component) share it, so a caller that needs several computes
+// it once.
+inline void stencilOfScaled(const StaggeredLattice &l, const double scaled[3], InterpolationStencil *st) {
+  st->dim = l.dim;
   for (int a = 0; a < l.dim; ++a) {
-    const double s = (x[a] - l.origin[a]) / l.h[a] - l.offset[a];
+    const double s = scaled[a] - l.offset[a];
     int n = (int)std::floor(s);
     double t = s - n;
     if (!l.periodic[a]) {
@@ -75,9 +79,25 @@ inline InterpolationStencil stencilAt(const StaggeredLattice &l, const double x[
         if (n < lo) n = lo, t = 0.0; // a single node
       }
     }
-    st.base[a] = n;
-    st.frac[a] = t;
+    st->base[a] = n;
+    st->frac[a] = t;
   }
+}
+
+// x in cells of the lattice's grid.
+inline void scaledPosition(const StaggeredLattice &l, const double x[3], double scaled[3]) {
+  for (int a = 0; a < l.dim; ++a) scaled[a] = (x[a] - l.origin[a]) / l.h[a];
+}
+
+inline void stencilInto(const StaggeredLattice &l, const double x[3], InterpolationStencil *st) {
+  double scaled[3];
+  scaledPosition(l, x, scaled);
+  stencilOfScaled(l, scaled, st);
+}
+
+inline InterpolationStencil stencilAt(const StaggeredLattice &l, const double x[3]) {
+  InterpolationStencil st;
+  stencilInto(l, x, &st);
   return st;
 }
 
