@@ -87,6 +87,9 @@ struct AxisShares {
 struct ProjectionKernel {
   ProjectionKind kind = ProjectionKind::divided;
   double sigma = 0; // m, gaussian only
+  // Divided, with no particle wider than a cell (2 r_max <= h on every axis): a particle then
+  // touches at most two cells along an axis, and a short path without loops serves it.
+  bool at_most_two_cells = false;
 
   // Checks the kernel against the grid and the largest particle: false with a message when
   // it would reach further than max_reach cells from the cell of the centre.
@@ -105,6 +108,7 @@ struct ProjectionKernel {
     for (int a = 0; a < grid.dim; ++a) h_min = std::min(h_min, grid.h[a]);
     double reach = 0; // m, from the centre
     if (k.kind == ProjectionKind::divided) reach = r_max;
+    k.at_most_two_cells = k.kind == ProjectionKind::divided && 2 * r_max <= h_min;
     if (k.kind == ProjectionKind::gaussian) {
       if (!(sigma > 0) || !std::isfinite(sigma)) {
         if (message) *message = "gaussian projection: the width sigma must be > 0 (m)";
@@ -138,9 +142,12 @@ struct ProjectionKernel {
 
   // The same, appended to `out`.
   void append(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
-    const size_t first = out->size();
-    int centre[3];
-    grid.cellContaining(x, centre);
+    if (at_most_two_cells) {
+      appendDividedTwoCells(grid, x, r, out);
+      return;
+    }
+    int centre[3] = {0, 0, 0};
+    if (kind != ProjectionKind::divided) grid.cellContaining(x, centre);
     if (kind == ProjectionKind::pcm) {
       out->push_back({{centre[0], centre[1], centre[2]}, 1.0});
       return;
@@ -170,25 +177,82 @@ struct ProjectionKernel {
         if (axis[a].n == 0) axis[a].add(centre[a], 1.0); // sigma much below h
       }
       if (!grid.periodic[a]) {
-        // Shares that fall outside a wall go to the edge cell: the volume stays inside.
-        AxisShares inside;
-        for (int m = 0; m < axis[a].n; ++m) {
-          const int c = std::clamp(axis[a].cell[m], 0, grid.cells[a] - 1);
-          if (inside.n > 0 && inside.cell[inside.n - 1] == c) inside.share[inside.n - 1] += axis[a].share[m];
-          else inside.add(c, axis[a].share[m]);
+        // Shares that fall outside a wall go to the edge cell: the volume stays inside. (In
+        // place: the merged list is never longer than the part of the list read so far.)
+        AxisShares &shares = axis[a];
+        int kept = 0;
+        for (int m = 0; m < shares.n; ++m) {
+          const int c = std::clamp(shares.cell[m], 0, grid.cells[a] - 1);
+          if (kept > 0 && shares.cell[kept - 1] == c) {
+            shares.share[kept - 1] += shares.share[m];
+          } else {
+            shares.cell[kept] = c;
+            shares.share[kept] = shares.share[m];
+            ++kept;
+          }
         }
-        axis[a] = inside;
+        shares.n = kept;
       }
     }
+    const size_t first = out->size();
+    out->resize(first + (size_t)(axis[0].n * axis[1].n * axis[2].n));
+    CellWeight *w = out->data() + first;
     double total = 0;
     for (int mi = 0; mi < axis[0].n; ++mi)
       for (int mj = 0; mj < axis[1].n; ++mj)
-        for (int mk = 0; mk < axis[2].n; ++mk) {
-          const double w = axis[0].share[mi] * axis[1].share[mj] * axis[2].share[mk];
-          out->push_back({{axis[0].cell[mi], axis[1].cell[mj], axis[2].cell[mk]}, w});
-          total += w;
+        for (int mk = 0; mk < axis[2].n; ++mk, ++w) {
+          const double weight = axis[0].share[mi] * axis[1].share[mj] * axis[2].share[mk];
+          *w = {{axis[0].cell[mi], axis[1].cell[mj], axis[2].cell[mk]}, weight};
+          total += weight;
         }
     for (size_t m = first; m < out->size(); ++m) (*out)[m].weight /= total; // the caps sum to 1 up to rounding
+  }
+
+  // The divided kernel of a sphere no wider than a cell (2 r <= h): along each axis its cell
+  // lo (that of its lowest point) and lo + 1, split by the plane between them; at a wall both
+  // shares go to the edge cell. The same shares as the general path, up to rounding (the
+  // upper share is 1 - F here, F(b) - F(a) there). Written without data-dependent loops: the
+  // cell counts change from particle to particle, and mispredicted branches cost more than
+  // the arithmetic.
+  // Writes at most 8 entries (2D: 4) at out and returns their count.
+  int writeDividedTwoCells(const CellGrid &grid, const double x[3], double r, CellWeight *out) const {
+    int cell[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    double share[3][2] = {{1, 0}, {1, 0}, {1, 0}};
+    const double cap_scale = 1.0 / (4 * r * r * r);
+    for (int a = 0; a < grid.dim; ++a) {
+      const int lo = (int)std::floor((x[a] - r - grid.origin[a]) / grid.h[a]);
+      const double plane = grid.origin[a] + lo * grid.h[a] + grid.h[a];
+      const double s = std::min(std::max(plane - x[a], -r), r); // F is 0 and 1 beyond ±r
+      const double below = s >= r ? 1.0 : (r + s) * (r + s) * (2 * r - s) * cap_scale; // exactly 1 there
+      cell[a][0] = lo;
+      cell[a][1] = lo + 1;
+      share[a][0] = below;
+      share[a][1] = 1.0 - below;
+      if (!grid.periodic[a] && (lo < 0 || lo + 1 > grid.cells[a] - 1)) {
+        cell[a][0] = cell[a][1] = std::clamp(lo, 0, grid.cells[a] - 1);
+        share[a][0] = 1.0;
+        share[a][1] = 0.0;
+      }
+    }
+    const int nk = grid.dim == 3 ? 2 : 1;
+    CellWeight *next = out;
+    double total = 0;
+    for (int c = 0; c < nk; ++c)
+      for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+          const double weight = share[0][a] * share[1][b] * share[2][c];
+          *next = {{cell[0][a], cell[1][b], cell[2][c]}, weight};
+          next += weight > 0; // an entry of no weight is overwritten by the next
+          total += weight;
+        }
+    const double scale = 1.0 / total; // 1 up to rounding
+    for (CellWeight *m = out; m != next; ++m) m->weight *= scale;
+    return (int)(next - out);
+  }
+  void appendDividedTwoCells(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
+    const size_t first = out->size();
+    out->resize(first + 8);
+    out->resize(first + (size_t)writeDividedTwoCells(grid, x, r, out->data() + first));
   }
 
   // F(s): the fraction of a sphere of radius r below a plane at signed distance s from its
@@ -211,6 +275,13 @@ struct ParticleWeights {
     offset.resize(n + 1);
     entries.clear();
     offset[0] = 0;
+    if (kernel.at_most_two_cells) { // written in place, without a size check per entry
+      entries.resize(8 * n);
+      for (size_t p = 0; p < n; ++p)
+        offset[p + 1] = offset[p] + kernel.writeDividedTwoCells(grid, &x[3 * p], r[p], &entries[(size_t)offset[p]]);
+      entries.resize((size_t)offset[n]);
+      return;
+    }
     for (size_t p = 0; p < n; ++p) {
       kernel.append(grid, &x[3 * p], r[p], &entries);
       offset[p + 1] = (int)entries.size();

@@ -160,3 +160,48 @@ TEST_CASE("ParticleWeights holds each particle's kernel weights, in order", "[un
     }
   }
 }
+
+TEST_CASE("Divided kernel: the two-cell path gives the general path's weights", "[unit][projection]") {
+  // A particle no wider than a cell takes the short path; it must split the sphere as the
+  // general one does (cells and shares, to round-off), in 2D and 3D, at walls and across
+  // periodic faces.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int dim : {2, 3}) {
+    CellGrid g = grid3(true);
+    g.dim = dim;
+    if (dim == 2) g.cells[2] = 1;
+    ProjectionKernel fast = kernel("divided", 0, g, 0.005);
+    REQUIRE(fast.at_most_two_cells);
+    ProjectionKernel general = fast;
+    general.at_most_two_cells = false;
+    CHECK_FALSE(kernel("divided", 0, g, 0.0051).at_most_two_cells); // wider than half a cell
+    std::vector<CellWeight> a, b;
+    for (int n = 0; n < 2000; ++n) {
+      // Anywhere in the box and a little beyond its walls and periodic faces.
+      const double x[3] = {-0.004 + u(rng) * 0.108, -0.004 + u(rng) * 0.088, dim == 3 ? -0.004 + u(rng) * 0.068 : 0.005};
+      const double r = 0.0005 + 0.0045 * u(rng);
+      fast.weights(g, x, r, &a);
+      general.weights(g, x, r, &b);
+      // The two compute a plane's position by different sums (an ulp of 0.1 m apart), and a
+      // share changes by 3/(4 r) per metre of it: round-off, amplified by 1/r.
+      const double tolerance = 1e-14 + 8 * 2.2e-16 * 0.1 * 3 / (4 * r);
+      // The general path keeps a share that rounds to a tiny positive value where the short
+      // one gives exactly zero (and so leaves the cell out): compare the cells of weight.
+      auto key = [](const CellWeight &c) { return std::array<int, 3>{c.cell[0], c.cell[1], c.cell[2]}; };
+      for (const CellWeight &c : b) {
+        double other = 0;
+        for (const CellWeight &d : a)
+          if (key(d) == key(c)) other += d.weight;
+        INFO("dim " << dim << " x " << x[0] << " " << x[1] << " " << x[2] << " r " << r << " cell " << c.cell[0]
+                    << " " << c.cell[1] << " " << c.cell[2] << " general " << c.weight << " two-cell " << other);
+        CHECK(std::fabs(other - c.weight) <= tolerance);
+      }
+      for (const CellWeight &d : a) {
+        bool found = false;
+        for (const CellWeight &c : b) found = found || key(c) == key(d);
+        CHECK(found);
+      }
+    }
+  }
+}
