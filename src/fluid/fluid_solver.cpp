@@ -580,16 +580,14 @@ PetscErrorCode FluidSolver::updateViscosityExcess(double nu) {
 
 PetscErrorCode FluidSolver::setVoidFraction(Vec eps, Vec eps_rate, VoidFractionChange change) {
   PetscFunctionBeginUser;
-  PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps, "setVoidFraction: eps", "grid().cellDM()"));
-  PetscInt where_min, where_max;
-  PetscReal lowest, highest;
-  PetscCall(VecMin(eps, &where_min, &lowest));
-  PetscCall(VecMax(eps, &where_max, &highest));
-  PetscCheck(lowest > 0 && highest <= 1, comm_, PETSC_ERR_USER_INPUT,
+  MacGrid::FieldRange eps_range;
+  PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps, "setVoidFraction: eps", "grid().cellDM()", &eps_range));
+  PetscCheck(eps_range.lowest > 0 && eps_range.highest <= 1, comm_, PETSC_ERR_USER_INPUT,
              "setVoidFraction: the void fraction must lie in (0, 1] but is %g at cell %d and %g at "
              "cell %d; bound it from below where particles pack (the solid projection's lower "
              "bound)",
-             (double)lowest, (int)where_min, (double)highest, (int)where_max);
+             (double)eps_range.lowest, (int)eps_range.where_lowest, (double)eps_range.highest,
+             (int)eps_range.where_highest);
   if (eps_rate)
     PetscCall(grid_.checkGlobalField(grid_.cellDM(), eps_rate, "setVoidFraction: eps_rate",
                                      "grid().cellDM()"));
@@ -686,7 +684,7 @@ PetscErrorCode FluidSolver::dragVelocity(Vec out[3]) const {
   for (int d = 0; d < grid_.dim(); ++d) {
     const std::string name = "dragVelocity: out[" + std::to_string(d) + "]";
     const std::string dm_name = "grid().faceDM(" + std::to_string(d) + ")";
-    PetscCall(grid_.checkGlobalField(grid_.faceDM(d), out[d], name.c_str(), dm_name.c_str()));
+    PetscCall(grid_.checkGlobalLayout(grid_.faceDM(d), out[d], name.c_str(), dm_name.c_str()));
     PetscCall(VecCopy(drag_velocity_[d], out[d]));
   }
   PetscFunctionReturn(0);

@@ -157,31 +157,60 @@ PetscErrorCode MacGrid::restoreReadView(Vec vec, ArrayView *view) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what,
-                                         const char *dm_name) const {
+PetscErrorCode MacGrid::checkGlobalLayout(DM dm, Vec vec, const char *what, const char *dm_name) const {
   PetscFunctionBeginUser;
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);
   PetscCheck(vec, comm, PETSC_ERR_ARG_NULL, "%s is null: pass a global vector of %s", what,
              dm_name);
   Vec reference;
-  PetscInt n, n_ref, size, size_ref;
+  PetscLayout layout, layout_ref;
+  PetscBool same;
   PetscCall(DMGetGlobalVector(dm, &reference));
-  PetscCall(VecGetLocalSize(reference, &n_ref));
+  PetscCall(VecGetLayout(reference, &layout_ref));
+  PetscCall(VecGetLayout(vec, &layout));
+  // Every rank holds every rank's range: the comparison needs no communication.
+  PetscCall(PetscLayoutCompare(layout, layout_ref, &same));
+  PetscInt size, size_ref;
   PetscCall(VecGetSize(reference, &size_ref));
   PetscCall(DMRestoreGlobalVector(dm, &reference));
-  PetscCall(VecGetLocalSize(vec, &n));
   PetscCall(VecGetSize(vec, &size));
-  // Equal global sizes can still be split differently between the ranks.
-  PetscInt mismatch = n != n_ref, any;
-  PetscCallMPI(MPI_Allreduce(&mismatch, &any, 1, MPIU_INT, MPI_MAX, comm));
-  PetscCheck(size == size_ref && !any, comm, PETSC_ERR_ARG_SIZ,
+  PetscCheck(same, comm, PETSC_ERR_ARG_SIZ,
              "%s has %d entries, not the layout of %s (%d entries): create it with "
              "DMCreateGlobalVector(%s)",
              what, (int)size, dm_name, (int)size_ref, dm_name);
-  PetscReal norm;
-  PetscCall(VecNorm(vec, NORM_1, &norm)); // a sum keeps NaN and Inf
-  PetscCheck(std::isfinite(norm), comm, PETSC_ERR_FP,
-             "%s holds a value that is not finite (NaN or Inf)", what);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode MacGrid::checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name,
+                                         FieldRange *range) const {
+  PetscFunctionBeginUser;
+  PetscCall(checkGlobalLayout(dm, vec, what, dm_name));
+  PetscInt n, first;
+  const PetscScalar *x;
+  PetscCall(VecGetLocalSize(vec, &n));
+  PetscCall(VecGetOwnershipRange(vec, &first, nullptr));
+  PetscCall(VecGetArrayRead(vec, &x));
+  // MINLOC over (value, index) pairs: the lowest, minus the highest, and minus one where an
+  // entry is not finite.
+  struct {
+    double value;
+    int index;
+  } local[3] = {{INFINITY, -1}, {INFINITY, -1}, {0.0, -1}}, all[3];
+  for (PetscInt i = 0; i < n; ++i) {
+    const double v = x[i];
+    if (!std::isfinite(v)) {
+      if (local[2].index < 0) local[2] = {-1.0, (int)(first + i)};
+      continue;
+    }
+    if (v < local[0].value) local[0] = {v, (int)(first + i)};
+    if (-v < local[1].value) local[1] = {-v, (int)(first + i)};
+  }
+  PetscCall(VecRestoreArrayRead(vec, &x));
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
+  PetscCallMPI(MPI_Allreduce(local, all, 3, MPI_DOUBLE_INT, MPI_MINLOC, comm));
+  PetscCheck(all[2].value == 0.0, comm, PETSC_ERR_FP,
+             "%s holds a value that is not finite (NaN or Inf) at entry %d", what, all[2].index);
+  if (range) *range = {all[0].value, -all[1].value, all[0].index, all[1].index};
   PetscFunctionReturn(0);
 }
 

@@ -101,8 +101,17 @@ public:
   PetscErrorCode restoreReadView(Vec vec, ArrayView *view) const;
   // Refuses a vector that is not a global vector of `dm` (same entries on every rank) or that
   // holds a NaN or an infinity; `what` names it and `dm_name` the DM to create it from, for
-  // the message (e.g. "eps", "grid().cellDM()"). Collective.
-  PetscErrorCode checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name) const;
+  // the message (e.g. "eps", "grid().cellDM()"). With `range`, also its smallest and largest
+  // entries and where they are (global indices), from the same single reduction: these checks
+  // run on every gas step, and each reduction waits for the slowest rank. Collective.
+  struct FieldRange {
+    PetscReal lowest = 0, highest = 0;
+    PetscInt where_lowest = -1, where_highest = -1;
+  };
+  PetscErrorCode checkGlobalField(DM dm, Vec vec, const char *what, const char *dm_name,
+                                  FieldRange *range = nullptr) const;
+  // The layout part alone (no reduction): for a vector about to be overwritten.
+  PetscErrorCode checkGlobalLayout(DM dm, Vec vec, const char *what, const char *dm_name) const;
 
 private:
   GridSpec spec_;

@@ -53,15 +53,13 @@ PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implici
     const std::string dm_name = "grid().faceDM(" + std::to_string(d) + ")";
     const std::string b_name = "setParticleDrag: beta[" + std::to_string(d) + "]";
     const std::string bv_name = "setParticleDrag: beta_velocity[" + std::to_string(d) + "]";
-    PetscCall(grid.checkGlobalField(grid.faceDM(d), beta[d], b_name.c_str(), dm_name.c_str()));
+    MacGrid::FieldRange beta_range;
+    PetscCall(grid.checkGlobalField(grid.faceDM(d), beta[d], b_name.c_str(), dm_name.c_str(), &beta_range));
     PetscCall(
         grid.checkGlobalField(grid.faceDM(d), beta_velocity[d], bv_name.c_str(), dm_name.c_str()));
-    PetscInt where;
-    PetscReal lowest;
-    PetscCall(VecMin(beta[d], &where, &lowest));
-    PetscCheck(lowest >= 0, comm, PETSC_ERR_USER_INPUT,
+    PetscCheck(beta_range.lowest >= 0, comm, PETSC_ERR_USER_INPUT,
                "setParticleDrag: beta[%d] is %g kg/m^3/s at entry %d; a drag coefficient is >= 0",
-               d, (double)lowest, (int)where);
+               d, (double)beta_range.lowest, (int)beta_range.where_lowest);
   }
   bool fixes_normal[6];
   for (int s = 0; s < 6; ++s)
