@@ -369,9 +369,11 @@ PetscErrorCode CoupledSolver::computeDrag() {
       cells_.cellContaining(x, c);
       void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
     } else {
-      InterpolationStencil centres;
-      stencilOfScaled(cell_lattice_, scaled, &centres);
-      void_fraction = interpolateAt(centres, [&](int i, int j, int k) { return eps(i, j, k); });
+      InterpolationStencil st;
+      stencilOfScaled(cell_lattice_, scaled, &st);
+      void_fraction = 0;
+      forEachStencilOffset(st, eps.offset(st.base[0], st.base[1], st.base[2]), eps.stride(1), eps.stride(2),
+                           [&](long at, double w) { void_fraction += w * eps.data[at]; });
     }
     particle_void_fraction_[p] = std::max(eps_min_, void_fraction);
     if (density_local) {
@@ -383,7 +385,10 @@ PetscErrorCode CoupledSolver::computeDrag() {
     InterpolationStencil *faces = &face_stencils_[(size_t)dim * p]; // kept for the forcing
     for (int d = 0; d < dim; ++d) {
       stencilOfScaled(face_lattice_[d], scaled, &faces[d]);
-      const double gas = interpolateAt(faces[d], [&](int i, int j, int k) { return u[d](i, j, k); });
+      const InterpolationStencil &st = faces[d];
+      double gas = 0;
+      forEachStencilOffset(st, u[d].offset(st.base[0], st.base[1], st.base[2]), u[d].stride(1), u[d].stride(2),
+                           [&](long at, double w) { gas += w * u[d].data[at]; });
       slip2 += (gas - v[d]) * (gas - v[d]);
     }
     particle_slip_[p] = std::sqrt(slip2);
@@ -411,10 +416,13 @@ PetscErrorCode CoupledSolver::computeDrag() {
     if (two_way_)
       for (int d = 0; d < dim; ++d) {
         const double vd = set.velocity[3 * p + (size_t)d];
-        forEachStencilNode(face_stencils_[(size_t)dim * p + (size_t)d], [&](int i, int j, int k, double w) {
-          beta[d](i, j, k) += w * b / cell_volume_;
-          beta_v[d](i, j, k) += w * b * vd / cell_volume_;
-        });
+        // beta and beta_v share the faces' layout, and so the offsets.
+        const InterpolationStencil &st = face_stencils_[(size_t)dim * p + (size_t)d];
+        forEachStencilOffset(st, beta[d].offset(st.base[0], st.base[1], st.base[2]), beta[d].stride(1),
+                             beta[d].stride(2), [&](long at, double w) {
+                               beta[d].data[at] += w * b / cell_volume_;
+                               beta_v[d].data[at] += w * b * vd / cell_volume_;
+                             });
       }
   }
   relaxation_time_ = relaxation_time;
@@ -473,8 +481,10 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
         for (int d = 0; d < dim; ++d) grad[d] += w.weight * cell_gradient_[d][(size_t)at];
       }
     for (int d = 0; d < dim; ++d) {
-      const double gas = interpolateAt(face_stencils_[(size_t)dim * P + (size_t)d],
-                                       [&](int i, int j, int k) { return ubar[d](i, j, k); });
+      const InterpolationStencil &st = face_stencils_[(size_t)dim * P + (size_t)d];
+      double gas = 0;
+      forEachStencilOffset(st, ubar[d].offset(st.base[0], st.base[1], st.base[2]), ubar[d].stride(1),
+                           ubar[d].stride(2), [&](long at, double w) { gas += w * ubar[d].data[at]; });
       e[dem::kExternalF + d] = -volume * grad[d] - particle_gas_density_[P] * volume * gravity_[(size_t)d];
       if (particles_implicit_) e[dem::kExternalU + d] = gas;
       else e[dem::kExternalF + d] += b * (gas - v[d]);

@@ -125,6 +125,30 @@ template <class F> inline void forEachStencilNode(const InterpolationStencil &st
   }
 }
 
+// The same with the nodes as flat offsets into an array of strides 1, stride_y, stride_z
+// along x, y, z, `base` the offset of the stencil's lowest node (its base): for the hot
+// loops, which would otherwise recompute the index of every node from (i, j, k). The nodes
+// come in the same order as above.
+template <class F>
+inline void forEachStencilOffset(const InterpolationStencil &st, long base, long stride_y, long stride_z, F &&f) {
+  const double wx[2] = {1.0 - st.frac[0], st.frac[0]}, wy[2] = {1.0 - st.frac[1], st.frac[1]};
+  if (st.dim == 3) {
+    const double wz[2] = {1.0 - st.frac[2], st.frac[2]};
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+          const double w = wx[a] * wy[b] * wz[c];
+          if (w != 0.0) f(base + a + b * stride_y + c * stride_z, w);
+        }
+  } else {
+    for (int b = 0; b < 2; ++b)
+      for (int a = 0; a < 2; ++a) {
+        const double w = wx[a] * wy[b];
+        if (w != 0.0) f(base + a + b * stride_y, w);
+      }
+  }
+}
+
 // The same for the nodes around x.
 template <class F> inline void forEachInterpolationNode(const StaggeredLattice &l, const double x[3], F &&f) {
   forEachStencilNode(stencilAt(l, x), f);
