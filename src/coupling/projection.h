@@ -218,12 +218,14 @@ struct ProjectionKernel {
   int writeDividedTwoCells(const CellGrid &grid, const double x[3], double r, CellWeight *out) const {
     int cell[3][2] = {{0, 0}, {0, 0}, {0, 0}};
     double share[3][2] = {{1, 0}, {1, 0}, {1, 0}};
-    const double cap_scale = 1.0 / (4 * r * r * r);
+    const double cap_denominator = 4 * r * r * r;
     for (int a = 0; a < grid.dim; ++a) {
       const int lo = (int)std::floor((x[a] - r - grid.origin[a]) / grid.h[a]);
       const double plane = grid.origin[a] + lo * grid.h[a] + grid.h[a];
       const double s = std::min(std::max(plane - x[a], -r), r); // F is 0 and 1 beyond ±r
-      const double below = s >= r ? 1.0 : (r + s) * (r + s) * (2 * r - s) * cap_scale; // exactly 1 there
+      // At s = r numerator and denominator round alike: exactly 1 (with a reciprocal it would
+      // need a test, a branch that mispredicts for most particles).
+      const double below = (r + s) * (r + s) * (2 * r - s) / cap_denominator;
       cell[a][0] = lo;
       cell[a][1] = lo + 1;
       share[a][0] = below;
