@@ -1,4 +1,5 @@
 #include "coupling/coupled_solver.h"
+#include "coupling/particle_gas.h"
 #include "dem/bed_height.h"
 
 #include "core/log_stage.h"
@@ -359,40 +360,22 @@ PetscErrorCode CoupledSolver::computeDrag() {
   if (density_local) PetscCall(grid.getReadView(grid.cellDM(), density_local, true, &density));
   // Three passes over the particles, each short enough for the processor to overlap
   // particles: what each sees (ε, gas density, slip), its drag law, its spread to the faces.
-  for (size_t p = 0; p < n; ++p) {
-    const double *x = &set.position[3 * p], *v = &set.velocity[3 * p];
-    double scaled[3]; // the lattices share origin and spacing
-    scaledPosition(cell_lattice_, x, scaled);
-    double void_fraction;
-    if (eps_of_cell_) {
-      int c[3];
-      cells_.cellContaining(x, c);
-      void_fraction = eps(c[0], c[1], c[2]); // periodic indices beyond the box are ghosts
-    } else {
-      InterpolationStencil st;
-      stencilOfScaled(cell_lattice_, scaled, &st);
-      void_fraction = 0;
-      forEachStencilOffset(st, eps.offset(st.base[0], st.base[1], st.base[2]), eps.stride(1), eps.stride(2),
-                           [&](long at, double w) { void_fraction += w * eps.data[at]; });
-    }
-    particle_void_fraction_[p] = std::max(eps_min_, void_fraction);
-    if (density_local) {
-      int c[3];
-      cells_.cellContaining(x, c);
-      particle_gas_density_[p] = density(c[0], c[1], c[2]);
-    }
-    double slip2 = 0;
-    InterpolationStencil *faces = &face_stencils_[(size_t)dim * p]; // kept for the forcing
-    for (int d = 0; d < dim; ++d) {
-      stencilOfScaled(face_lattice_[d], scaled, &faces[d]);
-      const InterpolationStencil &st = faces[d];
-      double gas = 0;
-      forEachStencilOffset(st, u[d].offset(st.base[0], st.base[1], st.base[2]), u[d].stride(1), u[d].stride(2),
-                           [&](long at, double w) { gas += w * u[d].data[at]; });
-      slip2 += (gas - v[d]) * (gas - v[d]);
-    }
-    particle_slip_[p] = std::sqrt(slip2);
-  }
+  GasSample gas;
+  gas.cells = &cell_lattice_;
+  gas.faces = face_lattice_;
+  gas.cell_grid = &cells_;
+  gas.eps = eps;
+  if (density_local) gas.density = density;
+  gas.velocity = u;
+  gas.eps_of_cell = eps_of_cell_;
+  gas.eps_min = eps_min_;
+  const double *x = set.position.data(), *v = set.velocity.data();
+  if (dim == 3)
+    sampleGas<3>(gas, n, x, v, particle_void_fraction_.data(), particle_gas_density_.data(), particle_slip_.data(),
+                 face_stencils_.data());
+  else
+    sampleGas<2>(gas, n, x, v, particle_void_fraction_.data(), particle_gas_density_.data(), particle_slip_.data(),
+                 face_stencils_.data());
   // Model B: the particle takes the drag law's force divided by ε. A coarse particle
   // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε, each
   // evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
@@ -408,22 +391,11 @@ PetscErrorCode CoupledSolver::computeDrag() {
       },
       drag_law_);
   double relaxation_time = INFINITY;
-  for (size_t p = 0; p < n; ++p) {
-    const double b = particle_beta_[p];
-    if (b > 0) relaxation_time = std::min(relaxation_time, set.mass[p] / b);
-    // The transpose of the interpolation: what the particle takes from a face's gas, the
-    // face gives, so the exchange conserves momentum.
-    if (two_way_)
-      for (int d = 0; d < dim; ++d) {
-        const double vd = set.velocity[3 * p + (size_t)d];
-        // beta and beta_v share the faces' layout, and so the offsets.
-        const InterpolationStencil &st = face_stencils_[(size_t)dim * p + (size_t)d];
-        forEachStencilOffset(st, beta[d].offset(st.base[0], st.base[1], st.base[2]), beta[d].stride(1),
-                             beta[d].stride(2), [&](long at, double w) {
-                               beta[d].data[at] += w * b / cell_volume_;
-                               beta_v[d].data[at] += w * b * vd / cell_volume_;
-                             });
-      }
+  for (size_t p = 0; p < n; ++p)
+    if (particle_beta_[p] > 0) relaxation_time = std::min(relaxation_time, set.mass[p] / particle_beta_[p]);
+  if (two_way_) {
+    if (dim == 3) spreadDrag<3>(n, v, particle_beta_.data(), face_stencils_.data(), cell_volume_, beta, beta_v);
+    else spreadDrag<2>(n, v, particle_beta_.data(), face_stencils_.data(), cell_volume_, beta, beta_v);
   }
   relaxation_time_ = relaxation_time;
   PetscCall(grid.restoreReadView(eps_local_, &eps));
@@ -524,10 +496,19 @@ void CoupledSolver::cellPressureGradients(const fluid::ArrayView &p) {
       *gradient = (p.data[at + (c - c_at) * stride] - p.data[at + (c - 1 - c_at) * stride]) / h;
       return true;
     };
+    // Cells whose two faces along d are inside the view and not clamped: the plain formula.
+    const PetscInt interior_lo = std::max(first + 1, g.periodic[(size_t)d] ? first + 1 : (PetscInt)1),
+                   interior_hi = std::min(end - 2, g.periodic[(size_t)d] ? end - 2 : n - 2);
     for (PetscInt k = p.start[2]; k < p.start[2] + p.size[2]; ++k)
       for (PetscInt j = p.start[1]; j < p.start[1] + p.size[1]; ++j)
         for (PetscInt i = p.start[0]; i < p.start[0] + p.size[0]; ++i) {
           const PetscInt at = p.offset(i, j, k), c = d == 0 ? i : d == 1 ? j : k;
+          if (c >= interior_lo && c <= interior_hi && n >= 2) {
+            const double below = (p.data[at] - p.data[at - stride]) / h,
+                         above = (p.data[at + stride] - p.data[at]) / h;
+            cell_gradient_[d][(size_t)at] = 0.5 * (below + above);
+            continue;
+          }
           double below = 0, above = 0;
           const bool has_below = faceGradient(c, c, at, &below), has_above = faceGradient(c + 1, c, at, &above);
           // The outermost ghost layer has one face: a particle that drifted out of its block

@@ -129,10 +129,10 @@ template <class F> inline void forEachStencilNode(const InterpolationStencil &st
 // along x, y, z, `base` the offset of the stencil's lowest node (its base): for the hot
 // loops, which would otherwise recompute the index of every node from (i, j, k). The nodes
 // come in the same order as above.
-template <class F>
-inline void forEachStencilOffset(const InterpolationStencil &st, long base, long stride_y, long stride_z, F &&f) {
+template <int Dim, class F>
+inline void forEachStencilOffsetOf(const InterpolationStencil &st, long base, long stride_y, long stride_z, F &&f) {
   const double wx[2] = {1.0 - st.frac[0], st.frac[0]}, wy[2] = {1.0 - st.frac[1], st.frac[1]};
-  if (st.dim == 3) {
+  if constexpr (Dim == 3) {
     const double wz[2] = {1.0 - st.frac[2], st.frac[2]};
     for (int c = 0; c < 2; ++c)
       for (int b = 0; b < 2; ++b)
@@ -147,6 +147,11 @@ inline void forEachStencilOffset(const InterpolationStencil &st, long base, long
         if (w != 0.0) f(base + a + b * stride_y, w);
       }
   }
+}
+template <class F>
+inline void forEachStencilOffset(const InterpolationStencil &st, long base, long stride_y, long stride_z, F &&f) {
+  if (st.dim == 3) forEachStencilOffsetOf<3>(st, base, stride_y, stride_z, f);
+  else forEachStencilOffsetOf<2>(st, base, stride_y, stride_z, f);
 }
 
 // The same for the nodes around x.
