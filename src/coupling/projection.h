@@ -267,23 +267,25 @@ struct ProjectionKernel {
 };
 
 // The kernel weights of n particles at their positions: particle p's are
-// entries[offset[p]] .. entries[offset[p + 1] - 1]. Computed once, they serve every
-// projection and gather while the particles stay where they are (a gas step's).
+// entries[offset[p]] .. entries[offset[p + 1] - 1] (entries may be longer than offset[n]:
+// room kept from earlier steps). Computed once, they serve every projection and gather
+// while the particles stay where they are (a gas step's).
 struct ParticleWeights {
   std::vector<int> offset;
   std::vector<CellWeight> entries;
   size_t particles() const { return offset.empty() ? 0 : offset.size() - 1; }
   void compute(const ProjectionKernel &kernel, const CellGrid &grid, size_t n, const double *x, const double *r) {
     offset.resize(n + 1);
-    entries.clear();
     offset[0] = 0;
     if (kernel.at_most_two_cells) { // written in place, without a size check per entry
-      entries.resize(8 * n);
+      // Room for the most a particle can touch; never shrunk, since growing it again would
+      // zero it (a fifth of this pass), so entries may run past offset[n].
+      if (entries.size() < 8 * n) entries.resize(8 * n);
       for (size_t p = 0; p < n; ++p)
         offset[p + 1] = offset[p] + kernel.writeDividedTwoCells(grid, &x[3 * p], r[p], &entries[(size_t)offset[p]]);
-      entries.resize((size_t)offset[n]);
       return;
     }
+    entries.clear();
     for (size_t p = 0; p < n; ++p) {
       kernel.append(grid, &x[3 * p], r[p], &entries);
       offset[p + 1] = (int)entries.size();

@@ -40,26 +40,27 @@ void SolidProjection::weigh(const dem::ParticleSet &particles, ParticleWeights *
   weights->compute(kernel_, cells_, (size_t)particles.local, particles.position.data(), particles.radius.data());
 }
 
-PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
-                                        const std::function<double(PetscInt)> &quantity, Vec out,
-                                        const ParticleWeights *weights) {
+static double sphereVolume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+
+// project() for any quantity: a lambda inlined (projectVolume at every gas step) or a
+// std::function.
+template <class Quantity>
+static PetscErrorCode projectWith(const fluid::MacGrid &grid, Vec local, const dem::ParticleSet &particles,
+                                  Quantity &&quantity, Vec out, const ParticleWeights &weights) {
   fluid::ArrayView view;
   PetscFunctionBeginUser;
-  if (!weights) {
-    weigh(particles, &weights_);
-    weights = &weights_;
-  }
-  PetscCheck(weights->particles() == (size_t)particles.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+  PetscCheck(weights.particles() == (size_t)particles.local, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "SolidProjection: the weights are of other particles");
-  PetscCall(VecSet(local_, 0.0));
-  PetscCall(grid_->getView(grid_->cellDM(), local_, true, &view));
+  PetscCall(VecSet(local, 0.0));
+  PetscCall(grid.getView(grid.cellDM(), local, true, &view));
   PetscInt outside = -1;
   for (PetscInt p = 0; p < particles.local && outside < 0; ++p) {
     const double q = quantity(p);
-    for (int m = weights->offset[(size_t)p]; m < weights->offset[(size_t)p + 1]; ++m) {
-      const CellWeight &w = weights->entries[(size_t)m];
+    for (int m = weights.offset[(size_t)p]; m < weights.offset[(size_t)p + 1]; ++m) {
+      const CellWeight &w = weights.entries[(size_t)m];
+      // Inside the ghosted view along every axis (one unsigned comparison each).
       bool in = true;
-      for (int a = 0; a < 3; ++a) in = in && w.cell[a] >= view.start[a] && w.cell[a] < view.start[a] + view.size[a];
+      for (int a = 0; a < 3; ++a) in &= (unsigned long)(w.cell[a] - view.start[a]) < (unsigned long)view.size[a];
       if (!in) {
         outside = p;
         break;
@@ -67,7 +68,7 @@ PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
       view(w.cell[0], w.cell[1], w.cell[2]) += w.weight * q;
     }
   }
-  PetscCall(grid_->restoreView(local_, &view));
+  PetscCall(grid.restoreView(local, &view));
   PetscInt any = outside;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)out)));
   PetscCheck(any < 0, PetscObjectComm((PetscObject)out), PETSC_ERR_ARG_OUTOFRANGE,
@@ -75,16 +76,31 @@ PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
              "from its block between migrations, or a kernel wider than the stencil): use larger gas cells, "
              "a smaller -dem_skin or the pcm kernel");
   PetscCall(VecSet(out, 0.0));
-  PetscCall(DMLocalToGlobal(grid_->cellDM(), local_, ADD_VALUES, out));
+  PetscCall(DMLocalToGlobal(grid.cellDM(), local, ADD_VALUES, out));
   PetscFunctionReturn(0);
 }
 
-static double sphereVolume(double r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+PetscErrorCode SolidProjection::project(const dem::ParticleSet &particles,
+                                        const std::function<double(PetscInt)> &quantity, Vec out,
+                                        const ParticleWeights *weights) {
+  PetscFunctionBeginUser;
+  if (!weights) {
+    weigh(particles, &weights_);
+    weights = &weights_;
+  }
+  PetscCall(projectWith(*grid_, local_, particles, quantity, out, *weights));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode SolidProjection::projectVolume(const dem::ParticleSet &particles, Vec solid,
                                               const ParticleWeights *weights) {
   PetscFunctionBeginUser;
-  PetscCall(project(particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]); }, solid, weights));
+  if (!weights) {
+    weigh(particles, &weights_);
+    weights = &weights_;
+  }
+  PetscCall(projectWith(*grid_, local_, particles, [&](PetscInt p) { return sphereVolume(particles.radius[p]); },
+                        solid, *weights));
   PetscFunctionReturn(0);
 }
 

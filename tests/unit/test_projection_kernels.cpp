@@ -147,7 +147,7 @@ TEST_CASE("ParticleWeights holds each particle's kernel weights, in order", "[un
     ParticleWeights all;
     all.compute(k, g, n, x.data(), r.data());
     REQUIRE(all.particles() == n);
-    REQUIRE((size_t)all.offset[n] == all.entries.size());
+    REQUIRE((size_t)all.offset[n] <= all.entries.size()); // room may be kept past the end
     std::vector<CellWeight> one;
     for (size_t p = 0; p < n; ++p) {
       k.weights(g, &x[3 * p], r[p], &one);
