@@ -32,13 +32,6 @@ double SuperbeeLimiter::operator()(double s_up, double s_down) const {
   return sign * std::fmax(std::fmin(2.0 * a, b), std::fmin(a, 2.0 * b));
 }
 
-bool isFixedFace(const MacGrid &grid, const bool fixes_normal[6], int d,
-                 const std::array<PetscInt, 3> &p) {
-  if (grid.spec().periodic[d]) return false;
-  return (p[d] == 0 && fixes_normal[2 * d]) ||
-         (p[d] == grid.spec().cells[d] && fixes_normal[2 * d + 1]);
-}
-
 namespace {
 
 // Value at the face between q_m1 and q_p1 (in the advection direction), upwinded by u_adv.

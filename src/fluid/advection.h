@@ -124,6 +124,10 @@ void subtractPressureGradient(const MacGrid &grid, const bool fixes_normal[6], i
                               const ArrayView *divide_by = nullptr, const ArrayView *face_scale = nullptr);
 
 // Faces of component d whose value is fixed by a boundary condition (never updated).
-bool isFixedFace(const MacGrid &grid, const bool fixes_normal[6], int d, const std::array<PetscInt, 3> &p);
+// Inline: it is asked of every face in several loops of every step.
+inline bool isFixedFace(const MacGrid &grid, const bool fixes_normal[6], int d, const std::array<PetscInt, 3> &p) {
+  if (grid.spec().periodic[d]) return false;
+  return (p[d] == 0 && fixes_normal[2 * d]) || (p[d] == grid.spec().cells[d] && fixes_normal[2 * d + 1]);
+}
 
 } // namespace tsunagi::fluid
