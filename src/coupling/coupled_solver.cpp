@@ -447,11 +447,11 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
     for (int c = 0; c < 3; ++c) e[dem::kExternalF + c] = e[dem::kExternalU + c] = 0.0;
     double grad[3] = {0, 0, 0};
     if (weights)
-      for (int m = weights->offset[P]; m < weights->offset[P + 1]; ++m) {
-        const CellWeight &w = weights->entries[(size_t)m];
-        const PetscInt at = p.offset(w.cell[0], w.cell[1], w.cell[2]);
-        for (int d = 0; d < dim; ++d) grad[d] += w.weight * cell_gradient_[d][(size_t)at];
-      }
+      weights->forEachCellOffset(
+          P, [&](int i, int j, int k) { return (long)p.offset(i, j, k); }, p.stride(1), p.stride(2),
+          [&](long at, double w) {
+            for (int d = 0; d < dim; ++d) grad[d] += w * cell_gradient_[d][(size_t)at];
+          });
     for (int d = 0; d < dim; ++d) {
       const InterpolationStencil &st = face_stencils_[(size_t)dim * P + (size_t)d];
       double gas = 0;
@@ -552,10 +552,7 @@ PetscErrorCode CoupledSolver::gatherAtParticles(fluid::GasScalar &gas, std::vect
   const ParticleWeights &weights = particleWeights();
   values->assign((size_t)set.local, 0.0);
   for (size_t p = 0; p < (size_t)set.local; ++p)
-    for (int m = weights.offset[p]; m < weights.offset[p + 1]; ++m) {
-      const CellWeight &w = weights.entries[(size_t)m];
-      (*values)[p] += w.weight * q(w.cell[0], w.cell[1], w.cell[2]);
-    }
+    weights.forEachCell(p, [&](int i, int j, int k, double w) { (*values)[p] += w * q(i, j, k); });
   PetscCall(grid.restoreReadView(local, &q));
   PetscFunctionReturn(0);
 }

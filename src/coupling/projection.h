@@ -24,6 +24,8 @@
 //   gaussian  w_c ∝ exp(−|x_c − x|² / (2 σ²)) over the cells whose centres lie within 3 σ of
 //             the particle, normalised to sum 1 (a smoothed kernel, as in Sun & Xiao 2015 or
 //             CFDEM's "big particle" void fraction; σ an option, in m).
+#include "coupling/interpolation.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -214,6 +216,38 @@ struct ProjectionKernel {
   // upper share is 1 - F here, F(b) - F(a) there). Written without data-dependent loops: the
   // cell counts change from particle to particle, and mispredicted branches cost more than
   // the arithmetic.
+  // A kernel whose weights are a product of two shares per axis over a cell and the next
+  // (pcm; divided with no particle wider than a cell): a particle's weights are then a cell
+  // stencil (interpolation.h: base cell, upper share per axis), no list of entries.
+  bool separable() const { return kind == ProjectionKind::pcm || at_most_two_cells; }
+
+  // That stencil: node (base + a) of axis d takes share 1 - frac for a = 0 and frac for a = 1.
+  // The shares are those of writeDividedTwoCells (below), not renormalised: their products
+  // sum to 1 up to rounding.
+  void separableStencil(const CellGrid &grid, const double x[3], double r, InterpolationStencil *st) const {
+    st->dim = grid.dim;
+    for (int a = 0; a < 3; ++a) {
+      st->base[a] = 0;
+      st->frac[a] = 0.0;
+    }
+    if (kind == ProjectionKind::pcm) {
+      grid.cellContaining(x, st->base);
+      return;
+    }
+    for (int a = 0; a < grid.dim; ++a) {
+      const int lo = (int)std::floor((x[a] - r - grid.origin[a]) / grid.h[a]);
+      const double plane = grid.origin[a] + lo * grid.h[a] + grid.h[a];
+      const double s = std::min(std::max(plane - x[a], -r), r);
+      const double below = (r + s) * (r + s) * (2 * r - s) / (4 * r * r * r);
+      st->base[a] = lo;
+      st->frac[a] = 1.0 - below;
+      if (!grid.periodic[a] && (lo < 0 || lo + 1 > grid.cells[a] - 1)) {
+        st->base[a] = std::clamp(lo, 0, grid.cells[a] - 1);
+        st->frac[a] = 0.0;
+      }
+    }
+  }
+
   // Writes at most 8 entries (2D: 4) at out and returns their count.
   int writeDividedTwoCells(const CellGrid &grid, const double x[3], double r, CellWeight *out) const {
     int cell[3][2] = {{0, 0}, {0, 0}, {0, 0}};
@@ -266,25 +300,85 @@ struct ProjectionKernel {
   }
 };
 
-// The kernel weights of n particles at their positions: particle p's are
-// entries[offset[p]] .. entries[offset[p + 1] - 1] (entries may be longer than offset[n]:
-// room kept from earlier steps). Computed once, they serve every projection and gather
-// while the particles stay where they are (a gas step's).
+// The kernel weights of n particles at their positions, visited by forEachCell. A separable
+// kernel keeps one cell stencil per particle; the others a list, particle p's entries being
+// entries[offset[p]] .. entries[offset[p + 1] - 1]. Computed once, they serve every
+// projection and gather while the particles stay where they are (a gas step's).
 struct ParticleWeights {
-  std::vector<int> offset;
+  bool separable = false;
+  std::vector<InterpolationStencil> stencils; // separable: one per particle
+  std::vector<int> offset;                    // the others
   std::vector<CellWeight> entries;
-  size_t particles() const { return offset.empty() ? 0 : offset.size() - 1; }
-  void compute(const ProjectionKernel &kernel, const CellGrid &grid, size_t n, const double *x, const double *r) {
-    offset.resize(n + 1);
-    offset[0] = 0;
-    if (kernel.at_most_two_cells) { // written in place, without a size check per entry
-      // Room for the most a particle can touch; never shrunk, since growing it again would
-      // zero it (a fifth of this pass), so entries may run past offset[n].
-      if (entries.size() < 8 * n) entries.resize(8 * n);
-      for (size_t p = 0; p < n; ++p)
-        offset[p + 1] = offset[p] + kernel.writeDividedTwoCells(grid, &x[3 * p], r[p], &entries[(size_t)offset[p]]);
+  size_t n = 0;
+  size_t particles() const { return n; }
+
+  // Calls f(i, j, k, w) for each cell of particle p with its weight (w > 0 for a separable
+  // kernel, whose cells of no weight are skipped; they may lie outside the grid's ghosts).
+  template <class F> void forEachCell(size_t p, F &&f) const {
+    if (separable) {
+      forEachStencilNode(stencils[p], f);
       return;
     }
+    for (int m = offset[p]; m < offset[p + 1]; ++m) {
+      const CellWeight &w = entries[(size_t)m];
+      f(w.cell[0], w.cell[1], w.cell[2], w.weight);
+    }
+  }
+
+  // The same with the cells as flat offsets into an array of strides 1, stride_y, stride_z,
+  // offset_of(i, j, k) giving a cell's: f(offset, w), w >= 0.
+  template <class OffsetOf, class F>
+  void forEachCellOffset(size_t p, OffsetOf &&offset_of, long stride_y, long stride_z, F &&f) const {
+    if (separable) {
+      // Every node, those of no weight too (f must accept w = 0), but a node of no weight is
+      // its axis's base cell again, never beyond: most particles lie in one cell along an
+      // axis, and a test of each weight would mispredict for them.
+      const InterpolationStencil &st = stencils[p];
+      const long base = offset_of(st.base[0], st.base[1], st.base[2]);
+      const double wx[2] = {1.0 - st.frac[0], st.frac[0]}, wy[2] = {1.0 - st.frac[1], st.frac[1]};
+      const long step_x = st.frac[0] != 0.0, step_y = st.frac[1] != 0.0 ? stride_y : 0;
+      if (st.dim == 3) {
+        const double wz[2] = {1.0 - st.frac[2], st.frac[2]};
+        const long step_z = st.frac[2] != 0.0 ? stride_z : 0;
+        for (int c = 0; c < 2; ++c)
+          for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) f(base + a * step_x + b * step_y + c * step_z, wx[a] * wy[b] * wz[c]);
+      } else {
+        for (int b = 0; b < 2; ++b)
+          for (int a = 0; a < 2; ++a) f(base + a * step_x + b * step_y, wx[a] * wy[b]);
+      }
+      return;
+    }
+    for (int m = offset[p]; m < offset[p + 1]; ++m) {
+      const CellWeight &w = entries[(size_t)m];
+      f(offset_of(w.cell[0], w.cell[1], w.cell[2]), w.weight);
+    }
+  }
+
+  // Whether every cell of particle p with a weight lies in lo <= cell < hi (per axis).
+  bool within(size_t p, const int lo[3], const int hi[3]) const {
+    bool in = true;
+    if (separable) {
+      const InterpolationStencil &st = stencils[p];
+      for (int a = 0; a < 3; ++a)
+        in &= st.base[a] >= lo[a] && (st.frac[a] == 0.0 ? st.base[a] : st.base[a] + 1) < hi[a];
+      return in;
+    }
+    for (int m = offset[p]; m < offset[p + 1]; ++m)
+      for (int a = 0; a < 3; ++a) in &= entries[(size_t)m].cell[a] >= lo[a] && entries[(size_t)m].cell[a] < hi[a];
+    return in;
+  }
+
+  void compute(const ProjectionKernel &kernel, const CellGrid &grid, size_t count, const double *x, const double *r) {
+    n = count;
+    separable = kernel.separable();
+    if (separable) {
+      stencils.resize(n);
+      for (size_t p = 0; p < n; ++p) kernel.separableStencil(grid, &x[3 * p], r[p], &stencils[p]);
+      return;
+    }
+    offset.resize(n + 1);
+    offset[0] = 0;
     entries.clear();
     for (size_t p = 0; p < n; ++p) {
       kernel.append(grid, &x[3 * p], r[p], &entries);

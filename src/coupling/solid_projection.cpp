@@ -54,19 +54,18 @@ static PetscErrorCode projectWith(const fluid::MacGrid &grid, Vec local, const d
   PetscCall(VecSet(local, 0.0));
   PetscCall(grid.getView(grid.cellDM(), local, true, &view));
   PetscInt outside = -1;
+  const int lo[3] = {(int)view.start[0], (int)view.start[1], (int)view.start[2]},
+            hi[3] = {(int)(view.start[0] + view.size[0]), (int)(view.start[1] + view.size[1]),
+                     (int)(view.start[2] + view.size[2])};
   for (PetscInt p = 0; p < particles.local && outside < 0; ++p) {
-    const double q = quantity(p);
-    for (int m = weights.offset[(size_t)p]; m < weights.offset[(size_t)p + 1]; ++m) {
-      const CellWeight &w = weights.entries[(size_t)m];
-      // Inside the ghosted view along every axis (one unsigned comparison each).
-      bool in = true;
-      for (int a = 0; a < 3; ++a) in &= (unsigned long)(w.cell[a] - view.start[a]) < (unsigned long)view.size[a];
-      if (!in) {
-        outside = p;
-        break;
-      }
-      view(w.cell[0], w.cell[1], w.cell[2]) += w.weight * q;
+    if (!weights.within((size_t)p, lo, hi)) {
+      outside = p;
+      break;
     }
+    const double q = quantity(p);
+    weights.forEachCellOffset(
+        (size_t)p, [&](int i, int j, int k) { return (long)view.offset(i, j, k); }, view.stride(1), view.stride(2),
+        [&](long at, double w) { view.data[at] += w * q; });
   }
   PetscCall(grid.restoreView(local, &view));
   PetscInt any = outside;

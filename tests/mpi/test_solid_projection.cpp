@@ -137,3 +137,40 @@ TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]")
     VecDestroy(&eps);
   }
 }
+
+TEST_CASE("A particle whose kernel reaches beyond the ghost cells is refused, not lost", "[mpi]") {
+  // One particle 2.5 cells beyond the periodic face x = 0 on every rank: its cells lie
+  // outside every rank's ghosted block (one ghost layer), for every kernel.
+  fluid::GridSpec spec;
+  spec.dim = 3;
+  spec.cells = {12, 10, 8};
+  spec.extent = {0.12, 0.10, 0.08};
+  spec.periodic = {true, false, false};
+  fluid::MacGrid grid;
+  REQUIRE(grid.create(PETSC_COMM_WORLD, spec) == 0);
+  coupling::CellGrid cells;
+  cells.dim = 3;
+  cells.h = {0.01, 0.01, 0.01};
+  cells.cells = {12, 10, 8};
+  cells.periodic = {true, false, false};
+  dem::ParticleSet set;
+  set.position = {-0.025, 0.05, 0.04};
+  set.radius = {0.002};
+  set.velocity = {0, 0, 0};
+  set.local = 1;
+  for (const char *name : {"pcm", "divided"}) {
+    INFO("kernel " << name);
+    std::string message;
+    auto kernel = coupling::ProjectionKernel::create(name, 0, cells, 0.005, 1, &message);
+    REQUIRE(kernel);
+    coupling::SolidProjection projection;
+    REQUIRE(projection.setUp(grid, *kernel) == 0);
+    Vec solid;
+    DMCreateGlobalVector(grid.cellDM(), &solid);
+    PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+    const PetscErrorCode code = projection.projectVolume(set, solid);
+    PetscPopErrorHandler();
+    CHECK(code == PETSC_ERR_ARG_OUTOFRANGE);
+    VecDestroy(&solid);
+  }
+}

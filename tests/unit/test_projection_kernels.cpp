@@ -136,8 +136,18 @@ TEST_CASE("ParticleWeights holds each particle's kernel weights, in order", "[un
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   const CellGrid g = grid3(true);
-  for (const char *name : {"pcm", "divided", "gaussian"}) {
-    const ProjectionKernel k = kernel(name, 0.006, g, 0.004);
+  // pcm and divided (particles up to 4 mm in 10 mm cells) are separable: a stencil per
+  // particle; divided accepted for 6 mm particles and gaussian keep lists.
+  struct Case {
+    const char *name;
+    double r_max;
+    bool separable;
+  };
+  for (const Case &c : {Case{"pcm", 0.004, true}, Case{"divided", 0.004, true}, Case{"divided", 0.006, false},
+                        Case{"gaussian", 0.004, false}}) {
+    INFO(c.name << " r_max " << c.r_max);
+    const ProjectionKernel k = kernel(c.name, 0.006, g, c.r_max);
+    CHECK(k.separable() == c.separable);
     const size_t n = 200;
     std::vector<double> x(3 * n), r(n);
     for (size_t p = 0; p < n; ++p) {
@@ -147,16 +157,45 @@ TEST_CASE("ParticleWeights holds each particle's kernel weights, in order", "[un
     ParticleWeights all;
     all.compute(k, g, n, x.data(), r.data());
     REQUIRE(all.particles() == n);
-    REQUIRE((size_t)all.offset[n] <= all.entries.size()); // room may be kept past the end
+    // A flat array over cells -2..11, -2..9, -2..7 (the grid and two ghost layers).
+    const int lo[3] = {-2, -2, -2}, hi[3] = {12, 10, 8};
+    const long sy = hi[0] - lo[0], sz = sy * (hi[1] - lo[1]);
+    auto offsetOf = [&](int i, int j, int kk) { return (long)(i - lo[0]) + (j - lo[1]) * sy + (kk - lo[2]) * sz; };
     std::vector<CellWeight> one;
     for (size_t p = 0; p < n; ++p) {
       k.weights(g, &x[3 * p], r[p], &one);
-      REQUIRE((size_t)(all.offset[p + 1] - all.offset[p]) == one.size());
+      std::vector<CellWeight> visited;
+      all.forEachCell(p, [&](int i, int j, int kk, double w) { visited.push_back({{i, j, kk}, w}); });
+      REQUIRE(visited.size() == one.size());
       for (size_t m = 0; m < one.size(); ++m) {
-        const CellWeight &a = all.entries[(size_t)all.offset[p] + m];
-        for (int c = 0; c < 3; ++c) CHECK(a.cell[c] == one[m].cell[c]);
-        CHECK(a.weight == one[m].weight); // the same arithmetic: equal, not close
+        for (int a = 0; a < 3; ++a) CHECK(visited[m].cell[a] == one[m].cell[a]);
+        // Lists: the same arithmetic, equal; a stencil's shares are not renormalised.
+        if (c.separable) CHECK(visited[m].weight == Approx(one[m].weight).epsilon(1e-14).margin(1e-15));
+        else CHECK(visited[m].weight == one[m].weight);
       }
+      // By offsets: the same cells and weights (and cells of no weight only at the base's).
+      double by_cells = 0, by_offsets = 0, weight = 0;
+      for (const CellWeight &v : visited) by_cells += v.weight * (double)offsetOf(v.cell[0], v.cell[1], v.cell[2]);
+      all.forEachCellOffset(p, offsetOf, sy, sz, [&](long at, double w) {
+        CHECK(w >= 0);
+        bool of_a_weighted_cell = false; // even a node of no weight: never a cell beyond them
+        for (const CellWeight &v : visited) of_a_weighted_cell = of_a_weighted_cell || at == offsetOf(v.cell[0], v.cell[1], v.cell[2]);
+        CHECK(of_a_weighted_cell);
+        by_offsets += w * (double)at;
+        weight += w;
+      });
+      CHECK(by_offsets == Approx(by_cells).epsilon(1e-13));
+      CHECK(weight == Approx(1.0).epsilon(1e-14));
+      CHECK(all.within(p, lo, hi));
+      const int tight_lo[3] = {visited[0].cell[0] + 1, lo[1], lo[2]};
+      bool reaches_below = false;
+      for (const CellWeight &v : visited) reaches_below = reaches_below || v.cell[0] < tight_lo[0];
+      CHECK(all.within(p, tight_lo, hi) == !reaches_below);
+      int top = lo[0];
+      for (const CellWeight &v : visited) top = std::max(top, v.cell[0]);
+      const int below_top[3] = {top, hi[1], hi[2]}, above_top[3] = {top + 1, hi[1], hi[2]};
+      CHECK_FALSE(all.within(p, lo, below_top));
+      CHECK(all.within(p, lo, above_top));
     }
   }
 }
