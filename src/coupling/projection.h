@@ -234,13 +234,14 @@ struct ProjectionKernel {
       grid.cellContaining(x, st->base);
       return;
     }
+    const double cap_scale = 1.0 / (4 * r * r * r);
     for (int a = 0; a < grid.dim; ++a) {
       const int lo = (int)std::floor((x[a] - r - grid.origin[a]) / grid.h[a]);
       const double plane = grid.origin[a] + lo * grid.h[a] + grid.h[a];
       const double s = std::min(std::max(plane - x[a], -r), r);
-      const double below = (r + s) * (r + s) * (2 * r - s) / (4 * r * r * r);
+      const double below = (r + s) * (r + s) * (2 * r - s) * cap_scale;
       st->base[a] = lo;
-      st->frac[a] = 1.0 - below;
+      st->frac[a] = s < r ? 1.0 - below : 0.0; // exactly 0 where the sphere ends below the plane
       if (!grid.periodic[a] && (lo < 0 || lo + 1 > grid.cells[a] - 1)) {
         st->base[a] = std::clamp(lo, 0, grid.cells[a] - 1);
         st->frac[a] = 0.0;
