@@ -70,12 +70,21 @@ PetscErrorCode ParticleDrag::set(Vec beta[3], Vec beta_velocity[3], bool implici
     ArrayView b, bv;
     PetscCall(grid.getView(grid.faceDM(d), beta_[d], false, &b));
     PetscCall(grid.getView(grid.faceDM(d), beta_velocity_[d], false, &bv));
-    forEachIndex(grid.ownedFaces(d), [&](PetscInt i, PetscInt j, PetscInt k) {
-      if (!isFixedFace(grid, fixes_normal, d, {i, j, k}))
-        return;
-      b(i, j, k) = 0.0;
-      bv(i, j, k) = 0.0;
-    });
+    // Only the layers of faces on a fixing boundary (the owned ones): not every face.
+    const IndexBox owned = grid.ownedFaces(d);
+    for (const bool high : {false, true}) {
+      const PetscInt layer = high ? grid.spec().cells[(size_t)d] : 0;
+      if (grid.spec().periodic[(size_t)d] || !fixes_normal[2 * d + (high ? 1 : 0)] || layer < owned.lo[(size_t)d] ||
+          layer >= owned.hi[(size_t)d])
+        continue;
+      IndexBox slab = owned;
+      slab.lo[(size_t)d] = layer;
+      slab.hi[(size_t)d] = layer + 1;
+      forEachIndex(slab, [&](PetscInt i, PetscInt j, PetscInt k) {
+        b(i, j, k) = 0.0;
+        bv(i, j, k) = 0.0;
+      });
+    }
     PetscCall(grid.restoreView(beta_velocity_[d], &bv));
     PetscCall(grid.restoreView(beta_[d], &b));
   }
