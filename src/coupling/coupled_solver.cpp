@@ -379,10 +379,12 @@ PetscErrorCode CoupledSolver::computeDrag() {
   // Model B: the particle takes the drag law's force divided by ε. A coarse particle
   // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε, each
   // evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
+  const bool coarse = dem_.coarseGrained();
   std::visit(
       [&](const auto &law) {
         for (size_t p = 0; p < n; ++p) {
-          const double grain = dem_.coarseGrain((PetscInt)p), eps_p = particle_void_fraction_[p];
+          // Without coarse graining, grain = 1 and the factors below are exact: skipped.
+          const double grain = coarse ? dem_.coarseGrain((PetscInt)p) : 1.0, eps_p = particle_void_fraction_[p];
           particle_beta_[p] = grain * grain * grain *
                               law.beta(eps_p, 2.0 * set.radius[p] / grain, particle_slip_[p],
                                        particle_gas_density_[p], mu) /

@@ -1,5 +1,7 @@
 #include "fluid/fluid_solver.h"
 
+#include <petsc/private/petscimpl.h> // PetscObjectStateGet (a documented function declared there in 3.18)
+
 #include "core/expression_samples.h"
 #include "core/log_stage.h"
 
@@ -245,13 +247,28 @@ PetscErrorCode FluidSolver::setInitialState() {
 
 PetscErrorCode FluidSolver::updateVelocityGhosts(Vec global[3], double time) {
   PetscFunctionBeginUser;
-  for (int d = 0; d < grid_.dim(); ++d) {
+  const int dim = grid_.dim();
+  bool current = ghost_fill_.valid && ghost_fill_.time == time;
+  for (int d = 0; d < dim && current; ++d) {
+    PetscObjectState source, local;
+    PetscCall(PetscObjectStateGet((PetscObject)global[d], &source));
+    PetscCall(PetscObjectStateGet((PetscObject)local_[d], &local));
+    current = global[d] == ghost_fill_.source[d] && source == ghost_fill_.source_state[d] &&
+              local == ghost_fill_.local_state[d];
+  }
+  if (current) PetscFunctionReturn(0); // e.g. the coupling's drag, then this step's start
+  for (int d = 0; d < dim; ++d) {
     PetscCall(DMGlobalToLocal(grid_.faceDM(d), global[d], INSERT_VALUES, local_[d]));
     ArrayView u;
     PetscCall(grid_.getView(grid_.faceDM(d), local_[d], true, &u));
     fillVelocityGhosts(grid_, bc_, time, d, u);
     PetscCall(grid_.restoreView(local_[d], &u));
+    ghost_fill_.source[d] = global[d];
+    PetscCall(PetscObjectStateGet((PetscObject)global[d], &ghost_fill_.source_state[d]));
+    PetscCall(PetscObjectStateGet((PetscObject)local_[d], &ghost_fill_.local_state[d]));
   }
+  ghost_fill_.time = time;
+  ghost_fill_.valid = true;
   PetscFunctionReturn(0);
 }
 

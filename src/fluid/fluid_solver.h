@@ -204,6 +204,14 @@ private:
   PetscErrorCode readParameters(OptionRegistry &options, GridSpec *spec);
   PetscErrorCode setInitialState();
   PetscErrorCode updateVelocityGhosts(Vec global[3], double time);
+  // What local_ holds: the ghosted copy of `source` at `time`, valid while neither has been
+  // written since (PETSc's object states), so that a second fill in a row is skipped.
+  struct GhostFill {
+    Vec source[3] = {nullptr, nullptr, nullptr};
+    PetscObjectState source_state[3] = {0, 0, 0}, local_state[3] = {0, 0, 0};
+    double time = 0;
+    bool valid = false;
+  } ghost_fill_;
   // One Heun stage: u = P[base + dt_eff T(local_)], boundary values at time_new.
   PetscErrorCode stage(Vec base[3], double dt_eff, double time_new);
   // Calls f(d, w ε_f, u_f) for every owned face of every component d, w = ½ on a boundary
