@@ -7,6 +7,7 @@
 #include "core/strongest_axis.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <cstdio>
 
@@ -380,16 +381,29 @@ PetscErrorCode CoupledSolver::computeDrag() {
   // (-dem_coarse_grain l) takes the drag of l³ original particles at its slip and ε, each
   // evaluated at the original diameter d/l (as CFDEM's coarse-grained drag).
   const bool coarse = dem_.coarseGrained();
+  // The loop for each law, with and without coarse graining and model B: without them the
+  // factors are exactly 1, and a division by a run-time 1 is still a division.
+  auto evaluate = [&](const auto &law, auto coarse_grained, auto divide_by_eps) {
+    for (size_t p = 0; p < n; ++p) {
+      const double eps_p = particle_void_fraction_[p];
+      double b;
+      if constexpr (decltype(coarse_grained)::value) {
+        const double grain = dem_.coarseGrain((PetscInt)p);
+        b = grain * grain * grain *
+            law.beta(eps_p, 2.0 * set.radius[p] / grain, particle_slip_[p], particle_gas_density_[p], mu);
+      } else {
+        b = law.beta(eps_p, 2.0 * set.radius[p], particle_slip_[p], particle_gas_density_[p], mu);
+      }
+      if constexpr (decltype(divide_by_eps)::value) b /= eps_p;
+      particle_beta_[p] = b;
+    }
+  };
   std::visit(
       [&](const auto &law) {
-        for (size_t p = 0; p < n; ++p) {
-          // Without coarse graining, grain = 1 and the factors below are exact: skipped.
-          const double grain = coarse ? dem_.coarseGrain((PetscInt)p) : 1.0, eps_p = particle_void_fraction_[p];
-          particle_beta_[p] = grain * grain * grain *
-                              law.beta(eps_p, 2.0 * set.radius[p] / grain, particle_slip_[p],
-                                       particle_gas_density_[p], mu) /
-                              (model_b_ ? eps_p : 1.0);
-        }
+        using yes = std::true_type;
+        using no = std::false_type;
+        if (coarse) model_b_ ? evaluate(law, yes(), yes()) : evaluate(law, yes(), no());
+        else model_b_ ? evaluate(law, no(), yes()) : evaluate(law, no(), no());
       },
       drag_law_);
   double relaxation_time = INFINITY;
