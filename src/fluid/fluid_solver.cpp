@@ -209,6 +209,7 @@ PetscErrorCode FluidSolver::setUp(MPI_Comm comm, OptionRegistry &options) {
   PetscCall(logStage("Fluid advection", &stage_advection_));
   PetscCall(logStage("Fluid diffusion", &stage_diffusion_));
   PetscCall(logStage("Fluid pressure", &stage_pressure_));
+  PetscCall(logStage("Fluid step", &stage_step_));
   PetscFunctionReturn(0);
 }
 
@@ -508,6 +509,14 @@ PetscErrorCode FluidSolver::stage(Vec base[3], double dt_eff, double time_new) {
 }
 
 PetscErrorCode FluidSolver::advance(PetscReal time, PetscReal dt) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStagePush(stage_step_)); // the parts push their own stages within
+  PetscCall(advanceStep(time, dt));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FluidSolver::advanceStep(PetscReal time, PetscReal dt) {
   PetscFunctionBeginUser;
   const int dim = grid_.dim();
   double rate = 0; // for the CFL number actually used

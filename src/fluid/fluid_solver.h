@@ -203,6 +203,7 @@ public:
 private:
   PetscErrorCode readParameters(OptionRegistry &options, GridSpec *spec);
   PetscErrorCode setInitialState();
+  PetscErrorCode advanceStep(PetscReal time, PetscReal dt); // advance() within its stage
   PetscErrorCode updateVelocityGhosts(Vec global[3], double time);
   // What local_ holds: the ghosted copy of `source` at `time`, valid while neither has been
   // written since (PETSc's object states), so that a second fill in a row is skipped.
@@ -282,7 +283,9 @@ private:
   double time_ = 0; // time of the state in velocity_
   FluidTimings timings_;
   double last_cfl_ = 0;
-  PetscLogStage stage_advection_ = -1, stage_diffusion_ = -1, stage_pressure_ = -1;
+  // -log_view: the step's parts, and "Fluid step" for the rest of it (its copies, boundary
+  // ghosts, checks), so that a scene embedding the gas (the coupling) times only its own work.
+  PetscLogStage stage_advection_ = -1, stage_diffusion_ = -1, stage_pressure_ = -1, stage_step_ = -1;
 };
 
 // The gas grid of an XDMF index (no attributes yet): its cells, origin and spacing.

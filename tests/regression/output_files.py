@@ -100,8 +100,8 @@ def main():
     checks.less("YAML case: exit status", result.returncode, 0.5)
     checks.less("YAML case: values and nested solver option in case.opts (0 = yes)",
                 0 if ("-fluid_grid 16,12" in resolved and "-fluid_pressure_ksp_type cg" in resolved) else 1, 0.5)
-    stages = all(name in result.stdout for name in ("Fluid advection", "Fluid diffusion", "Fluid pressure"))
-    checks.less("-log_view shows the advection, diffusion and pressure stages (0 = yes)", 0 if stages else 1, 0.5)
+    stages = all(name in result.stdout for name in ("Fluid advection", "Fluid diffusion", "Fluid pressure", "Fluid step"))
+    checks.less("-log_view shows the advection, diffusion, pressure and step stages (0 = yes)", 0 if stages else 1, 0.5)
 
     result = subprocess.run([args.tsunagi, "-help", "-output_dir", os.path.join(args.work, "help")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
