@@ -181,33 +181,20 @@ PetscErrorCode PressureSolver::configureMultigrid() {
   PetscFunctionReturn(0);
 }
 
-int PressureSolver::operatorRow(const Index &c, const ArrayView *eps, const ArrayView *mobility,
-                                Index columns[7], double values[7]) const {
-  const MacGrid &grid = *grid_;
+bool PressureSolver::hasNeighbour(const Index &c, int a, int high) const {
+  const PetscInt neighbour = c[(size_t)a] + (high ? 1 : -1);
+  return grid_->spec().periodic[(size_t)a] || (neighbour >= 0 && neighbour < grid_->spec().cells[(size_t)a]);
+}
+
+int PressureSolver::operatorColumns(const Index &c, Index columns[7]) const {
   int n = 1;
-  double diagonal = 0.0;
-  for (int a = 0; a < grid.dim(); ++a) {
-    const double inv_h2 = 1.0 / (grid.spacing(a) * grid.spacing(a));
-    for (int high = 0; high < 2; ++high) {
-      Index face = c, neighbour = c;
-      face[a] += high;
-      neighbour[a] += high ? 1 : -1;
-      // Face weight ε_f m_f / h² of -∇·(ε m ∇φ); m = 1 without a mobility.
-      const double m = mobility ? mobility[a](face) : 1.0;
-      const double w = eps ? faceVoidFraction(*eps, face, a) * m * inv_h2 : 0.0;
-      const bool outside = !grid.spec().periodic[a] &&
-                           (neighbour[a] < 0 || neighbour[a] >= grid.spec().cells[a]);
-      if (!outside) {
-        diagonal += w;
-        columns[n] = neighbour;
-        values[n++] = -w;
-      } else if (bc_->side(a, high).type == BoundaryType::Outlet) {
-        diagonal += 2.0 * w; // φ_ghost = 2 φ_b - φ_c
-      } // else: zero flux through a wall or inlet
-    }
-  }
   columns[0] = c;
-  values[0] = diagonal;
+  for (int a = 0; a < grid_->dim(); ++a)
+    for (int high = 0; high < 2; ++high)
+      if (hasNeighbour(c, a, high)) {
+        columns[n] = c;
+        columns[n++][(size_t)a] += high ? 1 : -1;
+      }
   return n;
 }
 
@@ -221,8 +208,7 @@ PetscErrorCode PressureSolver::setOperatorPattern() {
   std::vector<PetscInt> rows, columns;
   forEachIndex(grid_->ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
     Index entries[7];
-    double unused[7];
-    const int n = operatorRow({i, j, k}, nullptr, nullptr, entries, unused);
+    const int n = operatorColumns({i, j, k}, entries);
     for (int m = 0; m < n; ++m) {
       rows.push_back(local(entries[0]));
       columns.push_back(local(entries[m]));
@@ -239,12 +225,50 @@ PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *m
   // rows (a repeated entry, as along a periodic axis of 2 cells where both neighbours are
   // one cell, is summed) and assembles. One MatSetValuesStencil per row cost about half of
   // the pressure stage of a small coupled bed.
+  // Row c of -∇·(ε m ∇φ): for each face, its weight w = ε_f m_f / h² (m = 1 without a
+  // mobility) on the diagonal and -w in the neighbour's column (operatorColumns' order); at
+  // an outlet 2w on the diagonal (φ_ghost = 2 φ_b - φ_c), at a wall or inlet nothing (no
+  // flux). Each face weight is computed once for the two cells it separates (per row, it was
+  // most of the assembly).
+  const MacGrid &grid = *grid_;
+  const int dim = grid.dim();
+  const IndexBox cells = grid.ownedCells();
+  std::array<PetscInt, 3> stride[3]; // of each axis's face box: the owned cells' faces
+  bool outlet[3][2] = {{false, false}, {false, false}, {false, false}};
+  for (int a = 0; a < dim; ++a) {
+    IndexBox faces = cells;
+    faces.hi[(size_t)a] += 1;
+    const PetscInt nx = faces.hi[0] - faces.lo[0], ny = faces.hi[1] - faces.lo[1];
+    stride[a] = {1, nx, nx * ny};
+    face_weights_[a].resize((size_t)(nx * ny * (faces.hi[2] - faces.lo[2])));
+    const double inv_h2 = 1.0 / (grid.spacing(a) * grid.spacing(a));
+    std::size_t f = 0;
+    forEachIndex(faces, [&](PetscInt i, PetscInt j, PetscInt k) {
+      const Index face = {i, j, k};
+      const double m = mobility ? mobility[a](face) : 1.0;
+      face_weights_[a][f++] = faceVoidFraction(eps, face, a) * m * inv_h2;
+    });
+    for (int high = 0; high < 2; ++high) outlet[a][high] = bc_->side(a, high).type == BoundaryType::Outlet;
+  }
   std::size_t next = 0;
-  forEachIndex(grid_->ownedCells(), [&](PetscInt i, PetscInt j, PetscInt k) {
-    Index unused[7];
-    double values[7];
-    const int n = operatorRow({i, j, k}, &eps, mobility, unused, values);
-    for (int m = 0; m < n; ++m) coo_values_[next++] = values[m];
+  forEachIndex(cells, [&](PetscInt i, PetscInt j, PetscInt k) {
+    const Index c = {i, j, k};
+    const std::size_t first = next++; // the diagonal's place
+    double diagonal = 0.0;
+    for (int a = 0; a < dim; ++a) {
+      const PetscInt low_face = (i - cells.lo[0]) * stride[a][0] + (j - cells.lo[1]) * stride[a][1] +
+                                (k - cells.lo[2]) * stride[a][2];
+      for (int high = 0; high < 2; ++high) {
+        const double w = face_weights_[a][(size_t)(low_face + high * stride[a][(size_t)a])];
+        if (hasNeighbour(c, a, high)) {
+          diagonal += w;
+          coo_values_[next++] = -w;
+        } else if (outlet[a][high]) {
+          diagonal += 2.0 * w;
+        }
+      }
+    }
+    coo_values_[first] = diagonal;
   });
   PetscCall(MatSetValuesCOO(matrix_, coo_values_.data(), INSERT_VALUES));
   // A coupled run rebuilds the operator every stage (ε and the drag mobility change); the

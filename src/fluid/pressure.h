@@ -90,10 +90,11 @@ private:
   PetscErrorCode directByDefault(bool *direct) const;
   PetscErrorCode configureMultigrid();
   // Row c of the operator -∇·(ε m ∇): its columns (c first, then the neighbours inside the
-  // box or across a periodic side) and values (zero without eps); returns their count.
+  // box or across a periodic side, axis by axis, low side first); returns their count.
   using CellIndex = std::array<PetscInt, 3>;
-  int operatorRow(const CellIndex &c, const ArrayView *eps, const ArrayView *mobility, CellIndex columns[7],
-                  double values[7]) const;
+  int operatorColumns(const CellIndex &c, CellIndex columns[7]) const;
+  // Whether cell c has a neighbour across its low (high = 0) or high face along axis a.
+  bool hasNeighbour(const CellIndex &c, int a, int high) const;
   PetscErrorCode setOperatorPattern(); // the operator's entries, once: assemble() fills them
   // The next assemble() sets the preconditioner up: the set-up's, then every rebuild_every_.
   bool rebuildsNext() const { return assemblies_ <= 1 || (assemblies_ - 1) % rebuild_every_ == 0; }
@@ -103,6 +104,7 @@ private:
   DM dm_ = nullptr; // star-stencil DMDA with the cell layout, for the operator and multigrid
   Mat matrix_ = nullptr;
   std::vector<PetscScalar> coo_values_; // the operator's values in setOperatorPattern()'s order
+  std::vector<double> face_weights_[3];  // assemble()'s, per axis over the owned cells' faces
   MatNullSpace null_space_ = nullptr;
   KSP ksp_ = nullptr;
   Vec rhs_ = nullptr, phi_ = nullptr, work_ = nullptr; // on dm_
