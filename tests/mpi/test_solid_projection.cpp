@@ -11,14 +11,31 @@
 
 using namespace tsunagi;
 
-TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]") {
+namespace {
+// The box of both tests: 12 x 10 x 8 cells of 1 cm, periodic along x; the gas grid and the
+// kernels' view of it.
+void createGrid(fluid::MacGrid *grid) {
   fluid::GridSpec spec;
   spec.dim = 3;
   spec.cells = {12, 10, 8};
   spec.extent = {0.12, 0.10, 0.08};
   spec.periodic = {true, false, false};
+  REQUIRE(grid->create(PETSC_COMM_WORLD, spec) == 0);
+}
+
+coupling::CellGrid cellGrid() {
+  coupling::CellGrid cells;
+  cells.dim = 3;
+  cells.h = {0.01, 0.01, 0.01};
+  cells.cells = {12, 10, 8};
+  cells.periodic = {true, false, false};
+  return cells;
+}
+} // namespace
+
+TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]") {
   fluid::MacGrid grid;
-  REQUIRE(grid.create(PETSC_COMM_WORLD, spec) == 0);
+  createGrid(&grid);
   PetscMPIInt rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   PetscInt m[3];
@@ -50,11 +67,7 @@ TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]")
   double total = 0;
   for (const auto &p : all) total += 4.0 / 3.0 * pi * p[3] * p[3] * p[3];
 
-  coupling::CellGrid cells;
-  cells.dim = 3;
-  cells.h = {0.01, 0.01, 0.01};
-  cells.cells = {12, 10, 8};
-  cells.periodic = {true, false, false};
+  const coupling::CellGrid cells = cellGrid();
   for (const auto &[name, sigma] : {std::pair<const char *, double>{"pcm", 0.0}, {"divided", 0.0}, {"gaussian", 0.003}}) {
     INFO("kernel " << name);
     std::string message;
@@ -141,18 +154,9 @@ TEST_CASE("Solid volume projection is the same on any number of ranks", "[mpi]")
 TEST_CASE("A particle whose kernel reaches beyond the ghost cells is refused, not lost", "[mpi]") {
   // One particle 2.5 cells beyond the periodic face x = 0 on every rank: its cells lie
   // outside every rank's ghosted block (one ghost layer), for every kernel.
-  fluid::GridSpec spec;
-  spec.dim = 3;
-  spec.cells = {12, 10, 8};
-  spec.extent = {0.12, 0.10, 0.08};
-  spec.periodic = {true, false, false};
   fluid::MacGrid grid;
-  REQUIRE(grid.create(PETSC_COMM_WORLD, spec) == 0);
-  coupling::CellGrid cells;
-  cells.dim = 3;
-  cells.h = {0.01, 0.01, 0.01};
-  cells.cells = {12, 10, 8};
-  cells.periodic = {true, false, false};
+  createGrid(&grid);
+  const coupling::CellGrid cells = cellGrid();
   dem::ParticleSet set;
   set.position = {-0.025, 0.05, 0.04};
   set.radius = {0.002};
