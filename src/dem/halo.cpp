@@ -1,5 +1,6 @@
 #include "dem/halo.h"
 
+#include "core/block_layout.h"
 #include "core/memory.h"
 #include "core/strongest_axis.h"
 
@@ -37,41 +38,14 @@ std::string layoutProblem(const BlockLayoutRequest &r, const std::array<int, 3> 
   return "";
 }
 
-// Internal face area of a layout (what the halo exchange scales with).
-double cutArea(const BlockLayoutRequest &r, const std::array<int, 3> &blocks) {
-  double area = 0;
-  for (int a = 0; a < r.dim; ++a) {
-    double face = 1;
-    for (int b = 0; b < r.dim; ++b)
-      if (b != a) face *= r.length[b];
-    area += (blocks[a] - 1) * face;
-  }
-  return area;
-}
-
 bool bestLayout(const BlockLayoutRequest &r, int ranks, std::array<int, 3> *best) {
   const int gravity_axis = strongestAxis(r.gravity.data(), r.dim);
-  bool found = false;
-  double best_area = 0;
-  for (int px = 1; px <= ranks; ++px) {
-    if (ranks % px) continue;
-    for (int py = 1; py <= ranks / px; ++py) {
-      if ((ranks / px) % py) continue;
-      const std::array<int, 3> blocks = {px, py, ranks / (px * py)};
-      if (!layoutProblem(r, blocks).empty()) continue;
-      const double area = cutArea(r, blocks);
-      const double tolerance = 1e-12 * std::max(area, best_area);
-      bool better = !found || area < best_area - tolerance;
-      if (found && !better && std::fabs(area - best_area) <= tolerance && gravity_axis >= 0)
-        better = blocks[gravity_axis] < (*best)[gravity_axis];
-      if (better) {
-        *best = blocks;
-        best_area = area;
-        found = true;
-      }
-    }
-  }
-  return found;
+  return leastCutLayout(
+      r.dim, ranks, r.length, [&](const std::array<int, 3> &blocks) { return layoutProblem(r, blocks).empty(); },
+      [&](const std::array<int, 3> &blocks, const std::array<int, 3> &so_far) {
+        return gravity_axis >= 0 && blocks[(size_t)gravity_axis] < so_far[(size_t)gravity_axis]; // fewer cuts across gravity
+      },
+      best);
 }
 
 // Squared distance from point x to the box [lo, hi].

@@ -1,5 +1,6 @@
 #include "fluid/grid_size.h"
 
+#include "core/block_layout.h"
 #include "core/options.h"
 
 #include <algorithm>
@@ -79,30 +80,17 @@ PetscErrorCode checkGridSize(MPI_Comm comm, const GridSpec &spec) {
 
 GridSpec layoutAcross(GridSpec spec, int uncut, int ranks) {
   if (ranks == 1) return spec;
-  std::array<int, 2> others = {-1, -1};
-  for (int a = 0, n = 0; a < spec.dim; ++a)
-    if (a != uncut) others[(size_t)n++] = a;
-  double best_cut = INFINITY;
-  std::array<PetscInt, 3> best = {0, 0, 0};
-  for (int first = 1; first <= ranks; ++first) {
-    if (ranks % first) continue;
-    const int second = ranks / first;
-    if (others[1] < 0 && second != 1) continue; // 2D: one axis takes every rank
-    std::array<PetscInt, 3> p = {1, 1, 1};
-    p[(size_t)others[0]] = first;
-    if (others[1] >= 0) p[(size_t)others[1]] = second;
-    bool fits = true;
-    double cut = 0; // cut faces, in cells: (p_a - 1) times the cross-section normal to a
-    for (int a = 0; a < spec.dim; ++a) {
-      fits = fits && spec.cells[(size_t)a] >= 3 * p[(size_t)a];
-      double section = 1;
-      for (int b = 0; b < spec.dim; ++b)
-        if (b != a) section *= (double)spec.cells[(size_t)b];
-      cut += (double)(p[(size_t)a] - 1) * section;
-    }
-    if (fits && cut < best_cut) best_cut = cut, best = p;
-  }
-  if (best_cut < INFINITY)
+  const std::array<double, 3> cells = {(double)spec.cells[0], (double)spec.cells[1], (double)spec.cells[2]};
+  std::array<int, 3> best;
+  const bool found = leastCutLayout(
+      spec.dim, ranks, cells,
+      [&](const std::array<int, 3> &p) {
+        bool fits = p[(size_t)uncut] == 1;
+        for (int a = 0; a < spec.dim; ++a) fits = fits && spec.cells[(size_t)a] >= 3 * p[(size_t)a];
+        return fits;
+      },
+      [](const std::array<int, 3> &, const std::array<int, 3> &) { return false; }, &best);
+  if (found)
     for (int a = 0; a < spec.dim; ++a) spec.processors[(size_t)a] = best[(size_t)a];
   return spec;
 }
