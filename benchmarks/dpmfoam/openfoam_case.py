@@ -8,6 +8,10 @@ when the jet covers one cell) and a wall; the top is a pressure outlet.
 """
 import math
 import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation", "reference"))
+from closed_forms import tsuji_alpha  # noqa: E402  (validation/reference/closed_forms.py)
 
 HEADER = """FoamFile
 {
@@ -17,39 +21,6 @@ HEADER = """FoamFile
     object      %s;
 }
 """
-
-
-def tsuji_alpha(restitution):
-    """The damping constant alpha of Tsuji et al. (1992) that gives `restitution` when the
-    contact force is NOT clipped at zero (DPMFoam's pairSpringSliderDashpot: F = k d^b +
-    alpha sqrt(m* k) d^(1/4) d', with attraction near the end of the contact). In scaled form
-    x'' = -x^1.5 - alpha x^0.25 x', x(0) = 0, x'(0) = 1; the contact ends when x returns to 0
-    and e = -x' there. Bisection on alpha with RK4 (Tsunagi's own alpha is that of the
-    clipped force: validation/reference/tsuji_damping_alpha.csv)."""
-    def rebound(alpha, h=2e-4):
-        def rhs(x, v):
-            return v, -max(x, 0.0) ** 1.5 - alpha * max(x, 0.0) ** 0.25 * v
-        x, v = 0.0, 1.0
-        for _ in range(200000):
-            k1 = rhs(x, v)
-            k2 = rhs(x + 0.5 * h * k1[0], v + 0.5 * h * k1[1])
-            k3 = rhs(x + 0.5 * h * k2[0], v + 0.5 * h * k2[1])
-            k4 = rhs(x + h * k3[0], v + h * k3[1])
-            x_new = x + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            v_new = v + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-            if x_new < 0:
-                return -(v + (v_new - v) * x / (x - x_new))
-            x, v = x_new, v_new
-        raise RuntimeError("the scaled contact did not end")
-
-    low, high = 0.0, 2.0
-    for _ in range(40):
-        mid = 0.5 * (low + high)
-        if rebound(mid) > restitution:
-            low = mid
-        else:
-            high = mid
-    return 0.5 * (low + high)
 
 
 def _write(path, cls, text):
@@ -128,7 +99,8 @@ def _cloud(c):
     """The particles, their forces and contacts. The walls are given a modulus 1e6 times the
     particles' so that E* = 1 / ((1 - nu^2)/E + (1 - nu_w^2)/E_w) is that of a rigid wall,
     E / (1 - nu^2), as in Tsunagi (-dem_wall_young 0)."""
-    alpha = tsuji_alpha(c["restitution"])
+    # DPMFoam's force is not clipped at zero: its alpha for the same restitution differs.
+    alpha = tsuji_alpha(c["restitution"], clipped=False)
     walls = "\n".join("            %s { type rebound; e 1; mu 0; }" % name
                       for name in c["patches"] if name != "frontAndBack")
     return """solution

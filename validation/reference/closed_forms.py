@@ -17,33 +17,43 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def tsuji_restitution(alpha, steps):
-    """Restitution of m x'' = -k x^1.5 - alpha sqrt(m k) x^(1/4) x' (m = k = 1, v0 = 1), the
-    force clipped at zero (no attraction): RK4 until the overlap ends or the force vanishes
-    while the spheres separate (from then on no force acts: the speed is the rebound speed)."""
+def tsuji_restitution(alpha, steps, clipped=True):
+    """Restitution of m x'' = -k x^1.5 - alpha sqrt(m k) x^(1/4) x' (m = k = 1, v0 = 1) by RK4.
+    clipped: the force is clipped at zero (no attraction, as Tsunagi's contact law): the
+    contact ends when the overlap does or when the force vanishes while the spheres separate
+    (from then on no force acts: the speed is the rebound speed). Not clipped (DPMFoam's
+    pairSpringSliderDashpot, which attracts near the end of the contact): it ends when the
+    overlap returns to 0, the speed interpolated to that instant."""
     h = 3.3 / steps  # the elastic contact lasts 3.2145 time units at m = k = v0 = 1
 
     def acceleration(x, v):
-        return 0.0 if x <= 0 else min(-x ** 1.5 - alpha * x ** 0.25 * v, 0.0)
+        if x <= 0:
+            return 0.0
+        a = -x ** 1.5 - alpha * x ** 0.25 * v
+        return min(a, 0.0) if clipped else a
 
     x, v = 0.0, 1.0
-    while True:
+    for _ in range(50 * steps):  # an overdamped unclipped contact creeps back for ever: e = 0
         k1x, k1v = v, acceleration(x, v)
         k2x, k2v = v + h / 2 * k1v, acceleration(x + h / 2 * k1x, v + h / 2 * k1v)
         k3x, k3v = v + h / 2 * k2v, acceleration(x + h / 2 * k2x, v + h / 2 * k2v)
         k4x, k4v = v + h * k3v, acceleration(x + h * k3x, v + h * k3v)
-        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        x_new = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        v_new = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        if not clipped and x_new <= 0:
+            return -(v + (v_new - v) * x / (x - x_new))
+        x, v = x_new, v_new
         if x <= 0 or (v < 0 and acceleration(x, v) == 0.0):
             return -v
+    return 0.0
 
 
-def tsuji_alpha(e):
+def tsuji_alpha(e, clipped=True):
     """alpha giving restitution e, by bisection (e falls monotonically with alpha)."""
     lo, hi = 0.0, 10.0
     for _ in range(34):
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if tsuji_restitution(mid, 20000) > e else (lo, mid)
+        lo, hi = (mid, hi) if tsuji_restitution(mid, 20000, clipped) > e else (lo, mid)
     return 0.5 * (lo + hi)
 
 
