@@ -144,16 +144,14 @@ struct ProjectionKernel {
 
   // The same, appended to `out`.
   void append(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
-    if (at_most_two_cells) {
-      appendDividedTwoCells(grid, x, r, out);
+    if (separable()) { // the cells of weight of its stencil
+      InterpolationStencil st;
+      separableStencil(grid, x, r, &st);
+      forEachStencilNode(st, [&](int i, int j, int k, double w) { out->push_back({{i, j, k}, w}); });
       return;
     }
     int centre[3] = {0, 0, 0};
-    if (kind != ProjectionKind::divided) grid.cellContaining(x, centre);
-    if (kind == ProjectionKind::pcm) {
-      out->push_back({{centre[0], centre[1], centre[2]}, 1.0});
-      return;
-    }
+    if (kind == ProjectionKind::gaussian) grid.cellContaining(x, centre);
     // Per axis: the cells touched and their 1D shares, in fixed arrays (this runs for every
     // particle at every gas step: a heap allocation per axis cost more than the shares).
     AxisShares axis[3];
@@ -210,20 +208,18 @@ struct ProjectionKernel {
     for (size_t m = first; m < out->size(); ++m) (*out)[m].weight /= total; // the caps sum to 1 up to rounding
   }
 
-  // The divided kernel of a sphere no wider than a cell (2 r <= h): along each axis its cell
-  // lo (that of its lowest point) and lo + 1, split by the plane between them; at a wall both
-  // shares go to the edge cell. The same shares as the general path, up to rounding (the
-  // upper share is 1 - F here, F(b) - F(a) there). Written without data-dependent loops: the
-  // cell counts change from particle to particle, and mispredicted branches cost more than
-  // the arithmetic.
   // A kernel whose weights are a product of two shares per axis over a cell and the next
   // (pcm; divided with no particle wider than a cell): a particle's weights are then a cell
   // stencil (interpolation.h: base cell, upper share per axis), no list of entries.
   bool separable() const { return kind == ProjectionKind::pcm || at_most_two_cells; }
 
   // That stencil: node (base + a) of axis d takes share 1 - frac for a = 0 and frac for a = 1.
-  // The shares are those of writeDividedTwoCells (below), not renormalised: their products
-  // sum to 1 up to rounding.
+  // For the divided kernel, along each axis the cell lo of the sphere's lowest point and
+  // lo + 1, split by the plane between them (frac = 1 - F there, the general path's
+  // F(b) - F(a) up to rounding); at a wall both shares go to the edge cell. Not
+  // renormalised: the products sum to 1 up to rounding. Without loops over cells: the cell
+  // counts change from particle to particle, and mispredicted branches cost more than the
+  // arithmetic.
   void separableStencil(const CellGrid &grid, const double x[3], double r, InterpolationStencil *st) const {
     st->dim = grid.dim;
     for (int a = 0; a < 3; ++a) {
@@ -247,49 +243,6 @@ struct ProjectionKernel {
         st->frac[a] = 0.0;
       }
     }
-  }
-
-  // Writes at most 8 entries (2D: 4) at out and returns their count.
-  int writeDividedTwoCells(const CellGrid &grid, const double x[3], double r, CellWeight *out) const {
-    int cell[3][2] = {{0, 0}, {0, 0}, {0, 0}};
-    double share[3][2] = {{1, 0}, {1, 0}, {1, 0}};
-    const double cap_denominator = 4 * r * r * r;
-    for (int a = 0; a < grid.dim; ++a) {
-      const int lo = (int)std::floor((x[a] - r - grid.origin[a]) / grid.h[a]);
-      const double plane = grid.origin[a] + lo * grid.h[a] + grid.h[a];
-      const double s = std::min(std::max(plane - x[a], -r), r); // F is 0 and 1 beyond ±r
-      // At s = r numerator and denominator round alike: exactly 1 (with a reciprocal it would
-      // need a test, a branch that mispredicts for most particles).
-      const double below = (r + s) * (r + s) * (2 * r - s) / cap_denominator;
-      cell[a][0] = lo;
-      cell[a][1] = lo + 1;
-      share[a][0] = below;
-      share[a][1] = 1.0 - below;
-      if (!grid.periodic[a] && (lo < 0 || lo + 1 > grid.cells[a] - 1)) {
-        cell[a][0] = cell[a][1] = std::clamp(lo, 0, grid.cells[a] - 1);
-        share[a][0] = 1.0;
-        share[a][1] = 0.0;
-      }
-    }
-    const int nk = grid.dim == 3 ? 2 : 1;
-    CellWeight *next = out;
-    double total = 0;
-    for (int c = 0; c < nk; ++c)
-      for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-          const double weight = share[0][a] * share[1][b] * share[2][c];
-          *next = {{cell[0][a], cell[1][b], cell[2][c]}, weight};
-          next += weight > 0; // an entry of no weight is overwritten by the next
-          total += weight;
-        }
-    const double scale = 1.0 / total; // 1 up to rounding
-    for (CellWeight *m = out; m != next; ++m) m->weight *= scale;
-    return (int)(next - out);
-  }
-  void appendDividedTwoCells(const CellGrid &grid, const double x[3], double r, std::vector<CellWeight> *out) const {
-    const size_t first = out->size();
-    out->resize(first + 8);
-    out->resize(first + (size_t)writeDividedTwoCells(grid, x, r, out->data() + first));
   }
 
   // F(s): the fraction of a sphere of radius r below a plane at signed distance s from its
