@@ -470,9 +470,7 @@ PetscErrorCode CoupledSolver::setParticleForcing() {
           });
     for (int d = 0; d < dim; ++d) {
       const InterpolationStencil &st = face_stencils_[(size_t)dim * P + (size_t)d];
-      double gas = 0;
-      forEachStencilOffset(st, ubar[d].offset(st.base[0], st.base[1], st.base[2]), ubar[d].stride(1),
-                           ubar[d].stride(2), [&](long at, double w) { gas += w * ubar[d].data[at]; });
+      const double gas = dim == 3 ? interpolateOf<3>(ubar[d], st) : interpolateOf<2>(ubar[d], st);
       e[dem::kExternalF + d] = -volume * grad[d] - particle_gas_density_[P] * volume * gravity_[(size_t)d];
       if (particles_implicit_) e[dem::kExternalU + d] = gas;
       else e[dem::kExternalF + d] += b * (gas - v[d]);

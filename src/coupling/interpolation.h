@@ -148,11 +148,6 @@ inline void forEachStencilOffsetOf(const InterpolationStencil &st, long base, lo
       }
   }
 }
-template <class F>
-inline void forEachStencilOffset(const InterpolationStencil &st, long base, long stride_y, long stride_z, F &&f) {
-  if (st.dim == 3) forEachStencilOffsetOf<3>(st, base, stride_y, stride_z, f);
-  else forEachStencilOffsetOf<2>(st, base, stride_y, stride_z, f);
-}
 
 // The same for the nodes around x.
 template <class F> inline void forEachInterpolationNode(const StaggeredLattice &l, const double x[3], F &&f) {
