@@ -666,16 +666,14 @@ PetscErrorCode FluidSolver::keepMomentum(Vec old_weight_local, Vec new_weight_lo
     // Row by row along x with flat offsets (this runs at every coupled gas step): face p of
     // component d lies between cells p - e_d and p, faceVoidFraction's average.
     const IndexBox box = grid_.ownedFaces(d);
-    const PetscInt below = old_weight.stride(d), n = grid_.spec().cells[(size_t)d];
-    const bool periodic = grid_.spec().periodic[(size_t)d];
+    const PetscInt below = old_weight.stride(d);
     for (PetscInt k = box.lo[2]; k < box.hi[2]; ++k)
       for (PetscInt j = box.lo[1]; j < box.hi[1]; ++j) {
         PetscScalar *row = &u(box.lo[0], j, k);
         const PetscInt cell = old_weight.offset(box.lo[0], j, k); // the new weights share the layout
         for (PetscInt i = box.lo[0]; i < box.hi[0]; ++i) {
-          const PetscInt along = d == 0 ? i : d == 1 ? j : k, at = cell + (i - box.lo[0]);
-          if (!periodic && ((along == 0 && fixes_normal_[2 * d]) || (along == n && fixes_normal_[2 * d + 1])))
-            continue; // a face the boundary fixes
+          const PetscInt at = cell + (i - box.lo[0]);
+          if (isFixedFace(grid_, fixes_normal_, d, {i, j, k})) continue;
           row[i - box.lo[0]] *= 0.5 * (old_weight.data[at - below] + old_weight.data[at]) /
                                 (0.5 * (new_weight.data[at - below] + new_weight.data[at]));
         }
