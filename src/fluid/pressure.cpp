@@ -221,15 +221,12 @@ PetscErrorCode PressureSolver::setOperatorPattern() {
 
 PetscErrorCode PressureSolver::assemble(const ArrayView &eps, const ArrayView *mobility) {
   PetscFunctionBeginUser;
-  // The values in the order of setOperatorPattern(); PETSc writes them straight into its
-  // rows (a repeated entry, as along a periodic axis of 2 cells where both neighbours are
-  // one cell, is summed) and assembles. One MatSetValuesStencil per row cost about half of
-  // the pressure stage of a small coupled bed.
   // Row c of -∇·(ε m ∇φ): for each face, its weight w = ε_f m_f / h² (m = 1 without a
   // mobility) on the diagonal and -w in the neighbour's column (operatorColumns' order); at
   // an outlet 2w on the diagonal (φ_ghost = 2 φ_b - φ_c), at a wall or inlet nothing (no
-  // flux). Each face weight is computed once for the two cells it separates (per row, it was
-  // most of the assembly).
+  // flux). Each face weight is computed once, for both cells it separates. The values go in
+  // setOperatorPattern()'s order, which PETSc writes straight into its rows (a repeated
+  // entry, as along a periodic axis of 2 cells where both neighbours are one cell, is summed).
   const MacGrid &grid = *grid_;
   const int dim = grid.dim();
   const IndexBox cells = grid.ownedCells();
