@@ -7,9 +7,9 @@
 #include "core/strongest_axis.h"
 
 #include <algorithm>
-#include <type_traits>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 namespace tsunagi::coupling {
 
