@@ -178,10 +178,15 @@ PetscErrorCode addBodyValues(const fluid::FluidSolver &fluid, double depth, std:
 }
 
 // The impulse the particles gave each body's wall so far, NAME_particle_impulse_x, _y, _z (N s;
-// dem::BodyWall), after the columns of the wall impulse's kind.
+// dem::BodyWall), after the columns of the wall impulse's kind; then each mesh wall's impulse
+// and angular impulse about its axis point, mesh<N>_impulse_x.., mesh<N>_angular_impulse_x..
+// (N s, N m s: dem::DemDiagnostics::mesh_impulse).
 void addBodyImpulseColumns(const dem::DemSolver &dem, std::vector<std::string> *columns) {
   for (const dem::BodyWall &b : dem.bodyWalls())
     for (const char *axis : {"x", "y", "z"}) columns->push_back(b.spec.name + "_particle_impulse_" + axis);
+  for (size_t k = 0; k < dem.meshWalls().count(); ++k)
+    for (const char *kind : {"_impulse_", "_angular_impulse_"})
+      for (const char *axis : {"x", "y", "z"}) columns->push_back("mesh" + std::to_string(k + 1) + kind + axis);
 }
 
 // A scene with gas only.
@@ -406,6 +411,7 @@ public:
                                      0.5 * (d.stress[1] - d.stress[3])});
     }
     values->insert(values->end(), d.body_impulse.begin(), d.body_impulse.end());
+    values->insert(values->end(), d.mesh_impulse.begin(), d.mesh_impulse.end());
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {
@@ -547,6 +553,7 @@ public:
     }
     PetscCall(addBodyValues(solver_.fluid(), solver_.fluid().grid().dim() == 2 ? solver_.depth() : 1.0, values));
     values->insert(values->end(), d.body_impulse.begin(), d.body_impulse.end());
+    values->insert(values->end(), d.mesh_impulse.begin(), d.mesh_impulse.end());
     PetscFunctionReturn(0);
   }
   PetscErrorCode writeFields(PetscInt index, PetscReal time) override {

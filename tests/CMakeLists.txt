@@ -11,7 +11,8 @@ add_executable(unit_tests unit/main.cpp unit/test_expression.cpp unit/test_optio
                           unit/test_tangential_linear.cpp unit/test_tangential_mindlin.cpp unit/test_gas_gap.cpp
                           unit/test_normal_adhesive.cpp
                           unit/test_checkpoint_checks.cpp unit/test_rolling_cohesion_registry.cpp
-                          unit/test_step_limits.cpp unit/test_grid_layout.cpp unit/test_bodies.cpp)
+                          unit/test_step_limits.cpp unit/test_grid_layout.cpp unit/test_bodies.cpp
+                          unit/test_mesh_walls.cpp)
 target_link_libraries(unit_tests PRIVATE tsunagi_fluid tsunagi_dem tsunagi_coupling Catch2::Catch2)
 add_test(NAME unit COMMAND unit_tests "[unit]")
 set_tests_properties(unit PROPERTIES TIMEOUT 120)
@@ -98,6 +99,9 @@ tsunagi_regression(dem_cylinder dem_cylinder.py 400)
 tsunagi_regression(dem_contact_output dem_contact_output.py 300)
 set_tests_properties(dem_contact_output PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_cylinder PROPERTIES PROCESSORS 2)
+# STL mesh walls: inclines, one contact over shared edges and a vertex, a drum, a conveyor, 1 = 2 ranks.
+tsunagi_regression(dem_mesh_walls dem_mesh_walls.py 300)
+set_tests_properties(dem_mesh_walls PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_coarse_grain PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_shear dem_shear.py 600)
 set_tests_properties(dem_shear PROPERTIES PROCESSORS 2)

@@ -15,6 +15,7 @@ add_library(tsunagi_core
   heat_patches.cpp
   indexed_options.cpp
   bodies.cpp
+  stl_reader.cpp
   memory.cpp
   output.cpp
   progress.cpp

@@ -27,6 +27,7 @@ add_library(tsunagi_dem
   dem_input.cpp
   dem_lists.cpp
   dem_bodies.cpp
+  mesh_walls.cpp
   dem_time_step.cpp
   dem_diagnostics.cpp
   dem_pairs.cpp

@@ -135,6 +135,61 @@ void DemSolver::forEachWallContact(const std::vector<Shape> &walls, const std::v
   }
 }
 
+template <class Visit, class Miss, class Handover>
+void DemSolver::forEachTriangleContact(const std::vector<WallCandidate> &candidates, Visit &&visit, Miss &&miss,
+                                       Handover &&handover, double range) {
+  const std::vector<TriangleWall> &triangles = meshes_.triangles();
+  struct Found {
+    double q[3], overlap, n[3];
+    bool touching, kept;
+  };
+  std::vector<Found> found;
+  for (size_t begin = 0, end; begin < candidates.size(); begin = end) {
+    const PetscInt p = candidates[begin].particle;
+    for (end = begin + 1; end < candidates.size() && candidates[end].particle == p;) ++end;
+    const double *x = &hot_[kHot * p + kHotX], reach = hot_[kHot * p + kHotR] + range;
+    found.resize(end - begin);
+    for (size_t c = begin; c < end; ++c) {
+      Found &f = found[c - begin];
+      const TriangleWall &w = triangles[(size_t)candidates[c].wall];
+      w.nearest(x, f.q);
+      f.touching = w.contactFrom(x, f.q, reach, &f.overlap, f.n);
+    }
+    // A touching point that another touching triangle contains (a shared edge or vertex) is
+    // that triangle's contact if its own point is elsewhere (nearer: the face beside an edge),
+    // or, the same point, if it has the lower index. (By the points, not the distances: those
+    // of a face and of its edge differ by less than round-off when the sphere is over the edge.)
+    const double tolerance = 1e-9 * reach, tolerance2 = tolerance * tolerance;
+    auto distance2 = [](const double u[3], const double v[3]) {
+      return (u[0] - v[0]) * (u[0] - v[0]) + (u[1] - v[1]) * (u[1] - v[1]) + (u[2] - v[2]) * (u[2] - v[2]);
+    };
+    for (size_t c = begin; c < end; ++c) {
+      Found &f = found[c - begin];
+      f.kept = f.touching;
+      for (size_t o = begin; o < end && f.kept; ++o) {
+        const Found &g = found[o - begin];
+        if (o == c || !g.touching) continue;
+        const bool same_point = distance2(g.q, f.q) <= tolerance2;
+        if (same_point && o > c) continue;
+        double on[3];
+        triangles[(size_t)candidates[o].wall].nearest(f.q, on);
+        if (distance2(on, f.q) <= tolerance2) f.kept = false;
+      }
+    }
+    for (size_t c = begin; c < end; ++c) {
+      if (!found[c - begin].kept) continue;
+      const int mesh = triangles[(size_t)candidates[c].wall].mesh;
+      for (size_t o = begin; o < end; ++o)
+        if (!found[o - begin].kept && triangles[(size_t)candidates[o].wall].mesh == mesh && handover(o, c)) break;
+    }
+    for (size_t c = begin; c < end; ++c) {
+      const Found &f = found[c - begin];
+      if (f.kept) visit(c, p, f.n, f.overlap - range);
+      else miss(c);
+    }
+  }
+}
+
 // Inlined into the contact loops, as frictionForces is.
 [[gnu::always_inline]] inline bool DemSolver::tangentialForce(const ContactPair &pair, PetscInt p, PetscInt o,
                                                             double *state, const double n[3], double overlap,

@@ -18,7 +18,7 @@ ContactOutput::ContactOutput() {
     layout_.attributes.push_back({name, std::string("/") + name, 3});
 }
 
-void ContactOutput::keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 4> &springs) {
+void ContactOutput::keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 5> &springs) {
   kept_ = true;
   dt_ = dt;
   builds_ = builds;
@@ -158,9 +158,10 @@ const XdmfContacts *DemSolver::contactLayout() const {
 }
 
 void DemSolver::keepContactInputs(double dt) {
-  std::array<const std::vector<PetscReal> *, 4> springs = {};
+  std::array<const std::vector<PetscReal> *, 5> springs = {};
   if (tangential_)
-    springs = {&pair_history_.state, &plane_history_.state, &box_history_.state, &cylinder_history_.state};
+    springs = {&pair_history_.state, &plane_history_.state, &box_history_.state, &cylinder_history_.state,
+               &triangle_history_.state};
   contact_output_->keep(dt, list_builds_, springs);
 }
 
@@ -219,6 +220,8 @@ template <class NormalLaw> void DemSolver::recordContacts(const NormalLaw &law, 
   recordWallContacts(law, planes_, plane_candidates_, 1, 0, records);
   recordWallContacts(law, boxes_, box_candidates_, 2, planes, records);
   recordWallContacts(law, cylinders_, cylinder_candidates_, 3, planes + boxes, records);
+  recordWallContacts(law, meshes_.triangles(), triangle_candidates_, 4, planes + boxes + (PetscInt)cylinders_.size(),
+                     records);
 }
 
 template <class NormalLaw, class Shape>
@@ -279,6 +282,12 @@ std::string DemSolver::wallNames() const {
         << formatReal(c.radius) << " m, length " << formatReal(c.length) << " m, particles "
         << (c.inside ? "inside" : "outside") << ", turning at " << formatReal(c.omega) << " rad/s, -dem_wall_cylinders "
         << k + 1 << "\n";
+  }
+  for (size_t k = 0, first = w; k < meshes_.count(); ++k) {
+    const size_t triangles = meshes_.mesh(k).vertices.size();
+    out << first << "-" << first + triangles - 1 << ": the triangles of mesh " << k + 1 << " ("
+        << meshes_.mesh(k).file << ", in its order), -dem_wall_mesh" << k + 1 << "_file\n";
+    first += triangles;
   }
   return out.str();
 }

@@ -66,9 +66,9 @@ class ContactOutput {
 public:
   ContactOutput();
   // At the start of a force evaluation over dt, after list build number `builds`: the
-  // springs of the candidates of the four contact lists (pairs, planes, boxes, cylinders),
+  // springs of the candidates of the five contact lists (pairs, planes, boxes, cylinders, triangles),
   // each history_width reals per candidate; none without friction.
-  void keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 4> &springs);
+  void keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 5> &springs);
   // Whether the kept inputs are those of the current records: no list was built since
   // (a restart builds them), and some evaluation was kept at all.
   bool current(PetscInt builds) const { return kept_ && builds == builds_; }
@@ -87,7 +87,7 @@ private:
   bool kept_ = false;
   double dt_ = 0;
   PetscInt builds_ = -1;
-  std::array<std::vector<PetscReal>, 4> springs_;
+  std::array<std::vector<PetscReal>, 5> springs_;
   XdmfContacts layout_;
 };
 

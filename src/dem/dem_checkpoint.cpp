@@ -109,6 +109,10 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     }
     PetscCall(file.writeValues("body_wall_places", places));
   }
+  if (!meshes_.empty()) { // the meshes' impulses, and where they are and were at the last build (s)
+    PetscCall(file.writeRankValues("mesh_impulse", meshes_.impulses()));
+    PetscCall(file.writeValues("mesh_times", {meshes_.time(), meshes_.binsTime()}));
+  }
   PetscCall(wall_patches_.writeCheckpoint(file));
   PetscCall(file.writeSeries("output_series", output_series_));
   PetscCall(writeFrozenState(file));
@@ -257,6 +261,20 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
         body_velocity[k][c] = places[9 * k + 6 + c];
       }
   }
+  double mesh_times[2] = {0, 0}; // where the meshes are, and were at the last build
+  if (!meshes_.empty()) { // this rank's impulses, or all ranks' on rank 0 (as the bodies')
+    std::vector<double> impulses, times;
+    PetscCall(read("mesh_impulse", &impulses));
+    const size_t values = meshes_.impulses().size();
+    PetscCheck(impulses.size() % values == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "The checkpoint %s has the impulses of other mesh walls: restart with the -dem_wall_mesh<N>_* of the "
+               "run that wrote it",
+               file.path().c_str());
+    std::fill(meshes_.impulses().begin(), meshes_.impulses().end(), 0.0);
+    for (size_t r = 0; r < impulses.size(); ++r) meshes_.impulses()[r % values] += impulses[r];
+    PetscCall(file.readValues("mesh_times", &times, 2));
+    std::copy_n(times.begin(), 2, mesh_times);
+  }
   PetscCall(wall_patches_.readCheckpoint(file, comm_));
   bool frozen;
   PetscCall(readFrozenState(file, &frozen));
@@ -268,8 +286,10 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     // the moving bodies' walls likewise.
     std::copy(reference.begin(), reference.end(), a.position.begin());
     for (size_t k = 0; k < body_walls_.size(); ++k) placeBodyWall(body_walls_[k], body_walls_[k].shift_at_build, body_velocity[k]);
+    if (meshes_.moves()) meshes_.place(mesh_times[1]);
     PetscCall(buildLists());
     for (size_t k = 0; k < body_walls_.size(); ++k) placeBodyWall(body_walls_[k], body_walls_[k].shift, body_velocity[k]);
+    if (meshes_.moves()) meshes_.place(mesh_times[0]);
     std::copy(position.begin(), position.end(), a.position.begin());
     shear_offset_ = shear_now;
     PetscCall(halo_.updateGhosts(&a, shearDrift()));
@@ -288,6 +308,7 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
     // 0 holds every rank's sums, which diagnostics() adds up.
     shear_offset_ = shear_now;
     for (size_t k = 0; k < body_walls_.size(); ++k) placeBodyWall(body_walls_[k], body_walls_[k].shift, body_velocity[k]);
+    if (meshes_.moves()) meshes_.place(mesh_times[0]);
     PetscCall(migrateAndSort());
     PetscCall(buildLists());
     for (double &w : wall_impulse_) w = 0;

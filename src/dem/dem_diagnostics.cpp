@@ -55,6 +55,7 @@ PetscErrorCode DemSolver::contactCounts(std::vector<PetscReal> *counts) {
   forEachWallContact(planes_, plane_candidates_, wall, ignore);
   forEachWallContact(boxes_, box_candidates_, wall, ignore);
   forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
+  forEachWallContact(meshes_.triangles(), triangle_candidates_, wall, ignore);
   PetscCall(halo_.returnGhostValues(set_, count));
   counts->resize((size_t)set_.local);
   PetscFunctionReturn(0);
@@ -82,6 +83,7 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
         forEachWallContact(planes_, plane_candidates_, wall, ignore);
         forEachWallContact(boxes_, box_candidates_, wall, ignore);
         forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
+        forEachWallContact(meshes_.triangles(), triangle_candidates_, wall, ignore);
       },
       contact_->normal);
   PetscCallMPI(MPI_Allreduce(&sum, energy, 1, MPI_DOUBLE, MPI_SUM, comm_));
@@ -132,6 +134,10 @@ PetscErrorCode DemSolver::diagnostics(DemDiagnostics *d) {
   d->body_impulse.assign(body_impulse.size(), 0.0);
   if (!body_impulse.empty())
     PetscCallMPI(MPI_Allreduce(body_impulse.data(), d->body_impulse.data(), (PetscMPIInt)body_impulse.size(),
+                               MPI_DOUBLE, MPI_SUM, comm_));
+  d->mesh_impulse.assign(meshes_.impulses().size(), 0.0);
+  if (!meshes_.empty())
+    PetscCallMPI(MPI_Allreduce(meshes_.impulses().data(), d->mesh_impulse.data(), (PetscMPIInt)d->mesh_impulse.size(),
                                MPI_DOUBLE, MPI_SUM, comm_));
   d->kinetic_energy = totals[0];
   d->contacts = (PetscInt)totals[1];

@@ -46,6 +46,9 @@ PetscErrorCode DemSolver::readFrozenMechanics(OptionRegistry &options, const Dem
                "-dem_freeze_mechanics_at with a rotating cylinder (omega %g rad/s in -dem_wall_cylinders): its "
                "particles move; frozen mechanics is for a bed at rest",
                c.omega);
+  PetscCheck(!meshes_.moves(), comm_, PETSC_ERR_USER_INPUT,
+             "-dem_freeze_mechanics_at with a moving mesh wall (-dem_wall_mesh<N>_velocity or _omega): its particles "
+             "move; frozen mechanics is for a bed at rest");
   PetscCheck(wall_patches_.empty(), comm_, PETSC_ERR_USER_INPUT,
              "-dem_freeze_mechanics_at with thermal patches on the particles' walls (-heat_patch<N>_*): the frozen "
              "network keeps each wall's temperature of the freeze, not a patch's T(t) or flux; hold whole walls at "
@@ -107,7 +110,8 @@ PetscErrorCode DemSolver::frozenStep(double dt) {
   std::vector<double> heat(wall_temperature_.size(), 0.0);
   PetscCall(frozen_conduction_->advance(dt, temperatures().data(), &heat));
   for (double q : heat) wall_heat_ += q;
-  for (size_t k = 0; k < own_walls_.size(); ++k) own_wall_heat_[k] += heat[own_walls_[k]];
+  for (size_t k = 0; k < own_walls_.size(); ++k)
+    for (size_t w : own_walls_[k]) own_wall_heat_[k] += heat[w];
   PetscFunctionReturn(0);
 }
 

@@ -123,25 +123,30 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
   for (size_t k = 0; k < boxes_.size(); ++k) names.push_back("box" + std::to_string(k + 1));
   for (size_t k = 0; k < cylinders_.size(); ++k) names.push_back("cylinder" + std::to_string(k + 1));
   for (const BodyWall &b : body_walls_) names[(b.cylinder ? first_cylinder : first_box) + b.index] = b.spec.name;
+  const size_t patch_walls = names.size(); // the thermal patches' walls: not the meshes' triangles
+  for (size_t k = 0; k < meshes_.count(); ++k) names.resize(names.size() + meshes_.mesh(k).vertices.size(),
+                                                            "mesh" + std::to_string(k + 1));
   PetscBool wall_given = PETSC_FALSE;
   // Optional: a resolved case.opts must not switch wall conduction on by echoing a default.
   PetscReal every = 0;
   PetscCall(options.getOptionalReal("-dem_wall_temperature", "K",
-                                    "temperature of every wall (plane, box, box face, cylinder), which then conducts "
+                                    "temperature of every wall (plane, box, box face, cylinder, mesh), which then conducts "
                                     "heat to the particles touching it (default: walls do not conduct)",
                                     &every, &wall_given, Bound::temperature()));
   wall_temperature_.assign(names.size(), wall_given ? every : kNoTemperature);
+  own_wall_of_.assign(names.size(), -1);
   std::vector<std::string> own;
   PetscCall(options.getStringArray("-dem_wall_temperatures",
                                    "walls with a temperature of their own, NAME:T (K) each, all in this one option: NAME a box face "
                                    "(xlo, xhi, ylo, yhi, zlo, zhi, if not periodic) or planeN, boxN, cylinderN, "
                                    "numbered from 1 in the order of -dem_wall_planes, -dem_wall_boxes, "
-                                   "-dem_wall_cylinders, or a body's label (-body<N>_name); the other walls take "
+                                   "-dem_wall_cylinders, meshN (-dem_wall_meshN_file), or a body's label (-body<N>_name); the other walls take "
                                    "-dem_wall_temperature if given, else do not conduct; the heat through each goes to "
                                    "the monitor (wall_heat_NAME)",
                                    &own));
-  std::string known;
-  for (const std::string &n : names) known += (known.empty() ? "" : ", ") + n;
+  std::string known; // each name once (a mesh's triangles share theirs)
+  for (size_t w = 0; w < names.size(); ++w)
+    if (w == 0 || names[w] != names[w - 1]) known += (known.empty() ? "" : ", ") + names[w];
   for (const std::string &entry : own) {
     const size_t colon = entry.find(':');
     const std::string name = entry.substr(0, colon);
@@ -156,10 +161,11 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
     const double t = std::strtod(value.c_str(), &end);
     PetscCheck(!value.empty() && end && *end == '\0' && std::isfinite(t) && t > 0, comm_, PETSC_ERR_USER_INPUT,
                "-dem_wall_temperatures '%s': the temperature must be a number of kelvin > 0", entry.c_str());
-    const size_t w = (size_t)(found - names.begin());
-    wall_temperature_[w] = t;
+    std::vector<size_t> walls; // one, or a mesh's triangles (consecutive)
+    for (size_t w = (size_t)(found - names.begin()); w < names.size() && names[w] == name; ++w) walls.push_back(w);
+    for (size_t w : walls) wall_temperature_[w] = t, own_wall_of_[w] = (int)own_walls_.size();
     own_wall_names_.push_back(name);
-    own_walls_.push_back(w);
+    own_walls_.push_back(walls);
   }
   // A held body (-body<N>_temperature) conducts at its temperature, unless named above.
   for (const BodyWall &b : body_walls_) {
@@ -168,15 +174,17 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
       continue;
     const size_t w = (b.cylinder ? first_cylinder : first_box) + b.index;
     wall_temperature_[w] = b.spec.temperature;
+    own_wall_of_[w] = (int)own_walls_.size();
     own_wall_names_.push_back(b.spec.name);
-    own_walls_.push_back(w);
+    own_walls_.push_back({w});
   }
   own_wall_heat_.assign(own_walls_.size(), 0.0);
   std::vector<HeatPatchSpec> patches;
   PetscCall(readHeatPatches(options, comm_, &patches));
   wall_set_ = {&planes_, box_faces_, &boxes_, &cylinders_, {box_.lo[0], box_.lo[1], box_.lo[2]},
                {box_.hi[0], box_.hi[1], box_.hi[2]}, dim_};
-  PetscCall(wall_patches_.setUp(comm_, patches, names, wall_set_, with_gas));
+  PetscCall(wall_patches_.setUp(comm_, patches, std::vector<std::string>(names.begin(), names.begin() + (std::ptrdiff_t)patch_walls),
+                                wall_set_, with_gas));
   wall_conduction_ = !wall_patches_.empty() || std::any_of(wall_temperature_.begin(), wall_temperature_.end(),
                                                            [](double t) { return !std::isnan(t); });
   if (wall_conduction_ || options.helpRequested())
@@ -357,9 +365,8 @@ void DemSolver::conductWalls(const NormalLaw &normal, const std::vector<Shape> &
         conductance_sum_[(size_t)p] += h;
         wall_heat_ += q * dt;
         if (patch >= 0) wall_patches_.add(patch, q, dt);
-        else
-          for (size_t k = 0; k < own_walls_.size(); ++k)
-            if (own_walls_[k] == w) own_wall_heat_[k] += q * dt;
+        else if (own_wall_of_[w] >= 0)
+          own_wall_heat_[(size_t)own_wall_of_[w]] += q * dt;
       },
       [](size_t) {}, gas_range_);
 }
@@ -381,6 +388,8 @@ PetscErrorCode DemSolver::conductHeat(double dt) {
         conductWalls(normal, planes_, plane_candidates_, 0, dt);
         conductWalls(normal, boxes_, box_candidates_, planes_.size(), dt);
         conductWalls(normal, cylinders_, cylinder_candidates_, planes_.size() + boxes_.size(), dt);
+        conductWalls(normal, meshes_.triangles(), triangle_candidates_,
+                     planes_.size() + boxes_.size() + cylinders_.size(), dt);
       },
       contact_->normal);
   PetscCall(wall_patches_.applyFlux(comm_, dt, ghosted_temperature_, &heat_rate_, &conductance_sum_, &wall_heat_));

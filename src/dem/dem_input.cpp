@@ -407,6 +407,23 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
     PetscCall(check(boxes_, "box wall (-dem_wall_boxes)"));
     PetscCall(check(cylinders_, "cylinder wall (-dem_wall_cylinders)"));
   }
+  if (!meshes_.empty()) { // the triangles near each, through the meshes' bins
+    meshes_.makeBins({box_.lo[0], box_.lo[1], box_.lo[2]}, {box_.hi[0], box_.hi[1], box_.hi[2]}, r_max);
+    const std::vector<TriangleWall> &triangles = meshes_.triangles();
+    for (size_t q = 0; q < seeds.size(); ++q) {
+      const ParticleSeed &s = seeds[q];
+      size_t hit = triangles.size();
+      double overlap = 0, n[3];
+      meshes_.forEachNearTriangle(s.x, [&](size_t t) {
+        if (hit == triangles.size() && triangles[t].contact(s.x, s.radius * (1 - tolerance), &overlap, n)) hit = t;
+      });
+      PetscCheck(hit == triangles.size(), comm_, PETSC_ERR_USER_INPUT,
+                 "Initial particles: particle %d at (%g, %g, %g) m, radius %g m, overlaps triangle %d of mesh wall %d "
+                 "(-dem_wall_mesh%d_file, by %.3g of its radius); move the particles or the mesh",
+                 (int)q + 1, s.x[0], s.x[1], s.x[2], s.radius, (int)hit + 1, triangles[hit].mesh + 1,
+                 triangles[hit].mesh + 1, overlap / s.radius);
+    }
+  }
   // Every rank made the same seeds; rank 0 adds them and migration distributes them.
   particles->clear();
   if (rank == 0)
@@ -583,6 +600,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     cylinders_.push_back(w);
   }
   PetscCall(addBodyWalls(options, comm_, dim_, box_, &boxes_, &cylinders_, &body_walls_));
+  PetscCall(meshes_.read(options, comm_, dim_));
   PetscFunctionReturn(0);
 }
 

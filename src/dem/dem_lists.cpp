@@ -281,6 +281,20 @@ void DemSolver::findWallCandidates() {
   find(boxes_, &box_candidates_);
   find(cylinders_, &cylinder_candidates_);
   for (BodyWall &b : body_walls_) b.shift_at_build = b.shift;
+  // The triangles through the meshes' bins, particle by particle (a particle's run of
+  // candidates is what forEachTriangleContact takes together).
+  triangle_candidates_.clear();
+  if (meshes_.empty()) return;
+  const double extra = wallListRange() + skin_;
+  meshes_.makeBins({box_.lo[0], box_.lo[1], box_.lo[2]}, {box_.hi[0], box_.hi[1], box_.hi[2]}, r_max_ + extra);
+  const std::vector<TriangleWall> &triangles = meshes_.triangles();
+  for (PetscInt p = 0; p < set_.local; ++p) {
+    const double *x = &set_.position[(size_t)(3 * p)], reach = set_.radius[(size_t)p] + extra;
+    meshes_.forEachNearTriangle(x, [&](size_t t) {
+      double overlap, n[3];
+      if (triangles[t].contact(x, reach, &overlap, n)) triangle_candidates_.push_back({p, (PetscInt)t});
+    });
+  }
 }
 
 template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
@@ -305,6 +319,11 @@ template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
   for (size_t c = 0; c < cylinder_candidates_.size(); ++c)
     f(cylinder_candidates_[c].particle, -(planes + boxes + (PetscInt64)cylinder_candidates_[c].wall + 1),
       &cylinder_history_.state[(size_t)W * c], &cylinder_history_.touching[c]);
+  const PetscInt64 cylinders = (PetscInt64)cylinders_.size();
+  for (size_t c = 0; c < triangle_candidates_.size(); ++c)
+    f(triangle_candidates_[c].particle,
+      -(planes + boxes + cylinders + (PetscInt64)triangle_candidates_[c].wall + 1),
+      &triangle_history_.state[(size_t)W * c], &triangle_history_.touching[c]);
 }
 
 PetscErrorCode DemSolver::storeHistories() {
@@ -349,6 +368,7 @@ void DemSolver::loadHistories() {
   plane_history_.reset(plane_candidates_.size(), W);
   box_history_.reset(box_candidates_.size(), W);
   cylinder_history_.reset(cylinder_candidates_.size(), W);
+  triangle_history_.reset(triangle_candidates_.size(), W);
   const std::vector<PetscInt> &start = set_.history_start;
   if (W > 0 && !start.empty()) {
     // Every contact in force at the build is a candidate now (it is within reach).

@@ -449,11 +449,43 @@ void DemSolver::wallForces(const NormalLaw &law, const std::vector<Shape> &walls
     for (int k = 0; k < 3; ++k) wall_impulse_[k] += (force[k] - before[k]) * dt;
     if (body >= 0)
       for (int k = 0; k < 3; ++k) body_walls_[(size_t)body].impulse[k] -= (force[k] - before[k]) * dt;
+    if constexpr (std::is_same_v<Shape, TriangleWall>)
+      addMeshImpulse(walls[(size_t)candidates[c].wall].mesh, p, n, overlap, before, force, dt);
     ++contacts_;
     max_overlap_ = std::max(max_overlap_, overlap / a.radius[p]);
   };
-  forEachWallContact(walls, candidates, visit, [&](size_t c) { history->release(c, W); },
-                     std::max(wall_cohesion_range_, adhesionRange()));
+  auto release = [&](size_t c) { history->release(c, W); };
+  const double range = std::max(wall_cohesion_range_, adhesionRange());
+  if constexpr (std::is_same_v<Shape, TriangleWall>) {
+    // A contact that crossed onto a neighbouring triangle takes the spring it had.
+    auto handover = [&](size_t from, size_t to) {
+      if (W == 0 || history->touching[to] || !history->touching[from]) return false;
+      std::copy_n(&history->state[from * (size_t)W], W, &history->state[to * (size_t)W]);
+      history->touching[to] = 1;
+      history->release(from, W);
+      return true;
+    };
+    forEachTriangleContact(candidates, visit, release, handover, range);
+  } else {
+    forEachWallContact(walls, candidates, visit, release, range);
+  }
+}
+
+void DemSolver::addMeshImpulse(int mesh, PetscInt p, const double n[3], double overlap, const double before[3],
+                               const double after[3], double dt) {
+  // The mesh takes the reaction at the contact point, x - (r - δ/2) n; its angular impulse
+  // about the axis point.
+  double *impulse = meshes_.impulse((size_t)mesh);
+  const std::array<double, 3> &centre = meshes_.axisPoint((size_t)mesh);
+  double arm[3], f[3];
+  for (int k = 0; k < 3; ++k) {
+    f[k] = -(after[k] - before[k]) * dt;
+    arm[k] = set_.position[(size_t)(3 * p + k)] - (set_.radius[(size_t)p] - 0.5 * overlap) * n[k] - centre[(size_t)k];
+    impulse[k] += f[k];
+  }
+  impulse[3] += arm[1] * f[2] - arm[2] * f[1];
+  impulse[4] += arm[2] * f[0] - arm[0] * f[2];
+  impulse[5] += arm[0] * f[1] - arm[1] * f[0];
 }
 
 // restrict holds for function parameters (see kickParticles), so the packing is a static
@@ -510,6 +542,7 @@ PetscErrorCode DemSolver::computeForces(double dt) {
     wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
     wallForces(law, boxes_, box_candidates_, &box_history_, dt);
     wallForces(law, cylinders_, cylinder_candidates_, &cylinder_history_, dt);
+    wallForces(law, meshes_.triangles(), triangle_candidates_, &triangle_history_, dt);
   });
   // Gravity before the ghosts' share is added: the owner's force is then summed in the
   // order it always was, (m g + own contacts) + each ghost's.
@@ -545,8 +578,9 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 
 std::size_t DemSolver::memoryBytes() const {
   return store_.bytes() + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
-         bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + pair_history_.bytes() + plane_history_.bytes() +
-         box_history_.bytes() + cylinder_history_.bytes() +
+         bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + bytesOf(triangle_candidates_) +
+         pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() + cylinder_history_.bytes() +
+         triangle_history_.bytes() + meshes_.bytes() +
          bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) + bytesOf(ghosted_liquid_) +
          bytesOf(heat_rate_) + bytesOf(conductance_sum_) + (contact_batch_ ? sizeof(ContactBatch) : 0) +
          (contact_output_ ? contact_output_->bytes() : 0);

@@ -77,8 +77,9 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
       PetscCheck(box_.periodic[a], comm_, PETSC_ERR_SUP,
                  "-dem_stress needs a fully periodic box (-dem_periodic x,y%s): wall forces are not in the stress",
                  dim_ == 3 ? ",z" : "");
-    PetscCheck(planes_.empty() && boxes_.empty() && cylinders_.empty(), comm_, PETSC_ERR_SUP,
-               "-dem_stress: walls (-dem_wall_planes, -dem_wall_boxes, -dem_wall_cylinders) are not in the stress; "
+    PetscCheck(planes_.empty() && boxes_.empty() && cylinders_.empty() && meshes_.empty(), comm_, PETSC_ERR_SUP,
+               "-dem_stress: walls (-dem_wall_planes, -dem_wall_boxes, -dem_wall_cylinders, -dem_wall_mesh<N>_*) are "
+               "not in the stress; "
                "leave them out");
   }
   if (shear_rate_ != 0) {
@@ -219,6 +220,10 @@ PetscErrorCode DemSolver::step(PetscReal dt) {
   if (!body_walls_.empty()) { // the walls of moving bodies go where they are at the step's end
     moveBodyWalls(heat_time_ + dt);
     moved_far = moved_far || bodyWallsMovedFar();
+  }
+  if (meshes_.moves()) { // likewise the moving meshes (as a moving body, half the skin)
+    meshes_.place(heat_time_ + dt);
+    moved_far = moved_far || meshes_.movedSinceBins() > 0.5 * skin_;
   }
   bool rebuild_now;
   PetscCall(rebuildNeeded(moved_far, &rebuild_now));

@@ -24,6 +24,7 @@
 #include "core/output.h"
 #include "dem/bed_height.h"
 #include "dem/frozen_conduction.h"
+#include "dem/mesh_walls.h"
 #include "dem/contact/cohesion_registry.h"
 #include "dem/contact/conduction.h"
 #include "dem/contact/gas_gap.h"
@@ -88,6 +89,7 @@ public:
   // and the heat each has conducted into the particles so far (J; collective).
   const std::vector<std::string> &ownTemperatureWalls() const { return own_wall_names_; }
   const std::vector<BodyWall> &bodyWalls() const { return body_walls_; } // -body<N>_* bodies' walls
+  const MeshWalls &meshWalls() const { return meshes_; } // -dem_wall_mesh<N>_* walls
   PetscErrorCode ownWallHeats(std::vector<double> *heats);
   // The thermal patches of the walls (-heat_patch<N>_*, wall_heat.h): each one's name, area
   // (m², per metre of depth in 2D) and whether the gas exchanges with it too; and per patch its
@@ -305,7 +307,24 @@ private:
   template <class Shape, class Visit, class Miss>
   void forEachWallContact(const std::vector<Shape> &walls, const std::vector<WallCandidate> &candidates,
                           Visit &&visit, Miss &&miss, double range = 0);
+  // The same for the triangles of the mesh walls (their candidates in runs per particle):
+  // one contact per touching point (triangle_wall.h), and before the visits, for each kept
+  // contact c and each dropped or missed candidate d of the same particle and mesh,
+  // handover(d, c) until it returns true (a contact that crossed onto another triangle keeps
+  // its history).
+  template <class Visit, class Miss, class Handover>
+  void forEachTriangleContact(const std::vector<WallCandidate> &candidates, Visit &&visit, Miss &&miss,
+                              Handover &&handover, double range = 0);
+  template <class Visit, class Miss>
+  void forEachWallContact(const std::vector<TriangleWall> &, const std::vector<WallCandidate> &candidates,
+                          Visit &&visit, Miss &&miss, double range = 0) {
+    forEachTriangleContact(candidates, visit, miss, [](size_t, size_t) { return false; }, range);
+  }
   template <class NormalLaw> void pairForces(const NormalLaw &law, double dt);
+  // A contact of particle p with a triangle of `mesh` changed p's force from `before` to
+  // `after` over dt: the mesh's impulse and angular impulse take the reaction.
+  void addMeshImpulse(int mesh, PetscInt p, const double n[3], double overlap, const double before[3],
+                      const double after[3], double dt);
   // pairForces for the common models: normal law and (optionally) the tangential spring,
   // no cohesion, bridges, rolling resistance or stress. The list is taken in blocks: the
   // distance test of a block and the forces of its contacts each in one loop that
@@ -515,6 +534,7 @@ private:
   std::vector<BoxWall> boxes_;
   std::vector<CylinderWall> cylinders_;
   std::vector<BodyWall> body_walls_; // those of them that are -body<N>_* bodies
+  MeshWalls meshes_;                 // -dem_wall_mesh<N>_*: triangles, after the cylinders
   size_t box_faces_ = 0; // planes_ that are faces of the box
   ParticleStore store_;
   ParticleSet set_; // owned particles, then ghosts
@@ -522,8 +542,8 @@ private:
   GhostExchange halo_;
   double ghost_width_ = 0;
   NeighborList neighbors_;
-  std::vector<WallCandidate> plane_candidates_, box_candidates_, cylinder_candidates_;
-  CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_;
+  std::vector<WallCandidate> plane_candidates_, box_candidates_, cylinder_candidates_, triangle_candidates_;
+  CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_, triangle_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
   // The distance test reads x and R only: they fill the first half of the first cache line
@@ -550,14 +570,15 @@ private:
   double wall_young_ = 0, wall_poisson_ = 0.3;  // -dem_wall_young (0: rigid), -dem_wall_poisson
   bool wall_conduction_ = false;                // some wall has a temperature
   double wall_conductivity_ = 16.0;             // W/(m K)
-  // K, per wall in the order of wallNames() (planes, boxes, cylinders); NaN: it does not conduct.
+  // K, per wall in the order of wallNames() (planes, boxes, cylinders, triangles); NaN: it does not conduct.
   std::vector<double> wall_temperature_;
   double wall_heat_ = 0;                        // J into this rank's particles from the walls
-  // -dem_wall_temperatures: their names, wall indices and the heat each has given this rank's
-  // particles (J).
+  // -dem_wall_temperatures: their names, wall indices (a mesh's are its triangles') and the
+  // heat each has given this rank's particles (J); per wall, which of them it is (-1: none).
   std::vector<std::string> own_wall_names_;
-  std::vector<size_t> own_walls_;
+  std::vector<std::vector<size_t>> own_walls_;
   std::vector<double> own_wall_heat_;
+  std::vector<int> own_wall_of_;
   WallSet wall_set_;          // the walls the thermal patches name
   WallPatches wall_patches_;  // -heat_patch<N>_* on the particles' walls
   double heat_time_ = 0;      // s: the start of the step being taken (the patches' T(t), q(t), moving bodies)

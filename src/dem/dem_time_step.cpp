@@ -24,9 +24,9 @@ PetscErrorCode DemSolver::stableTimeStep(PetscReal *dt, std::string *limit) {
   PetscCall(reduceStepExtremes(&extremes));
   if (overlapDiverged(extremes.deepest_overlap, dt, limit)) PetscFunctionReturn(0);
   // Closing speeds, at least -dem_impact_speed: a pair at twice the fastest particle's, a
-  // particle and a wall at the fastest.
+  // particle and a wall at the fastest (plus the fastest point of a moving mesh).
   const double speed = std::max(impact_speed_, 2.0 * extremes.fastest);
-  const double wall_speed = std::max(impact_speed_, extremes.fastest);
+  const double wall_speed = std::max(impact_speed_, extremes.fastest + meshes_.fastestPoint());
   const double contact_time = shortestContactTime(extremes, speed, wall_speed);
   if (!std::isfinite(contact_time) || hold_) {
     *dt = 1e300;
@@ -106,7 +106,7 @@ double DemSolver::shortestContactTime(const StepExtremes &extremes, double speed
   // shorter one at equal speeds: m*²/(R* E*²) is half that of a pair. Infinite without
   // particles.
   const PetscInt S = moduli_.species;
-  const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty();
+  const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty() || !meshes_.empty();
   auto duration = [&](const ContactPair &pair, double v) { return contact_->contactTime(pair, v); };
   double contact_time = INFINITY;
   for (PetscInt a = 0; a < S; ++a) {

@@ -46,6 +46,9 @@ struct DemDiagnostics {
   // the load on a distributor plate or a hopper's walls).
   double wall_impulse[3] = {0, 0, 0};
   std::vector<double> body_impulse; // 3 per body wall (BodyWall::impulse summed over the ranks)
+  // 6 per mesh wall: the impulse the particles gave it (N s) and its angular impulse about the
+  // mesh's axis point (N m s), since the start.
+  std::vector<double> mesh_impulse;
   // Liquid bridges (-dem_cohesion liquid_bridge): how many exist, the liquid they hold and
   // the liquid left on the particles (m³; 0 when every bridge has a fixed volume).
   PetscInt bridges = 0;

@@ -4,7 +4,8 @@ For each scene (the Tsuji 1993 jet bed: gas, particles with friction history, im
 viscous term; the drying bed: heat, vapour, moisture, contact conduction, periodic axes;
 the heated bed and a closed heated box with the low-Mach ideal gas (-fluid_equation_of_state
 ideal_gas);
-the lid-driven cavity with LES; a pure granular bed with rolling resistance) three runs:
+the lid-driven cavity with LES; a pure granular bed with rolling resistance; a bed in a turning
+STL drum) three runs:
   straight:  N steps;
   first:     N/2 steps with a checkpoint at N/2;
   restarted: -restart from the first run's folder to N steps, in that folder.
@@ -25,6 +26,7 @@ run's state bit-for-bit, and the unfinished .tmp must not be taken for a checkpo
 Refusals: a missing checkpoint, a folder without one, and a checkpoint of another grid.
 """
 import glob
+import math
 import json
 import os
 import signal
@@ -35,6 +37,7 @@ import h5py
 import numpy as np
 
 import common
+import dem_mesh_walls
 import low_mach
 import low_mach_bed
 
@@ -297,6 +300,22 @@ def main():
                ("-dem_restitution", "0.7"), ("-gravity", "0,0,0"), ("-dem_shear_rate", "200"), ("-dem_seed", "5"),
                ("-end_time", "1"), ("-output_every", "0.002")]
     restart_case(args, checks, "sheared", sheared, 1000, ranks=2)
+    # A turning STL drum (-dem_wall_mesh1_omega): the mesh's place and its last build's, its
+    # impulses and the springs on its triangles continue too.
+    drum_mesh = os.path.join(args.work, "restart_drum.stl")
+    dem_mesh_walls.write_drum(drum_mesh, (0.025, 0.025), 0.02, 96, -0.005, 0.015)
+    drum_bed = os.path.join(args.work, "restart_drum.csv")
+    common.write_particle_file(drum_bed, [(0.011 + 0.0022 * i, 0.0075 + 0.0022 * j, 0.0025 + 0.005 * k, 0.001, 0, -1.5, 0)
+                                          for i in range(13) for j in range(5) for k in range(2)
+                                          if math.hypot(0.011 + 0.0022 * i - 0.025, 0.0075 + 0.0022 * j - 0.025) < 0.018], "x,y,z,r,vx,vy,vz")
+    drum = [("-particles", None), ("-dem_source", "file"), ("-dem_source_file", drum_bed),
+            ("-dem_domain", "0,0,0,0.05,0.05,0.01"), ("-dem_periodic", "z"), ("-dem_wall_mesh1_file", drum_mesh),
+            ("-dem_wall_mesh1_omega", "5"), ("-dem_wall_mesh1_axis_point", "0.025,0.025,0"), ("-dem_young", "1e7"),
+            ("-dem_friction", "0.5"), ("-dem_restitution", "0.5"), ("-end_time", "1"), ("-output_every", "0.001")]
+    drum_straight, _ = restart_case(args, checks, "turning_mesh_drum", drum, 400, ranks=2)
+    monitor = common.read_csv(os.path.join(drum_straight, "monitor.csv"))
+    checks.at_least("turning_mesh_drum: the mesh pushed the particles by the checkpoint (mesh1_impulse_y, N s)",
+                    float(-monitor["mesh1_impulse_y"][len(monitor["time"]) // 2]), 1e-7)
 
     refusals(args, checks, jet, first)
     return checks.finish("Checkpoint/restart", started)

@@ -1,0 +1,108 @@
+#pragma once
+// One triangle of a mesh wall (-dem_wall_mesh<N>_file, an STL surface): its contact with a
+// sphere, as the other walls' (walls.h). A mesh is a thin shell: both sides repel.
+//   q = the point of the triangle nearest to the centre x, found in the Voronoi regions of
+//   the triangle (its face, three edges, three vertices); d = |x - q|; contact when d < r:
+//   δ = r - d, n = (x - q)/d (the face's normal when x lies on the triangle).
+// A sphere touching a mesh near a shared edge or vertex finds that point on every triangle
+// that has it. The loop over a particle's triangles (DemSolver::forEachTriangleContact)
+// keeps one contact per point: a contact is dropped when another triangle of the particle
+// contains its point and is nearer there (the face of a concave or convex fold next to an
+// edge), or as near with a lower index (a flat joint: one of the equal contacts).
+// The mesh moves as a rigid body: at velocity v plus a turn ω about an axis through p (the
+// axis point moving with v), so the wall's velocity at c is v + ω × (c - p).
+#include <array>
+#include <cmath>
+
+namespace tsunagi::dem {
+
+struct TriangleWall {
+  enum Feature { Face = 0, Edge = 1, Vertex = 2 };
+  std::array<double, 3> a = {0, 0, 0}, b = {0, 0, 0}, c = {0, 0, 0}; // the vertices, m
+  std::array<double, 3> velocity = {0, 0, 0};   // the mesh's translation, m/s
+  std::array<double, 3> omega = {0, 0, 0};      // its angular velocity, rad/s
+  std::array<double, 3> axis_point = {0, 0, 0}; // a point of the axis now, m
+  int mesh = 0;  // which mesh (0 for -dem_wall_mesh1_*)
+  int body = -1; // as PlaneWall::body (meshes are not bodies)
+  static constexpr bool moves = true;
+
+  // The nearest point q of the triangle to x and its feature (Ericson, Real-Time Collision
+  // Detection, 2005, §5.1.5: the barycentric tests of the seven Voronoi regions).
+  Feature nearest(const double x[3], double q[3]) const {
+    double ab[3], ac[3], ap[3];
+    for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], ap[k] = x[k] - a[k];
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return point(a, q);
+    double bp[3];
+    for (int k = 0; k < 3; ++k) bp[k] = x[k] - b[k];
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return point(b, q);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return onEdge(a, ab, d1 / (d1 - d3), q);
+    double cp[3];
+    for (int k = 0; k < 3; ++k) cp[k] = x[k] - c[k];
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return point(c, q);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return onEdge(a, ac, d2 / (d2 - d6), q);
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+      const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+      return onEdge(b, bc, (d4 - d3) / ((d4 - d3) + (d5 - d6)), q);
+    }
+    const double denominator = 1.0 / (va + vb + vc), v = vb * denominator, w = vc * denominator;
+    for (int k = 0; k < 3; ++k) q[k] = a[k] + ab[k] * v + ac[k] * w;
+    return Face;
+  }
+
+  bool contact(const double x[3], double r, double *overlap, double n[3]) const {
+    double q[3];
+    nearest(x, q);
+    return contactFrom(x, q, r, overlap, n);
+  }
+  // The contact of a sphere (x, r) whose nearest point on the triangle is q.
+  bool contactFrom(const double x[3], const double q[3], double r, double *overlap, double n[3]) const {
+    double e[3];
+    for (int k = 0; k < 3; ++k) e[k] = x[k] - q[k];
+    const double d2 = dot(e, e);
+    if (!(d2 < r * r)) return false;
+    if (d2 > 1e-24 * r * r) { // else on the triangle (to round-off): the face's normal
+      const double d = std::sqrt(d2);
+      *overlap = r - d;
+      for (int k = 0; k < 3; ++k) n[k] = e[k] / d;
+      return true;
+    }
+    double ab[3], ac[3];
+    for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k];
+    n[0] = ab[1] * ac[2] - ab[2] * ac[1];
+    n[1] = ab[2] * ac[0] - ab[0] * ac[2];
+    n[2] = ab[0] * ac[1] - ab[1] * ac[0];
+    const double length = std::sqrt(dot(n, n));
+    for (int k = 0; k < 3; ++k) n[k] /= length;
+    *overlap = r;
+    return true;
+  }
+
+  void velocityAt(const double p[3], double v[3]) const {
+    const double arm[3] = {p[0] - axis_point[0], p[1] - axis_point[1], p[2] - axis_point[2]};
+    v[0] = velocity[0] + omega[1] * arm[2] - omega[2] * arm[1];
+    v[1] = velocity[1] + omega[2] * arm[0] - omega[0] * arm[2];
+    v[2] = velocity[2] + omega[0] * arm[1] - omega[1] * arm[0];
+  }
+  void angularVelocity(double w[3]) const {
+    for (int k = 0; k < 3; ++k) w[k] = omega[(size_t)k];
+  }
+
+private:
+  static double dot(const double u[3], const double v[3]) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+  static Feature point(const std::array<double, 3> &p, double q[3]) {
+    for (int k = 0; k < 3; ++k) q[k] = p[(size_t)k];
+    return Vertex;
+  }
+  static Feature onEdge(const std::array<double, 3> &p, const double e[3], double t, double q[3]) {
+    for (int k = 0; k < 3; ++k) q[k] = p[(size_t)k] + t * e[k];
+    return Edge;
+  }
+};
+
+} // namespace tsunagi::dem
