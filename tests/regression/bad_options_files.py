@@ -10,7 +10,7 @@ line, is refused: the second would drop the first's items.
 
 Then what must keep working: a file that includes another (no cycle), an option given twice
 (the later value used, with one note saying so), the command line's probe line replacing a
-file's (the usual override, with a note), and five of the examples for one step.
+file's (the usual override, with a note), and six of the examples for one step.
 """
 import os
 import random
@@ -86,6 +86,8 @@ ACCEPTED = [
     ("example cylinder_re20.opts", ["-options_file", "{examples}/cylinder_re20.opts", "-max_steps", "1"], "", None),
     ("example jet_bed_tube.opts", ["-options_file", "{examples}/jet_bed_tube.opts", "-max_steps", "1"], "", None),
     ("example plate_drag.opts", ["-options_file", "{examples}/plate_drag.opts", "-max_steps", "1"], "", None),
+    ("example silo_discharge.opts", ["-options_file", "{examples}/silo_discharge.opts", "-dem_wall_mesh1_file",
+                                     "{examples}/silo.stl", "-max_steps", "1"], "", None),
 ]
 
 

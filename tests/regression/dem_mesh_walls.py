@@ -51,6 +51,7 @@ import h5py
 import numpy as np
 
 import common
+from dem_cylinder import elliptic_k
 
 G = 9.81
 GLASS = [("-dem_young", "4.8e10"), ("-dem_poisson", "0.2"), ("-dem_density", "2800")]
@@ -169,13 +170,6 @@ def shared_edges(args, checks):
     checks.less("fan: max |largest overlap / Hertz overlap of the weight - 1|", float(np.abs(overlap / delta - 1).max()),
                 0.01)
     checks.at_least("fan: both spheres crossed the centre line (x > 0.1 m at the end)", float(final[:, 0].min()), 0.1)
-
-
-def elliptic_k(k):
-    a, b = 1.0, math.sqrt(1 - k * k)
-    for _ in range(40):
-        a, b = 0.5 * (a + b), math.sqrt(a * b)
-    return math.pi / (2 * a)
 
 
 def write_drum(path, centre, radius, segments, z0, z1):
