@@ -180,13 +180,15 @@ PetscErrorCode addBodyValues(const fluid::FluidSolver &fluid, double depth, std:
 // The impulse the particles gave each body's wall so far, NAME_particle_impulse_x, _y, _z (N s;
 // dem::BodyWall), after the columns of the wall impulse's kind; then each mesh wall's impulse
 // and angular impulse about its axis point, mesh<N>_impulse_x.., mesh<N>_angular_impulse_x..
-// (N s, N m s: dem::DemDiagnostics::mesh_impulse).
+// (N s, N m s: dem::DemDiagnostics::mesh_impulse; a mesh body's NAME_particle_impulse_x..).
 void addBodyImpulseColumns(const dem::DemSolver &dem, std::vector<std::string> *columns) {
   for (const dem::BodyWall &b : dem.bodyWalls())
     for (const char *axis : {"x", "y", "z"}) columns->push_back(b.spec.name + "_particle_impulse_" + axis);
-  for (size_t k = 0; k < dem.meshWalls().count(); ++k)
+  for (size_t k = 0; k < dem.meshWalls().count(); ++k) {
+    const dem::MeshSpec &m = dem.meshWalls().mesh(k); // a mesh body's as the other bodies': NAME_particle_...
     for (const char *kind : {"_impulse_", "_angular_impulse_"})
-      for (const char *axis : {"x", "y", "z"}) columns->push_back("mesh" + std::to_string(k + 1) + kind + axis);
+      for (const char *axis : {"x", "y", "z"}) columns->push_back(m.name + (m.body ? "_particle" : "") + kind + axis);
+  }
 }
 
 // A scene with gas only.

@@ -101,6 +101,8 @@ set_tests_properties(dem_contact_output PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_cylinder PROPERTIES PROCESSORS 2)
 # STL mesh walls: inclines, one contact over shared edges and a vertex, a drum, a conveyor, 1 = 2 ranks.
 tsunagi_regression(dem_mesh_walls dem_mesh_walls.py 300)
+# Closed STL meshes as bodies: a cube mesh = the box body, an icosphere against the sphere, particles on it.
+tsunagi_regression(mesh_bodies mesh_bodies.py 300)
 set_tests_properties(dem_mesh_walls PROPERTIES PROCESSORS 2)
 set_tests_properties(dem_coarse_grain PROPERTIES PROCESSORS 2)
 tsunagi_regression(dem_shear dem_shear.py 600)

@@ -16,6 +16,7 @@ add_library(tsunagi_core
   indexed_options.cpp
   bodies.cpp
   stl_reader.cpp
+  closed_mesh.cpp
   memory.cpp
   output.cpp
   progress.cpp

@@ -1,5 +1,7 @@
 #include "core/bodies.h"
 
+#include "core/stl_reader.h"
+
 #include "core/expression_samples.h"
 #include "core/indexed_options.h"
 #include "core/run_loop.h"
@@ -12,7 +14,8 @@ namespace tsunagi {
 namespace {
 
 const IndexedOptions kBodies = {"-body",
-                                 {"shape", "box", "centre", "radius", "axis", "length", "velocity",
+                                 {"shape", "box", "centre", "radius", "axis", "length", "file", "scale", "offset",
+                                  "velocity",
                                   "velocity_profile", "spin", "temperature", "name"},
                                  "bodies"};
 
@@ -30,6 +33,38 @@ double adaptiveSimpson(const Expression &f, double a, double b, double fa, doubl
 }
 
 double length3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// -body<N>_file, _scale, _offset: a mesh body's closed surface, read and checked here.
+PetscErrorCode readMeshOptions(OptionRegistry &options, MPI_Comm comm, int dim, BodySpec *body) {
+  PetscFunctionBeginUser;
+  BodySpec &b = *body;
+  PetscReal scale = 1;
+  std::vector<PetscReal> offset;
+  PetscCall(options.getString(b.option("file"), "",
+                              "closed STL surface (binary or ASCII) of body N as a mesh (3D): the solid it encloses",
+                              &b.file));
+  PetscCall(options.getReal(b.option("scale"), 1, "", "factor from body N's mesh units to metres (0.001 for mm)",
+                            &scale, Bound::leftOpen(0, 1e6)));
+  PetscCall(options.getRealArray(b.option("offset"), {0, 0, 0}, "m", "shift of body N's mesh after the scaling", 3,
+                                 3, &offset, Bound::coordinate()));
+  if (b.shape != BodySpec::Shape::Mesh || (options.helpRequested() && !given(b.number, "shape")))
+    PetscFunctionReturn(0);
+  PetscCheck(dim == 3, comm, PETSC_ERR_USER_INPUT, "Body %d is a mesh, a 3D surface: this scene is 2D", b.number);
+  PetscCheck(!b.file.empty(), comm, PETSC_ERR_USER_INPUT, "Body %d is a mesh: give its STL file (%s)", b.number,
+             b.option("file").c_str());
+  StlSurface surface;
+  PetscCall(readStl(comm, b.file, b.option("file"), &surface));
+  for (std::array<double, 9> &t : surface.triangles)
+    for (size_t k = 0; k < 9; ++k) t[k] = t[k] * scale + offset[k % 3];
+  auto mesh = std::make_shared<ClosedMesh>();
+  const std::string problem = mesh->build(surface.triangles);
+  PetscCheck(problem.empty(), comm, PETSC_ERR_USER_INPUT,
+             "%s '%s': %s; a body's mesh must enclose a solid (a surface that is only a wall for the particles goes "
+             "in -dem_wall_mesh<N>_file)",
+             b.option("file").c_str(), b.file.c_str(), problem.c_str());
+  b.mesh = mesh;
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode readShape(OptionRegistry &options, MPI_Comm comm, int dim, BodySpec *body) {
   PetscFunctionBeginUser;
@@ -53,14 +88,23 @@ PetscErrorCode readShape(OptionRegistry &options, MPI_Comm comm, int dim, BodySp
   PetscCall(options.getReal(b.option("length"), 0, "m",
                             "length of body N as a cylinder along its axis from -body<N>_centre (0: endless)",
                             &b.length, Bound::lengthOrZero(), &has_length));
+  PetscCall(readMeshOptions(options, comm, dim, &b));
   if (options.helpRequested() && !given(b.number, "shape")) PetscFunctionReturn(0);
-  const char *shape = b.shape == BodySpec::Shape::Box ? "box" : b.shape == BodySpec::Shape::Sphere ? "sphere" : "cylinder";
+  const char *shape = b.shape == BodySpec::Shape::Box      ? "box"
+                      : b.shape == BodySpec::Shape::Sphere ? "sphere"
+                      : b.shape == BodySpec::Shape::Mesh   ? "mesh"
+                                                           : "cylinder";
   auto refuseExtra = [&](bool has, const char *suffix) -> PetscErrorCode {
     PetscFunctionBeginUser;
     PetscCheck(!has, comm, PETSC_ERR_USER_INPUT, "%s is given but body %d is a %s, which does not use it",
                b.option(suffix).c_str(), b.number, shape);
     PetscFunctionReturn(0);
   };
+  if (b.shape == BodySpec::Shape::Mesh) {
+    for (const char *s : {"box", "centre", "radius", "axis", "length"}) PetscCall(refuseExtra(given(b.number, s), s));
+    PetscFunctionReturn(0);
+  }
+  for (const char *s : {"file", "scale", "offset"}) PetscCall(refuseExtra(given(b.number, s), s));
   if (b.shape == BodySpec::Shape::Box) {
     PetscCheck(has_box && box.size() == 2 * n, comm, PETSC_ERR_USER_INPUT,
                "Body %d is a box: give %s with %d numbers (the corners)", b.number, b.option("box").c_str(),
@@ -147,13 +191,16 @@ PetscErrorCode readOne(OptionRegistry &options, MPI_Comm comm, int dim, int numb
   BodySpec &b = *body;
   b.number = number;
   std::string shape;
-  PetscCall(options.getChoice(b.option("shape"), "box", {"box", "cylinder", "sphere"},
+  PetscCall(options.getChoice(b.option("shape"), "box", {"box", "cylinder", "sphere", "mesh"},
                               "shape of solid body N (N = 1, 2, ... without gaps), which the gas flows around "
                               "(volume penalization, docs/physics.md 7): box (-body<N>_box), cylinder "
-                              "(-body<N>_centre, _radius, _axis, _length) or sphere (-body<N>_centre, _radius)",
+                              "(-body<N>_centre, _radius, _axis, _length), sphere (-body<N>_centre, _radius) or "
+                              "mesh (-body<N>_file, a closed STL surface; 3D)",
                               &shape));
-  b.shape = shape == "sphere" ? BodySpec::Shape::Sphere : shape == "cylinder" ? BodySpec::Shape::Cylinder
-                                                                               : BodySpec::Shape::Box;
+  b.shape = shape == "sphere"     ? BodySpec::Shape::Sphere
+            : shape == "cylinder" ? BodySpec::Shape::Cylinder
+            : shape == "mesh"     ? BodySpec::Shape::Mesh
+                                  : BodySpec::Shape::Box;
   PetscCall(options.getString(b.option("name"), "body" + std::to_string(number),
                               "label of body N: its monitor columns are LABEL_force_x, LABEL_force_y[, LABEL_force_z]",
                               &b.name));
@@ -167,7 +214,7 @@ PetscErrorCode readOne(OptionRegistry &options, MPI_Comm comm, int dim, int numb
   PetscCall(readShape(options, comm, dim, &b));
   PetscCall(readMotion(options, comm, dim, &b));
   if (options.helpRequested() && !given(number, "shape")) PetscFunctionReturn(0);
-  PetscCheck(given(number, "shape"), comm, PETSC_ERR_USER_INPUT, "Body %d: give its shape (%s box|cylinder|sphere)",
+  PetscCheck(given(number, "shape"), comm, PETSC_ERR_USER_INPUT, "Body %d: give its shape (%s box|cylinder|sphere|mesh)",
              number, b.option("shape").c_str());
   PetscCall(checkMonitorLabel(comm, b.option("name"), b.name));
   PetscFunctionReturn(0);
@@ -227,6 +274,9 @@ double BodySpec::signedDistance(const double x[3], const std::array<double, 3> &
   case Shape::Sphere:
     for (int a = 0; a < 3; ++a) p[a] = x[a] - centre[(size_t)a] - shift[(size_t)a];
     return length3(p) - radius;
+  case Shape::Mesh:
+    for (int a = 0; a < 3; ++a) p[a] = x[a] - shift[(size_t)a];
+    return mesh->signedDistance(p);
   case Shape::Cylinder: {
     for (int a = 0; a < 3; ++a) p[a] = x[a] - centre[(size_t)a] - shift[(size_t)a];
     const double s = p[0] * axis[0] + p[1] * axis[1] + p[2] * axis[2];

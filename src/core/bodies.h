@@ -1,13 +1,15 @@
 #pragma once
 // Solid bodies of a scene (docs/physics.md §7): objects that the gas sees (volume
 // penalization, fluid/body_penalization.h), described once, read from the indexed options
-//   -body<N>_shape box|cylinder|sphere
+//   -body<N>_shape box|cylinder|sphere|mesh
 //   -body<N>_box x0,y0[,z0],x1,y1[,z1]      corners of a box (2D: 4 numbers)
 //   -body<N>_centre x,y[,z]                 a sphere's centre, a cylinder's axis point
 //   -body<N>_radius R                       sphere, cylinder
 //   -body<N>_axis ax,ay,az                  a cylinder's axis (default z: a circle in 2D)
 //   -body<N>_length L                       a cylinder's length along its axis from the
 //                                           axis point (0, the default: endless)
+//   -body<N>_file PATH                      a mesh's closed STL surface (3D; core/closed_mesh.h)
+//   -body<N>_scale S, -body<N>_offset x,y,z a mesh's units to metres, then its shift
 //   -body<N>_velocity ux,uy[,uz]            translation velocity (m/s; default at rest)
 //   -body<N>_velocity_profile EXPR          of t, multiplying the velocity (default 1)
 //   -body<N>_spin RATE                      a cylinder turning about its axis (rad/s,
@@ -23,19 +25,22 @@
 // positive outside, |∇φ| = 1 away from edges. Box: the distance to the nearest face
 // (outside, the distance to the box, edges and corners included). Sphere: |x - c| - R.
 // Cylinder: with s = (x - p)·â and the radial distance ρ = |(x - p) - s â|, the solid
-// 0 ≤ s ≤ L, ρ ≤ R (closed flat ends); endless (L = 0): φ = ρ - R.
+// 0 ≤ s ≤ L, ρ ≤ R (closed flat ends); endless (L = 0): φ = ρ - R. Mesh: the distance to the
+// nearest triangle, signed by the pseudonormal there (core/closed_mesh.h).
+#include "core/closed_mesh.h"
 #include "core/expression.h"
 #include "core/options.h"
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace tsunagi {
 
 struct BodySpec {
-  enum class Shape { Box, Cylinder, Sphere };
+  enum class Shape { Box, Cylinder, Sphere, Mesh };
   int number = 0;
   std::string name;
   Shape shape = Shape::Box;
@@ -47,6 +52,8 @@ struct BodySpec {
   Expression profile;                                   // of t; empty: 1
   double temperature = NAN;                             // K; NaN: not held
   double spin = 0;                                      // rad/s about a cylinder's axis
+  std::string file;                                     // a mesh's STL file
+  std::shared_ptr<const ClosedMesh> mesh;               // its surface, in m (shared by the copies)
 
   std::string option(const std::string &suffix) const { return "-body" + std::to_string(number) + "_" + suffix; }
   bool heated() const { return !std::isnan(temperature); }

@@ -124,8 +124,8 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
   for (size_t k = 0; k < cylinders_.size(); ++k) names.push_back("cylinder" + std::to_string(k + 1));
   for (const BodyWall &b : body_walls_) names[(b.cylinder ? first_cylinder : first_box) + b.index] = b.spec.name;
   const size_t patch_walls = names.size(); // the thermal patches' walls: not the meshes' triangles
-  for (size_t k = 0; k < meshes_.count(); ++k) names.resize(names.size() + meshes_.mesh(k).vertices.size(),
-                                                            "mesh" + std::to_string(k + 1));
+  for (size_t k = 0; k < meshes_.count(); ++k)
+    names.resize(names.size() + meshes_.mesh(k).vertices.size(), meshes_.mesh(k).name);
   PetscBool wall_given = PETSC_FALSE;
   // Optional: a resolved case.opts must not switch wall conduction on by echoing a default.
   PetscReal every = 0;
@@ -177,6 +177,21 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
     own_wall_of_[w] = (int)own_walls_.size();
     own_wall_names_.push_back(b.spec.name);
     own_walls_.push_back({w});
+  }
+  // A held mesh body likewise, through all its triangles.
+  for (size_t k = 0, first = patch_walls; k < meshes_.count(); first += meshes_.mesh(k).vertices.size(), ++k) {
+    const MeshSpec &m = meshes_.mesh(k);
+    if (!m.body || std::isnan(m.temperature) ||
+        std::find(own_wall_names_.begin(), own_wall_names_.end(), m.name) != own_wall_names_.end())
+      continue;
+    std::vector<size_t> walls;
+    for (size_t w = first; w < first + m.vertices.size(); ++w) {
+      wall_temperature_[w] = m.temperature;
+      own_wall_of_[w] = (int)own_walls_.size();
+      walls.push_back(w);
+    }
+    own_wall_names_.push_back(m.name);
+    own_walls_.push_back(walls);
   }
   own_wall_heat_.assign(own_walls_.size(), 0.0);
   std::vector<HeatPatchSpec> patches;

@@ -450,10 +450,10 @@ namespace {
 
 // The solid bodies of -body<N>_* (core/bodies.h) as walls for the particles: a box as a box
 // wall, a cylinder as a closed rod (an endless one spans the search box), moving with the body
-// (DemSolver::moveBodyWalls). Spheres are the gas's alone so far, and refused here.
+// (DemSolver::moveBodyWalls). Spheres and meshes are the gas's alone so far, and refused here.
 PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, const SearchBox &box,
                             std::vector<BoxWall> *boxes, std::vector<CylinderWall> *cylinders,
-                            std::vector<BodyWall> *body_walls) {
+                            std::vector<BodyWall> *body_walls, std::vector<BodySpec> *mesh_bodies) {
   PetscFunctionBeginUser;
   std::vector<BodySpec> bodies;
   PetscCall(readBodies(options, comm, dim, &bodies));
@@ -462,6 +462,14 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
   for (const BodySpec &b : bodies) {
     PetscCheck(b.shape != BodySpec::Shape::Sphere, comm, PETSC_ERR_SUP,
                "Body %d is a sphere: a sphere is not yet a wall for the particles; use a box or a cylinder", b.number);
+    PetscCheck(b.shape != BodySpec::Shape::Mesh || !b.moves(), comm, PETSC_ERR_SUP,
+               "Body %d is a moving mesh: it is not yet a wall for the particles; with particles a mesh body is at "
+               "rest (or use a box or a cylinder)",
+               b.number);
+    if (b.shape == BodySpec::Shape::Mesh) { // a mesh wall (MeshWalls::read)
+      mesh_bodies->push_back(b);
+      continue;
+    }
     if (b.shape == BodySpec::Shape::Box) {
       BoxWall w;
       w.lo = b.lo;
@@ -599,8 +607,9 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     }
     cylinders_.push_back(w);
   }
-  PetscCall(addBodyWalls(options, comm_, dim_, box_, &boxes_, &cylinders_, &body_walls_));
-  PetscCall(meshes_.read(options, comm_, dim_));
+  std::vector<BodySpec> mesh_bodies;
+  PetscCall(addBodyWalls(options, comm_, dim_, box_, &boxes_, &cylinders_, &body_walls_, &mesh_bodies));
+  PetscCall(meshes_.read(options, comm_, dim_, mesh_bodies));
   PetscFunctionReturn(0);
 }
 

@@ -80,12 +80,23 @@ PetscErrorCode readMesh(OptionRegistry &options, MPI_Comm comm, int number, Mesh
 
 } // namespace
 
-PetscErrorCode MeshWalls::read(OptionRegistry &options, MPI_Comm comm, int dim) {
+PetscErrorCode MeshWalls::read(OptionRegistry &options, MPI_Comm comm, int dim, const std::vector<BodySpec> &bodies) {
   PetscFunctionBeginUser;
   const int count = kMeshes.count();
   for (int number = 1; number <= count; ++number) {
     MeshSpec m;
     PetscCall(readMesh(options, comm, number, &m));
+    m.name = "mesh" + std::to_string(number);
+    meshes_.push_back(m);
+  }
+  for (const BodySpec &b : bodies) { // at rest (DemSolver::readWalls refuses moving ones)
+    MeshSpec m;
+    m.number = (int)meshes_.size() + 1;
+    m.name = b.name;
+    m.body = true;
+    m.temperature = b.temperature;
+    m.file = b.file;
+    m.vertices = b.mesh->triangles();
     meshes_.push_back(m);
   }
   if (count == 0 && options.helpRequested()) {

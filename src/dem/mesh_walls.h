@@ -10,6 +10,7 @@
 // Each mesh sums the impulse its contacts give it and their angular impulse about its axis
 // point (N s, N m s), for the monitor's mesh<N>_* columns (the mean force and torque over a
 // window are their differences over its length).
+#include "core/bodies.h"
 #include "core/options.h"
 
 #include "dem/triangle_wall.h"
@@ -24,6 +25,9 @@ namespace tsunagi::dem {
 
 struct MeshSpec {
   int number = 0;
+  std::string name; // meshN, or the label of the -body<N>_* it is
+  bool body = false;
+  double temperature = NAN; // a body's, if held (K)
   std::string file;
   std::vector<std::array<double, 9>> vertices; // of each triangle at t = 0, m
   std::array<double, 3> velocity = {0, 0, 0};   // m/s
@@ -36,8 +40,9 @@ struct MeshSpec {
 
 class MeshWalls {
 public:
-  // The -dem_wall_mesh<N>_* options and their files; refuses them in 2D.
-  PetscErrorCode read(OptionRegistry &options, MPI_Comm comm, int dim);
+  // The -dem_wall_mesh<N>_* options and their files, then the mesh bodies at rest
+  // (-body<N>_shape mesh, core/bodies.h) as meshes after them; refuses them in 2D.
+  PetscErrorCode read(OptionRegistry &options, MPI_Comm comm, int dim, const std::vector<BodySpec> &bodies);
   bool empty() const { return meshes_.empty(); }
   size_t count() const { return meshes_.size(); }
   bool moves() const { return moves_; }

@@ -11,6 +11,8 @@
 // edge), or as near with a lower index (a flat joint: one of the equal contacts).
 // The mesh moves as a rigid body: at velocity v plus a turn ω about an axis through p (the
 // axis point moving with v), so the wall's velocity at c is v + ω × (c - p).
+#include "core/triangle_geometry.h"
+
 #include <array>
 #include <cmath>
 
@@ -26,33 +28,14 @@ struct TriangleWall {
   int body = -1; // as PlaneWall::body (meshes are not bodies)
   static constexpr bool moves = true;
 
-  // The nearest point q of the triangle to x and its feature (Ericson, Real-Time Collision
-  // Detection, 2005, §5.1.5: the barycentric tests of the seven Voronoi regions).
+  // The nearest point q of the triangle to x and its feature (core/triangle_geometry.h).
   Feature nearest(const double x[3], double q[3]) const {
-    double ab[3], ac[3], ap[3];
-    for (int k = 0; k < 3; ++k) ab[k] = b[k] - a[k], ac[k] = c[k] - a[k], ap[k] = x[k] - a[k];
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return point(a, q);
-    double bp[3];
-    for (int k = 0; k < 3; ++k) bp[k] = x[k] - b[k];
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return point(b, q);
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return onEdge(a, ab, d1 / (d1 - d3), q);
-    double cp[3];
-    for (int k = 0; k < 3; ++k) cp[k] = x[k] - c[k];
-    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return point(c, q);
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return onEdge(a, ac, d2 / (d2 - d6), q);
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
-      const double bc[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]};
-      return onEdge(b, bc, (d4 - d3) / ((d4 - d3) + (d5 - d6)), q);
-    }
-    const double denominator = 1.0 / (va + vb + vc), v = vb * denominator, w = vc * denominator;
-    for (int k = 0; k < 3; ++k) q[k] = a[k] + ab[k] * v + ac[k] * w;
-    return Face;
+    const TriangleRegion region = nearestOnTriangle(a, b, c, x, q);
+    return region == TriangleRegion::Face ? Face
+           : region == TriangleRegion::VertexA || region == TriangleRegion::VertexB ||
+                   region == TriangleRegion::VertexC
+               ? Vertex
+               : Edge;
   }
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
@@ -95,14 +78,6 @@ struct TriangleWall {
 
 private:
   static double dot(const double u[3], const double v[3]) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
-  static Feature point(const std::array<double, 3> &p, double q[3]) {
-    for (int k = 0; k < 3; ++k) q[k] = p[(size_t)k];
-    return Vertex;
-  }
-  static Feature onEdge(const std::array<double, 3> &p, const double e[3], double t, double q[3]) {
-    for (int k = 0; k < 3; ++k) q[k] = p[(size_t)k] + t * e[k];
-    return Edge;
-  }
 };
 
 } // namespace tsunagi::dem

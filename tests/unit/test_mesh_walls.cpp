@@ -1,5 +1,8 @@
 // Mesh walls: the triangle's nearest point in each Voronoi region (triangle_wall.h) against
-// points placed by hand, and the STL reader (core/stl_reader.h) on files written here.
+// points placed by hand, the STL reader (core/stl_reader.h) on files written here, and a closed
+// mesh's signed distance (core/closed_mesh.h) against the box body's.
+#include "core/bodies.h"
+#include "core/closed_mesh.h"
 #include "core/stl_reader.h"
 #include "dem/triangle_wall.h"
 
@@ -11,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
 using namespace tsunagi;
 using namespace tsunagi::dem;
@@ -139,4 +143,58 @@ TEST_CASE("STL reader: ASCII and binary, degenerate triangles, bad files", "[uni
   }
   CHECK(parseStl(flat, &surface) == "it has no triangle of non-zero area");
   for (const std::string &p : {ascii, binary, truncated, text, flat}) std::remove(p.c_str());
+}
+
+namespace {
+// The 12 triangles of the box [lo, hi], outward, as a closed surface.
+std::vector<std::array<double, 9>> boxTriangles(const std::array<double, 3> &lo, const std::array<double, 3> &hi) {
+  auto corner = [&](int i, int j, int k) {
+    return std::array<double, 3>{i ? hi[0] : lo[0], j ? hi[1] : lo[1], k ? hi[2] : lo[2]};
+  };
+  std::vector<std::array<double, 9>> triangles;
+  auto quad = [&](std::array<double, 3> a, std::array<double, 3> b, std::array<double, 3> c, std::array<double, 3> d) {
+    triangles.push_back({a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]});
+    triangles.push_back({a[0], a[1], a[2], c[0], c[1], c[2], d[0], d[1], d[2]});
+  };
+  quad(corner(0, 0, 0), corner(0, 1, 0), corner(1, 1, 0), corner(1, 0, 0)); // z = lo, normal -z
+  quad(corner(0, 0, 1), corner(1, 0, 1), corner(1, 1, 1), corner(0, 1, 1)); // z = hi
+  quad(corner(0, 0, 0), corner(1, 0, 0), corner(1, 0, 1), corner(0, 0, 1)); // y = lo
+  quad(corner(0, 1, 0), corner(0, 1, 1), corner(1, 1, 1), corner(1, 1, 0)); // y = hi
+  quad(corner(0, 0, 0), corner(0, 0, 1), corner(0, 1, 1), corner(0, 1, 0)); // x = lo
+  quad(corner(1, 0, 0), corner(1, 1, 0), corner(1, 1, 1), corner(1, 0, 1)); // x = hi
+  return triangles;
+}
+} // namespace
+
+TEST_CASE("Closed mesh: a box's signed distance, inside out too, and open surfaces refused", "[unit][bodies]") {
+  const std::array<double, 3> lo = {0.1, -0.2, 0.3}, hi = {0.6, 0.4, 0.5};
+  BodySpec box;
+  box.shape = BodySpec::Shape::Box;
+  box.lo = lo;
+  box.hi = hi;
+  const std::vector<std::array<double, 9>> triangles = boxTriangles(lo, hi);
+  std::vector<std::array<double, 9>> inverted = triangles;
+  for (std::array<double, 9> &t : inverted)
+    for (int k = 0; k < 3; ++k) std::swap(t[(size_t)(3 + k)], t[(size_t)(6 + k)]);
+  for (const std::vector<std::array<double, 9>> *surface : {&triangles, (const std::vector<std::array<double, 9>> *)&inverted}) {
+    ClosedMesh mesh;
+    REQUIRE(mesh.build(*surface).empty());
+    CHECK(mesh.volume() == Approx(0.5 * 0.6 * 0.2).epsilon(1e-12));
+    // Points on a grid through the box and around it: faces, edges, corners and the inside.
+    double worst = 0;
+    for (int i = -3; i <= 13; ++i)
+      for (int j = -3; j <= 13; ++j)
+        for (int k = -3; k <= 13; ++k) {
+          const double x[3] = {lo[0] + (hi[0] - lo[0]) * (i + 0.37) / 10, lo[1] + (hi[1] - lo[1]) * (j + 0.21) / 10,
+                               lo[2] + (hi[2] - lo[2]) * (k + 0.53) / 10};
+          worst = std::max(worst, std::fabs(mesh.signedDistance(x) - box.signedDistance(x, {0, 0, 0})));
+        }
+    CHECK(worst < 1e-12);
+  }
+  ClosedMesh open;
+  std::vector<std::array<double, 9>> lidless(triangles.begin() + 2, triangles.end());
+  CHECK(open.build(lidless).find("not closed") != std::string::npos);
+  std::vector<std::array<double, 9>> flipped = triangles;
+  for (int k = 0; k < 3; ++k) std::swap(flipped[0][(size_t)(3 + k)], flipped[0][(size_t)(6 + k)]);
+  CHECK(open.build(flipped).find("not consistently oriented") != std::string::npos);
 }
