@@ -18,7 +18,8 @@ ContactOutput::ContactOutput() {
     layout_.attributes.push_back({name, std::string("/") + name, 3});
 }
 
-void ContactOutput::keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 5> &springs) {
+void ContactOutput::keep(double dt, PetscInt builds,
+                         const std::array<const std::vector<PetscReal> *, kContactLists> &springs) {
   kept_ = true;
   dt_ = dt;
   builds_ = builds;
@@ -158,10 +159,12 @@ const XdmfContacts *DemSolver::contactLayout() const {
 }
 
 void DemSolver::keepContactInputs(double dt) {
-  std::array<const std::vector<PetscReal> *, 5> springs = {};
-  if (tangential_)
-    springs = {&pair_history_.state, &plane_history_.state, &box_history_.state, &cylinder_history_.state,
-               &triangle_history_.state};
+  std::array<const std::vector<PetscReal> *, kContactLists> springs = {};
+  if (tangential_) {
+    springs[0] = &pair_history_.state;
+    forEachWallKind([&](const auto &, const std::vector<WallCandidate> &, CandidateHistory &history, size_t,
+                        int list) { springs[(size_t)list] = &history.state; });
+  }
   contact_output_->keep(dt, list_builds_, springs);
 }
 
@@ -216,12 +219,10 @@ template <class NormalLaw> void DemSolver::recordContacts(const NormalLaw &law, 
         records->push_back(r);
       },
       [](auto...) {}, cohesion_range_);
-  const PetscInt planes = (PetscInt)planes_.size(), boxes = (PetscInt)boxes_.size();
-  recordWallContacts(law, planes_, plane_candidates_, 1, 0, records);
-  recordWallContacts(law, boxes_, box_candidates_, 2, planes, records);
-  recordWallContacts(law, cylinders_, cylinder_candidates_, 3, planes + boxes, records);
-  recordWallContacts(law, meshes_.triangles(), triangle_candidates_, 4, planes + boxes + (PetscInt)cylinders_.size(),
-                     records);
+  forEachWallKind([&](const auto &walls, const std::vector<WallCandidate> &candidates, CandidateHistory &,
+                      size_t first, int list) {
+    recordWallContacts(law, walls, candidates, list, (PetscInt)first, records);
+  });
 }
 
 template <class NormalLaw, class Shape>
@@ -283,6 +284,9 @@ std::string DemSolver::wallNames() const {
         << (c.inside ? "inside" : "outside") << ", turning at " << formatReal(c.omega) << " rad/s, -dem_wall_cylinders "
         << k + 1 << "\n";
   }
+  for (size_t k = 0; k < spheres_.size(); ++k, ++w)
+    out << w << ": sphere about " << point(spheres_[k].centre) << ", radius " << formatReal(spheres_[k].radius)
+        << " m, a body's\n";
   for (size_t k = 0, first = w; k < meshes_.count(); ++k) {
     const size_t triangles = meshes_.mesh(k).vertices.size();
     out << first << "-" << first + triangles - 1 << ": the triangles of mesh " << k + 1 << " ("

@@ -51,6 +51,9 @@
 
 namespace tsunagi::dem {
 
+// The contact lists: the pairs, then the walls of each kind (DemSolver::forEachWallKind).
+constexpr size_t kContactLists = 6;
+
 // One contact in force, as recorded on the rank that computes it.
 struct ContactRecord {
   PetscInt first = 0;     // body 1: index of an owned particle
@@ -66,9 +69,9 @@ class ContactOutput {
 public:
   ContactOutput();
   // At the start of a force evaluation over dt, after list build number `builds`: the
-  // springs of the candidates of the five contact lists (pairs, planes, boxes, cylinders, triangles),
+  // springs of the candidates of the contact lists (pairs, planes, boxes, cylinders, spheres, triangles),
   // each history_width reals per candidate; none without friction.
-  void keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, 5> &springs);
+  void keep(double dt, PetscInt builds, const std::array<const std::vector<PetscReal> *, kContactLists> &springs);
   // Whether the kept inputs are those of the current records: no list was built since
   // (a restart builds them), and some evaluation was kept at all.
   bool current(PetscInt builds) const { return kept_ && builds == builds_; }
@@ -87,7 +90,7 @@ private:
   bool kept_ = false;
   double dt_ = 0;
   PetscInt builds_ = -1;
-  std::array<std::vector<PetscReal>, 5> springs_;
+  std::array<std::vector<PetscReal>, kContactLists> springs_;
   XdmfContacts layout_;
 };
 

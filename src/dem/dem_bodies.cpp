@@ -8,9 +8,15 @@ namespace tsunagi::dem {
 
 void DemSolver::placeBodyWall(const BodyWall &b, const std::array<double, 3> &shift,
                               const std::array<double, 3> &velocity) {
-  if (b.cylinder) {
+  if (b.kind == BodyWall::Kind::Cylinder) {
     CylinderWall &w = cylinders_[b.index];
     for (size_t c = 0; c < 3; ++c) w.point[c] = b.base_lo[c] + shift[c];
+    w.velocity = velocity;
+    return;
+  }
+  if (b.kind == BodyWall::Kind::Sphere) {
+    SphereWall &w = spheres_[b.index];
+    for (size_t c = 0; c < 3; ++c) w.centre[c] = b.base_lo[c] + shift[c];
     w.velocity = velocity;
     return;
   }

@@ -104,7 +104,9 @@ PetscErrorCode DemSolver::writeCheckpoint(CheckpointWriter &file) {
     // Where each body's wall is and was at the last build, and its velocity (the same on every rank).
     std::vector<double> places;
     for (const BodyWall &b : body_walls_) {
-      const std::array<double, 3> v = b.cylinder ? cylinders_[b.index].velocity : boxes_[b.index].velocity;
+      const std::array<double, 3> v = b.kind == BodyWall::Kind::Cylinder ? cylinders_[b.index].velocity
+                                      : b.kind == BodyWall::Kind::Sphere ? spheres_[b.index].velocity
+                                                                         : boxes_[b.index].velocity;
       for (const std::array<double, 3> *a : {&b.shift, &b.shift_at_build, &v}) places.insert(places.end(), a->begin(), a->end());
     }
     PetscCall(file.writeValues("body_wall_places", places));

@@ -52,10 +52,8 @@ PetscErrorCode DemSolver::contactCounts(std::vector<PetscReal> *counts) {
       [](auto...) {});
   auto wall = [&](size_t, PetscInt p, const double *, double) { count[p] += 1; };
   auto ignore = [](auto...) {};
-  forEachWallContact(planes_, plane_candidates_, wall, ignore);
-  forEachWallContact(boxes_, box_candidates_, wall, ignore);
-  forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
-  forEachWallContact(meshes_.triangles(), triangle_candidates_, wall, ignore);
+  forEachWallKind([&](const auto &walls, const std::vector<WallCandidate> &candidates, CandidateHistory &, size_t,
+                      int) { forEachWallContact(walls, candidates, wall, ignore); });
   PetscCall(halo_.returnGhostValues(set_, count));
   counts->resize((size_t)set_.local);
   PetscFunctionReturn(0);
@@ -80,10 +78,8 @@ PetscErrorCode DemSolver::elasticEnergy(double *energy) {
           pair.radius = set_.radius[p];
           sum += normal.energy(pair, overlap);
         };
-        forEachWallContact(planes_, plane_candidates_, wall, ignore);
-        forEachWallContact(boxes_, box_candidates_, wall, ignore);
-        forEachWallContact(cylinders_, cylinder_candidates_, wall, ignore);
-        forEachWallContact(meshes_.triangles(), triangle_candidates_, wall, ignore);
+        forEachWallKind([&](const auto &walls, const std::vector<WallCandidate> &candidates, CandidateHistory &,
+                            size_t, int) { forEachWallContact(walls, candidates, wall, ignore); });
       },
       contact_->normal);
   PetscCallMPI(MPI_Allreduce(&sum, energy, 1, MPI_DOUBLE, MPI_SUM, comm_));

@@ -120,10 +120,18 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
     names.push_back(std::string(1, (char)('x' + axis)) + (planes_[k].normal[(size_t)axis] > 0 ? "lo" : "hi"));
   }
   const size_t first_box = names.size(), first_cylinder = first_box + boxes_.size();
+  const size_t first_sphere = first_cylinder + cylinders_.size();
   for (size_t k = 0; k < boxes_.size(); ++k) names.push_back("box" + std::to_string(k + 1));
   for (size_t k = 0; k < cylinders_.size(); ++k) names.push_back("cylinder" + std::to_string(k + 1));
-  for (const BodyWall &b : body_walls_) names[(b.cylinder ? first_cylinder : first_box) + b.index] = b.spec.name;
-  const size_t patch_walls = names.size(); // the thermal patches' walls: not the meshes' triangles
+  const size_t patch_walls = names.size(); // the thermal patches' walls: not the spheres' or the meshes'
+  names.resize(names.size() + spheres_.size()); // a sphere is always a body's (named below)
+  auto wallOf = [&](const BodyWall &b) {
+    return (b.kind == BodyWall::Kind::Cylinder ? first_cylinder
+            : b.kind == BodyWall::Kind::Sphere ? first_sphere
+                                               : first_box) +
+           b.index;
+  };
+  for (const BodyWall &b : body_walls_) names[wallOf(b)] = b.spec.name;
   for (size_t k = 0; k < meshes_.count(); ++k)
     names.resize(names.size() + meshes_.mesh(k).vertices.size(), meshes_.mesh(k).name);
   PetscBool wall_given = PETSC_FALSE;
@@ -172,14 +180,15 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
     if (!b.spec.heated() || std::find(own_wall_names_.begin(), own_wall_names_.end(), b.spec.name) !=
                                          own_wall_names_.end())
       continue;
-    const size_t w = (b.cylinder ? first_cylinder : first_box) + b.index;
+    const size_t w = wallOf(b);
     wall_temperature_[w] = b.spec.temperature;
     own_wall_of_[w] = (int)own_walls_.size();
     own_wall_names_.push_back(b.spec.name);
     own_walls_.push_back({w});
   }
   // A held mesh body likewise, through all its triangles.
-  for (size_t k = 0, first = patch_walls; k < meshes_.count(); first += meshes_.mesh(k).vertices.size(), ++k) {
+  for (size_t k = 0, first = first_sphere + spheres_.size(); k < meshes_.count();
+       first += meshes_.mesh(k).vertices.size(), ++k) {
     const MeshSpec &m = meshes_.mesh(k);
     if (!m.body || std::isnan(m.temperature) ||
         std::find(own_wall_names_.begin(), own_wall_names_.end(), m.name) != own_wall_names_.end())
@@ -400,11 +409,8 @@ PetscErrorCode DemSolver::conductHeat(double dt) {
       [&](const auto &normal) {
         conductPairs(normal);
         if (!wall_conduction_) return;
-        conductWalls(normal, planes_, plane_candidates_, 0, dt);
-        conductWalls(normal, boxes_, box_candidates_, planes_.size(), dt);
-        conductWalls(normal, cylinders_, cylinder_candidates_, planes_.size() + boxes_.size(), dt);
-        conductWalls(normal, meshes_.triangles(), triangle_candidates_,
-                     planes_.size() + boxes_.size() + cylinders_.size(), dt);
+        forEachWallKind([&](const auto &walls, const std::vector<WallCandidate> &candidates, CandidateHistory &,
+                            size_t first, int) { conductWalls(normal, walls, candidates, first, dt); });
       },
       contact_->normal);
   PetscCall(wall_patches_.applyFlux(comm_, dt, ghosted_temperature_, &heat_rate_, &conductance_sum_, &wall_heat_));

@@ -406,6 +406,7 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
     PetscCall(check(user_planes, "plane wall (-dem_wall_planes)"));
     PetscCall(check(boxes_, "box wall (-dem_wall_boxes)"));
     PetscCall(check(cylinders_, "cylinder wall (-dem_wall_cylinders)"));
+    PetscCall(check(spheres_, "sphere body (-body<N>_shape sphere)"));
   }
   if (!meshes_.empty()) { // the triangles near each, through the meshes' bins
     meshes_.makeBins({box_.lo[0], box_.lo[1], box_.lo[2]}, {box_.hi[0], box_.hi[1], box_.hi[2]}, r_max);
@@ -417,6 +418,14 @@ PetscErrorCode DemSolver::makeParticles(OptionRegistry &options, std::vector<New
       meshes_.forEachNearTriangle(s.x, [&](size_t t) {
         if (hit == triangles.size() && triangles[t].contact(s.x, s.radius * (1 - tolerance), &overlap, n)) hit = t;
       });
+      for (size_t k = 0; k < meshes_.count(); ++k) { // and not inside a mesh body's solid
+        const MeshSpec &m = meshes_.mesh(k);
+        PetscCheck(!m.body || m.spec.signedDistance(s.x, {0, 0, 0}) > s.radius * (1 - tolerance), comm_,
+                   PETSC_ERR_USER_INPUT,
+                   "Initial particles: particle %d at (%g, %g, %g) m, radius %g m, is inside body '%s' or overlaps it "
+                   "(-body%d_file); move the particles or the body",
+                   (int)q + 1, s.x[0], s.x[1], s.x[2], s.radius, m.name.c_str(), m.spec.number);
+      }
       PetscCheck(hit == triangles.size(), comm_, PETSC_ERR_USER_INPUT,
                  "Initial particles: particle %d at (%g, %g, %g) m, radius %g m, overlaps triangle %d of mesh wall %d "
                  "(-dem_wall_mesh%d_file, by %.3g of its radius); move the particles or the mesh",
@@ -450,22 +459,33 @@ namespace {
 
 // The solid bodies of -body<N>_* (core/bodies.h) as walls for the particles: a box as a box
 // wall, a cylinder as a closed rod (an endless one spans the search box), moving with the body
-// (DemSolver::moveBodyWalls). Spheres and meshes are the gas's alone so far, and refused here.
+// (DemSolver::moveBodyWalls), a sphere as a solid ball, and a mesh as a mesh wall (MeshWalls::read).
 PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, const SearchBox &box,
                             std::vector<BoxWall> *boxes, std::vector<CylinderWall> *cylinders,
-                            std::vector<BodyWall> *body_walls, std::vector<BodySpec> *mesh_bodies) {
+                            std::vector<SphereWall> *spheres, std::vector<BodyWall> *body_walls,
+                            std::vector<BodySpec> *mesh_bodies) {
   PetscFunctionBeginUser;
   std::vector<BodySpec> bodies;
   PetscCall(readBodies(options, comm, dim, &bodies));
   double span = 0; // longer than any line through the search box
   for (int a = 0; a < 3; ++a) span += box.hi[a] - box.lo[a];
   for (const BodySpec &b : bodies) {
-    PetscCheck(b.shape != BodySpec::Shape::Sphere, comm, PETSC_ERR_SUP,
-               "Body %d is a sphere: a sphere is not yet a wall for the particles; use a box or a cylinder", b.number);
-    PetscCheck(b.shape != BodySpec::Shape::Mesh || !b.moves(), comm, PETSC_ERR_SUP,
-               "Body %d is a moving mesh: it is not yet a wall for the particles; with particles a mesh body is at "
-               "rest (or use a box or a cylinder)",
-               b.number);
+    if (b.shape == BodySpec::Shape::Sphere) {
+      PetscCheck(dim == 3, comm, PETSC_ERR_SUP,
+                 "Body %d is a sphere in a 2D scene: its section is a circle; use a cylinder (about z)", b.number);
+      SphereWall w;
+      w.centre = b.centre;
+      w.radius = b.radius;
+      w.body = (int)body_walls->size();
+      BodyWall wall;
+      wall.kind = BodyWall::Kind::Sphere;
+      wall.index = spheres->size();
+      wall.spec = b;
+      wall.base_lo = w.centre;
+      body_walls->push_back(wall);
+      spheres->push_back(w);
+      continue;
+    }
     if (b.shape == BodySpec::Shape::Mesh) { // a mesh wall (MeshWalls::read)
       mesh_bodies->push_back(b);
       continue;
@@ -499,7 +519,7 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
     }
     w.body = (int)body_walls->size();
     BodyWall wall;
-    wall.cylinder = true;
+    wall.kind = BodyWall::Kind::Cylinder;
     wall.index = cylinders->size();
     wall.spec = b;
     wall.base_lo = w.point;
@@ -608,7 +628,7 @@ PetscErrorCode DemSolver::readWalls(OptionRegistry &options) {
     cylinders_.push_back(w);
   }
   std::vector<BodySpec> mesh_bodies;
-  PetscCall(addBodyWalls(options, comm_, dim_, box_, &boxes_, &cylinders_, &body_walls_, &mesh_bodies));
+  PetscCall(addBodyWalls(options, comm_, dim_, box_, &boxes_, &cylinders_, &spheres_, &body_walls_, &mesh_bodies));
   PetscCall(meshes_.read(options, comm_, dim_, mesh_bodies));
   PetscFunctionReturn(0);
 }

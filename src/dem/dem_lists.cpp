@@ -280,6 +280,7 @@ void DemSolver::findWallCandidates() {
   find(planes_, &plane_candidates_);
   find(boxes_, &box_candidates_);
   find(cylinders_, &cylinder_candidates_);
+  find(spheres_, &sphere_candidates_);
   for (BodyWall &b : body_walls_) b.shift_at_build = b.shift;
   // The triangles through the meshes' bins, particle by particle (a particle's run of
   // candidates is what forEachTriangleContact takes together).
@@ -308,22 +309,13 @@ template <class F> void DemSolver::forEachCandidateHistory(F &&f) {
       f(i_keeps ? i : j, set_.id[(size_t)(i_keeps ? j : i)], &pair_history_.state[(size_t)(W * q)],
         &pair_history_.touching[(size_t)q]);
     }
-  const PetscInt64 planes = (PetscInt64)planes_.size();
-  for (size_t c = 0; c < plane_candidates_.size(); ++c)
-    f(plane_candidates_[c].particle, -((PetscInt64)plane_candidates_[c].wall + 1),
-      &plane_history_.state[(size_t)W * c], &plane_history_.touching[c]);
-  for (size_t c = 0; c < box_candidates_.size(); ++c)
-    f(box_candidates_[c].particle, -(planes + (PetscInt64)box_candidates_[c].wall + 1),
-      &box_history_.state[(size_t)W * c], &box_history_.touching[c]);
-  const PetscInt64 boxes = (PetscInt64)boxes_.size();
-  for (size_t c = 0; c < cylinder_candidates_.size(); ++c)
-    f(cylinder_candidates_[c].particle, -(planes + boxes + (PetscInt64)cylinder_candidates_[c].wall + 1),
-      &cylinder_history_.state[(size_t)W * c], &cylinder_history_.touching[c]);
-  const PetscInt64 cylinders = (PetscInt64)cylinders_.size();
-  for (size_t c = 0; c < triangle_candidates_.size(); ++c)
-    f(triangle_candidates_[c].particle,
-      -(planes + boxes + cylinders + (PetscInt64)triangle_candidates_[c].wall + 1),
-      &triangle_history_.state[(size_t)W * c], &triangle_history_.touching[c]);
+  // A wall contact's key: -(the wall's index + 1).
+  forEachWallKind([&](const auto &, const std::vector<WallCandidate> &candidates, CandidateHistory &history,
+                      size_t first, int) {
+    for (size_t c = 0; c < candidates.size(); ++c)
+      f(candidates[c].particle, -((PetscInt64)first + (PetscInt64)candidates[c].wall + 1),
+        &history.state[(size_t)W * c], &history.touching[c]);
+  });
 }
 
 PetscErrorCode DemSolver::storeHistories() {
@@ -365,10 +357,8 @@ PetscErrorCode DemSolver::storeHistories() {
 void DemSolver::loadHistories() {
   const PetscInt W = history_width_;
   pair_history_.reset(neighbors_.partners.size(), W);
-  plane_history_.reset(plane_candidates_.size(), W);
-  box_history_.reset(box_candidates_.size(), W);
-  cylinder_history_.reset(cylinder_candidates_.size(), W);
-  triangle_history_.reset(triangle_candidates_.size(), W);
+  forEachWallKind([&](const auto &, const std::vector<WallCandidate> &candidates, CandidateHistory &history, size_t,
+                      int) { history.reset(candidates.size(), W); });
   const std::vector<PetscInt> &start = set_.history_start;
   if (W > 0 && !start.empty()) {
     // Every contact in force at the build is a candidate now (it is within reach).

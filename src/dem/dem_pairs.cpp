@@ -539,10 +539,8 @@ PetscErrorCode DemSolver::computeForces(double dt) {
   // The normal law is resolved once here, not per contact.
   contact_->visit([&](const auto &law) {
     pairForces(law, dt);
-    wallForces(law, planes_, plane_candidates_, &plane_history_, dt);
-    wallForces(law, boxes_, box_candidates_, &box_history_, dt);
-    wallForces(law, cylinders_, cylinder_candidates_, &cylinder_history_, dt);
-    wallForces(law, meshes_.triangles(), triangle_candidates_, &triangle_history_, dt);
+    forEachWallKind([&](const auto &walls, const std::vector<WallCandidate> &candidates, CandidateHistory &history,
+                        size_t, int) { wallForces(law, walls, candidates, &history, dt); });
   });
   // Gravity before the ghosts' share is added: the owner's force is then summed in the
   // order it always was, (m g + own contacts) + each ghost's.
@@ -578,9 +576,9 @@ PetscErrorCode DemSolver::computeForces(double dt) {
 
 std::size_t DemSolver::memoryBytes() const {
   return store_.bytes() + set_.bytes() + halo_.bytes() + neighbors_.bytes() + bytesOf(plane_candidates_) +
-         bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + bytesOf(triangle_candidates_) +
-         pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() + cylinder_history_.bytes() +
-         triangle_history_.bytes() + meshes_.bytes() +
+         bytesOf(box_candidates_) + bytesOf(cylinder_candidates_) + bytesOf(sphere_candidates_) +
+         bytesOf(triangle_candidates_) + pair_history_.bytes() + plane_history_.bytes() + box_history_.bytes() +
+         cylinder_history_.bytes() + sphere_history_.bytes() + triangle_history_.bytes() + meshes_.bytes() +
          bytesOf(hot_) + bytesOf(acc_) + bytesOf(reference_positions_) + bytesOf(ghosted_temperature_) + bytesOf(ghosted_liquid_) +
          bytesOf(heat_rate_) + bytesOf(conductance_sum_) + (contact_batch_ ? sizeof(ContactBatch) : 0) +
          (contact_output_ ? contact_output_->bytes() : 0);

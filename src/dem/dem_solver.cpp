@@ -77,7 +77,8 @@ PetscErrorCode DemSolver::setUp(MPI_Comm comm, OptionRegistry &options, const De
       PetscCheck(box_.periodic[a], comm_, PETSC_ERR_SUP,
                  "-dem_stress needs a fully periodic box (-dem_periodic x,y%s): wall forces are not in the stress",
                  dim_ == 3 ? ",z" : "");
-    PetscCheck(planes_.empty() && boxes_.empty() && cylinders_.empty() && meshes_.empty(), comm_, PETSC_ERR_SUP,
+    PetscCheck(planes_.empty() && boxes_.empty() && cylinders_.empty() && spheres_.empty() && meshes_.empty(), comm_,
+               PETSC_ERR_SUP,
                "-dem_stress: walls (-dem_wall_planes, -dem_wall_boxes, -dem_wall_cylinders, -dem_wall_mesh<N>_*) are "
                "not in the stress; "
                "leave them out");

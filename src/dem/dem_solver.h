@@ -182,7 +182,8 @@ public:
   }
 
 private:
-  // Particle p may touch wall w (an index into planes_, boxes_ or cylinders_) before the next build.
+  // Particle p may touch wall w (an index into planes_, boxes_, cylinders_, spheres_ or the
+  // meshes' triangles) before the next build.
   struct WallCandidate {
     PetscInt particle, wall;
   };
@@ -436,6 +437,17 @@ private:
   // Calls f(keeper, key, candidate's history) for every candidate of every list; the key
   // is the partner's id, or -(w+1) for wall w (planes, then boxes).
   template <class F> void forEachCandidateHistory(F &&f);
+  // f(walls, candidates, history, first, list) for each kind of wall in the order of the walls'
+  // indices (planes, boxes, cylinders, spheres, triangles): `first` the index of its first
+  // wall, `list` its number in the contact output (1-5; 0 is the pairs').
+  template <class F> void forEachWallKind(F &&f) {
+    size_t first = 0;
+    f(planes_, plane_candidates_, plane_history_, first, 1);
+    f(boxes_, box_candidates_, box_history_, first += planes_.size(), 2);
+    f(cylinders_, cylinder_candidates_, cylinder_history_, first += boxes_.size(), 3);
+    f(spheres_, sphere_candidates_, sphere_history_, first += cylinders_.size(), 4);
+    f(meshes_.triangles(), triangle_candidates_, triangle_history_, first += spheres_.size(), 5);
+  }
   void sortByCell();
   // Heat conducted through the particle-particle contacts (and the gas between near
   // particles) over a step of dt, explicitly from the temperatures at its start (each pair's
@@ -533,6 +545,7 @@ private:
   std::vector<PlaneWall> planes_; // box faces, then -dem_wall_planes
   std::vector<BoxWall> boxes_;
   std::vector<CylinderWall> cylinders_;
+  std::vector<SphereWall> spheres_; // -body<N>_shape sphere only
   std::vector<BodyWall> body_walls_; // those of them that are -body<N>_* bodies
   MeshWalls meshes_;                 // -dem_wall_mesh<N>_*: triangles, after the cylinders
   size_t box_faces_ = 0; // planes_ that are faces of the box
@@ -542,8 +555,9 @@ private:
   GhostExchange halo_;
   double ghost_width_ = 0;
   NeighborList neighbors_;
-  std::vector<WallCandidate> plane_candidates_, box_candidates_, cylinder_candidates_, triangle_candidates_;
-  CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_, triangle_history_;
+  std::vector<WallCandidate> plane_candidates_, box_candidates_, cylinder_candidates_, sphere_candidates_,
+      triangle_candidates_;
+  CandidateHistory pair_history_, plane_history_, box_history_, cylinder_history_, sphere_history_, triangle_history_;
   // What the contact loops read of each particle (owned and ghost), one record per
   // particle, and what they add to it: copied in and out once per force evaluation.
   // The distance test reads x and R only: they fill the first half of the first cache line

@@ -106,7 +106,8 @@ double DemSolver::shortestContactTime(const StepExtremes &extremes, double speed
   // shorter one at equal speeds: m*²/(R* E*²) is half that of a pair. Infinite without
   // particles.
   const PetscInt S = moduli_.species;
-  const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty() || !meshes_.empty();
+  const bool has_walls = !planes_.empty() || !boxes_.empty() || !cylinders_.empty() || !spheres_.empty() ||
+                         !meshes_.empty();
   auto duration = [&](const ContactPair &pair, double v) { return contact_->contactTime(pair, v); };
   double contact_time = INFINITY;
   for (PetscInt a = 0; a < S; ++a) {

@@ -105,11 +105,13 @@ struct DemEmbedding {
 // its temperature, if held, is the wall's), and the impulse this rank's contacts with it gave
 // it so far (N s; the particles' reaction: minus what it gave them).
 struct BodyWall {
-  bool cylinder = false;
-  size_t index = 0; // in boxes_ or cylinders_
+  enum class Kind { Box, Cylinder, Sphere };
+  Kind kind = Kind::Box;
+  size_t index = 0; // in boxes_, cylinders_ or spheres_
   BodySpec spec;
   double impulse[3] = {0, 0, 0};
-  // Where the wall is at shift 0 (a box's lo and hi, a cylinder's axis point), and how far
+  // Where the wall is at shift 0 (a box's lo and hi, a cylinder's axis point, a sphere's
+  // centre), and how far
   // it has moved, now and at the last list build (m).
   std::array<double, 3> base_lo = {0, 0, 0}, base_hi = {0, 0, 0};
   std::array<double, 3> shift = {0, 0, 0}, shift_at_build = {0, 0, 0};

@@ -14,6 +14,7 @@ const IndexedOptions kMeshes = {"-dem_wall_mesh",
                                 {"file", "scale", "offset", "velocity", "omega", "axis", "axis_point"},
                                 "mesh walls"};
 
+
 double norm(const std::array<double, 3> &v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 // R(θ) u about the unit axis k: u cos θ + (k × u) sin θ + k (k·u)(1 - cos θ).
@@ -89,8 +90,9 @@ PetscErrorCode MeshWalls::read(OptionRegistry &options, MPI_Comm comm, int dim, 
     m.name = "mesh" + std::to_string(number);
     meshes_.push_back(m);
   }
-  for (const BodySpec &b : bodies) { // at rest (DemSolver::readWalls refuses moving ones)
+  for (const BodySpec &b : bodies) {
     MeshSpec m;
+    m.spec = b;
     m.number = (int)meshes_.size() + 1;
     m.name = b.name;
     m.body = true;
@@ -129,7 +131,8 @@ void MeshWalls::place(double time) {
     const MeshSpec &m = meshes_[k];
     if (!m.moves() && bins_time_ >= 0) continue; // in place since the first call
     std::array<double, 3> omega, p;
-    for (size_t a = 0; a < 3; ++a) omega[a] = m.rate * m.axis[a], p[a] = m.axis_point[a] + m.velocity[a] * time;
+    const std::array<double, 3> shift = m.shiftAt(time), velocity = m.velocityAt(time);
+    for (size_t a = 0; a < 3; ++a) omega[a] = m.rate * m.axis[a], p[a] = m.axis_point[a] + shift[a];
     axis_now_[k] = p;
     const double theta = m.rate * time;
     for (size_t t = 0; t < m.vertices.size(); ++t) {
@@ -141,7 +144,7 @@ void MeshWalls::place(double time) {
         const std::array<double, 3> turned = theta != 0 ? rotate(m.axis, theta, u) : std::array<double, 3>{u[0], u[1], u[2]};
         for (size_t a = 0; a < 3; ++a) (*corner[v])[a] = p[a] + turned[a];
       }
-      w.velocity = m.velocity;
+      w.velocity = velocity;
       w.omega = omega;
       w.axis_point = p;
     }
@@ -152,9 +155,11 @@ double MeshWalls::movedSinceBins() const {
   if (bins_time_ < 0) return INFINITY;
   const double elapsed = std::fabs(time_ - bins_time_);
   double most = 0;
-  for (const MeshSpec &m : meshes_) // |v| Δt + the chord 2 R sin(ω Δt / 2) of the farthest vertex
-    most = std::max(most, norm(m.velocity) * elapsed +
+  for (const MeshSpec &m : meshes_) { // the shift since, and the chord 2 R sin(ω Δt / 2) of the farthest vertex
+    const std::array<double, 3> now = m.shiftAt(time_), then = m.shiftAt(bins_time_);
+    most = std::max(most, norm({now[0] - then[0], now[1] - then[1], now[2] - then[2]}) +
                               2 * m.arm * std::fabs(std::sin(0.5 * std::min(std::fabs(m.rate) * elapsed, M_PI))));
+  }
   return most;
 }
 

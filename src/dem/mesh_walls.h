@@ -4,6 +4,7 @@
 // as a rigid body: at a constant velocity v and turning at a constant rate ω about an axis
 // through a point p that moves with v, so that at time t a vertex x0 of the file is at
 //   x(t) = p + v t + R(ω t) (x0 - p),
+// (a mesh body, -body<N>_shape mesh, translates as the body does: v t is its shift),
 // R(θ) the rotation by θ about the axis (Rodrigues' formula). The place is a function of t
 // alone: a restart needs no state. The triangles near a particle are found through bins over
 // the search box, each holding the triangles within the reach of its cells.
@@ -35,13 +36,20 @@ struct MeshSpec {
   double rate = 0;                              // rad/s about the axis
   std::array<double, 3> axis_point = {0, 0, 0}; // at t = 0, m
   double arm = 0;                               // the farthest vertex from the axis, m
-  bool moves() const { return rate != 0 || velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0; }
+  BodySpec spec; // a body's (when `body`): its translation, velocity × ∫ profile, replaces v t
+  bool moves() const {
+    return rate != 0 || velocity[0] != 0 || velocity[1] != 0 || velocity[2] != 0 || (body && spec.moves());
+  }
+  std::array<double, 3> shiftAt(double t) const {
+    return body ? spec.shiftAt(t) : std::array<double, 3>{velocity[0] * t, velocity[1] * t, velocity[2] * t};
+  }
+  std::array<double, 3> velocityAt(double t) const { return body ? spec.velocityAt(t) : velocity; }
 };
 
 class MeshWalls {
 public:
-  // The -dem_wall_mesh<N>_* options and their files, then the mesh bodies at rest
-  // (-body<N>_shape mesh, core/bodies.h) as meshes after them; refuses them in 2D.
+  // The -dem_wall_mesh<N>_* options and their files, then the mesh bodies (-body<N>_shape
+  // mesh, core/bodies.h) as meshes after them; refuses them in 2D.
   PetscErrorCode read(OptionRegistry &options, MPI_Comm comm, int dim, const std::vector<BodySpec> &bodies);
   bool empty() const { return meshes_.empty(); }
   size_t count() const { return meshes_.size(); }
@@ -77,16 +85,16 @@ public:
   // The axis point of mesh k now (m).
   const std::array<double, 3> &axisPoint(size_t k) const { return axis_now_[k]; }
   std::size_t bytes() const;
-  // The fastest any point of a mesh moves, |v| + |ω| times its farthest vertex from the axis (m/s).
+  // The fastest any point of a mesh moves now, |v| + |ω| times its farthest vertex from the axis (m/s).
   double fastestPoint() const {
     double most = 0;
     for (const MeshSpec &m : meshes_)
-      most = std::max(most, std::sqrt(m.velocity[0] * m.velocity[0] + m.velocity[1] * m.velocity[1] +
-                                      m.velocity[2] * m.velocity[2]) + std::fabs(m.rate) * m.arm);
+      most = std::max(most, length(m.velocityAt(time_)) + std::fabs(m.rate) * m.arm);
     return most;
   }
 
 private:
+  static double length(const std::array<double, 3> &v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
   std::vector<MeshSpec> meshes_;
   std::vector<TriangleWall> triangles_;
   std::vector<size_t> first_; // each mesh's first triangle

@@ -24,8 +24,10 @@
 //       n = (x - q)/|x - q|; a centre inside the solid goes out through the nearer of the
 //       mantle and an end.
 //     The wall moves at ω â × (c - p) at the contact point c (0 when ω = 0).
+//   Solid sphere (a body of -body<N>_shape sphere) with centre c and radius R: d = |x - c|,
+//     contact when d < R + r: δ = R + r - d, n = (x - c)/d (any direction at d = 0).
 // In 2D (particles in the x-y plane) a cylinder's axis is z: a circle, of any length.
-// Planes are at rest; boxes and cylinders may translate (`velocity`: a -body<N>_* body that
+// Planes are at rest; boxes, cylinders and spheres may translate (`velocity`: a -body<N>_* body that
 // moves, its geometry updated by the DEM each step), so their velocityAt includes it.
 #include <algorithm>
 #include <array>
@@ -150,6 +152,32 @@ struct CylinderWall {
   }
   void angularVelocity(double w[3]) const {
     for (int c = 0; c < 3; ++c) w[c] = omega * axis[c];
+  }
+};
+
+struct SphereWall {
+  std::array<double, 3> centre = {0, 0, 0};   // m
+  double radius = 0;                          // m
+  std::array<double, 3> velocity = {0, 0, 0}; // translation, m/s
+  int body = -1;                              // as PlaneWall::body
+  static constexpr bool moves = true;
+  void velocityAt(const double *, double v[3]) const {
+    for (int c = 0; c < 3; ++c) v[c] = velocity[(size_t)c];
+  }
+  void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
+
+  bool contact(const double x[3], double r, double *overlap, double n[3]) const {
+    const double e[3] = {x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
+    const double d2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], reach = radius + r;
+    if (!(d2 < reach * reach)) return false;
+    const double d = std::sqrt(d2);
+    *overlap = reach - d;
+    if (d > 0) {
+      for (int c = 0; c < 3; ++c) n[c] = e[c] / d;
+    } else {
+      n[0] = 0, n[1] = 1, n[2] = 0;
+    }
+    return true;
   }
 };
 

@@ -16,8 +16,9 @@
     and 2 ranks (the covered part in the second rank's half).
 (c) With particles: a box body is a wall for them as for the gas. 253 spheres of 4 mm poured
     onto a shelf (a box body) in a closed column of gas: after 0.5 s no particle overlaps the
-    shelf by more than 5 % of its radius and some rest on it; a sphere body, which the particles
-    do not see yet, is refused in a scene with particles. Without gas: a shelf across the whole
+    shelf by more than 5 % of its radius and some rest on it; a sphere body in this 2D scene,
+    whose section would be a circle, is refused with particles (the particles see 3D sphere
+    bodies: dem_walls.py). Without gas: a shelf across the whole
     box carries 90 settled spheres, the impulse they give it (shelf_particle_impulse_y) growing
     at -N m g within 1e-4 (measured 2e-6) over 0.6-1 s, on 1 and 2 ranks; the same shelf rising
     at 1 cm/s (a moving body's wall) carries them at its speed (mean v_y within 1e-4 of it) and
@@ -174,7 +175,7 @@ def particles_on_a_shelf(args, checks):
     checks.less("(c) deepest overlap of a particle with the shelf / its radius", float(-np.min((phi - r) / r)), 0.05)
     checks.at_least("(c) particles resting on the shelf", on_top, 10)
     for name, extra, words in (("sphere", [("-body2_shape", "sphere"), ("-body2_centre", "0.12,0.05"),
-                                           ("-body2_radius", "0.01")], "sphere is not yet a wall"),):
+                                           ("-body2_radius", "0.01")], "is a sphere in a 2D scene"),):
         status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "refused_" + name,
                                                     particle_options(extra))
         lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]

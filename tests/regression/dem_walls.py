@@ -22,6 +22,10 @@ Glass spheres (E = 48 GPa, nu = 0.2, rho = 2800 kg/m3), Hertz-Mindlin, through t
    along a floor slides, rolls, and once its rolling spring is fully mobilised slows at
    (5/7) mu_r g (the torque is then mu_r R F_n, as for the constant model) within 2 %; then
    it stops and stays stopped: speed below 1e-4 m/s at the end (no chatter, no creep).
+5. A sphere body (-body1_shape sphere, R = 20 mm) as a wall, no gravity, frictionless, e = 0.7:
+   a sphere thrown at 1 m/s along a line 10 mm off its centre rebounds with its normal
+   velocity (along the line of centres at the contact) reversed at 0.7 and its tangential
+   velocity kept: the velocity after within 0.01 m/s of that.
 """
 import math
 import os
@@ -158,7 +162,25 @@ def main():
     final = particle(run, 25)
     print("  epsd rolling: at 2.5 s v = %s m/s, w = %s rad/s" % (final["velocity"], final["angular_velocity"]))
     checks.less("epsd rolling: speed at 2.5 s, stopped (m/s)", float(np.linalg.norm(final["velocity"])), 1e-4)
-    return checks.finish("Walls, wall material, epsd rolling", started)
+    # 5. A sphere body (-body1_shape sphere) as a wall: a sphere thrown at it off its centre line
+    # rebounds along the reflection about the normal through the contact, at e of its normal speed.
+    big, offset = 0.02, 0.01  # the ball's radius; the thrown sphere's line passes 10 mm off its centre
+    path = os.path.join(args.work, "at_a_ball.csv")
+    write_particles(path, [(-0.05, offset, 0.0, radius, 1.0, 0, 0)])
+    run = common.run_tsunagi(args.tsunagi, args.work, "sphere_body", [
+        ("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
+        ("-dem_domain", "-0.1,-0.1,-0.1,0.1,0.1,0.1"), ("-gravity", "0,0,0"), ("-dem_restitution", "0.7"),
+        ("-dem_contact_tangential", "none"), ("-dem_dt_fraction", "0.01"), ("-body1_shape", "sphere"),
+        ("-body1_centre", "0,0,0"), ("-body1_radius", repr(big)), ("-end_time", "0.06"),
+        ("-output_every", "0.06")] + GLASS)
+    v = particle(run, 1)["velocity"]
+    sin_a = offset / (big + radius)  # the normal at the contact, from the ball's centre
+    normal = np.array([-math.sqrt(1 - sin_a ** 2), sin_a, 0.0])
+    expected = np.array([1.0, 0, 0]) - (1 + 0.7) * (np.array([1.0, 0, 0]) @ normal) * normal
+    print("  sphere body: rebound %s m/s, expected %s m/s" % (v, expected))
+    checks.less("sphere body: |v - v_expected| / |v_in| (normal rebound at e, tangential kept)",
+                float(np.linalg.norm(v - expected)), 0.01)
+    return checks.finish("Walls, wall material, epsd rolling, sphere body", started)
 
 
 if __name__ == "__main__":

@@ -11,11 +11,12 @@
     of R, inside it; it holds 0.9 % less volume). The drag on the mesh within 2 % of the
     sphere's (measured 0.4 % lower), and no gas through it: max |u| at the cell centres well
     inside the mesh below 1e-3 of the inlet speed.
-(c) Particles on a mesh body at rest: a sphere dropped onto the top of the cube mesh lands
-    and bounces as on the box body's wall: its height at the end within 1e-9 m of the box
-    run's, and the mesh body's monitor columns (cube_particle_impulse_y) equal to the box's.
+(c) Particles on a mesh body: a sphere dropped onto the top of the cube mesh, at rest and
+    rising at 5 cm/s, lands and bounces as on the box body's wall: its height at the end
+    within 1e-9 m of the box run's, and the mesh body's monitor column
+    (cube_particle_impulse_y) equal to the box's within 1e-9.
 (d) Refusals, one "tsunagi: error:" line each: an open surface as a body, a mesh body in 2D,
-    and a moving mesh body in a scene with particles.
+    and a particle that starts inside a mesh body.
 """
 import math
 import os
@@ -139,19 +140,23 @@ def particles(args, checks):
     base = [("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
             ("-dem_domain", "0,0,0,0.2,0.1,0.1"), ("-dem_young", "1e7"), ("-dem_restitution", "0.5"),
             ("-dem_friction", "0.3"), ("-end_time", "0.2"), ("-output_every", "0.2"), ("-monitor_every", "0.05")]
-    runs = {}
-    for kind, extra in (("box", [("-body1_shape", "box"), ("-body1_box", common.csv_list(CUBE[0] + CUBE[1]))]),
-                        ("mesh", [("-body1_shape", "mesh"), ("-body1_file", mesh)])):
-        run = common.run_tsunagi(args.tsunagi, args.work, "drop_on_" + kind, base + extra + [("-body1_name", "cube")])
-        m = common.read_csv(os.path.join(run, "monitor.csv"))
-        runs[kind] = (float(common.last_particles(run, ("position",))["position"][0][1]),
-                      float(m["cube_particle_impulse_y"][-1]))
-    (y_box, j_box), (y_mesh, j_mesh) = runs["box"], runs["mesh"]
-    print("  (c) drop: ends at y = %.9f m on the box body, %.9f m on the mesh; impulse on them %.6g, %.6g N s" %
-          (y_box, y_mesh, j_box, j_mesh))
-    checks.less("(c) the sphere rests on the top (|y - (top + r)|, m)", abs(y_mesh - (CUBE[1][1] + 0.004)), 1e-5)
-    checks.less("(c) |y(mesh) - y(box)| (m)", abs(y_mesh - y_box), 1e-9)
-    checks.less("(c) |impulse(mesh) / impulse(box) - 1|", abs(j_mesh / j_box - 1), 1e-9)
+    for motion, moving in (("at rest", []), ("rising", [("-body1_velocity", "0,0.05,0")])):
+        runs = {}
+        for kind, extra in (("box", [("-body1_shape", "box"), ("-body1_box", common.csv_list(CUBE[0] + CUBE[1]))]),
+                            ("mesh", [("-body1_shape", "mesh"), ("-body1_file", mesh)])):
+            name = "drop_on_%s_%s" % (kind, motion.replace(" ", "_"))
+            run = common.run_tsunagi(args.tsunagi, args.work, name, base + extra + moving + [("-body1_name", "cube")])
+            m = common.read_csv(os.path.join(run, "monitor.csv"))
+            runs[kind] = (float(common.last_particles(run, ("position",))["position"][0][1]),
+                          float(m["cube_particle_impulse_y"][-1]))
+        (y_box, j_box), (y_mesh, j_mesh) = runs["box"], runs["mesh"]
+        print("  (c) drop, body %s: ends at y = %.9f m on the box body, %.9f m on the mesh; impulse on them %.6g, "
+              "%.6g N s" % (motion, y_box, y_mesh, j_box, j_mesh))
+        top = CUBE[1][1] + (0.05 * 0.2 if moving else 0.0)
+        checks.less("(c) body %s: the sphere rests on the top (|y - (top + r)|, m)" % motion,
+                    abs(y_mesh - (top + 0.004)), 1e-5)
+        checks.less("(c) body %s: |y(mesh) - y(box)| (m)" % motion, abs(y_mesh - y_box), 1e-9)
+        checks.less("(c) body %s: |impulse(mesh) / impulse(box) - 1|" % motion, abs(j_mesh / j_box - 1), 1e-9)
 
 
 def refusals(args, checks):
@@ -159,12 +164,13 @@ def refusals(args, checks):
     lidless = os.path.join(args.work, "lidless.stl")
     write_stl(lidless, [t for t in cube_triangles(*CUBE) if not all(abs(v[1] - CUBE[1][1]) < 1e-12 for v in t)],
               binary=True)
+    common.write_particle_file(os.path.join(args.work, "inside.csv"), [(0.065, 0.05, 0.05, 0.004)])
     cases = [
         ("open surface", DUCT + [("-body1_shape", "mesh"), ("-body1_file", lidless)], "not closed"),
         ("2D", [("-fluid_grid", "16,16"), ("-body1_shape", "mesh"), ("-body1_file", cube)], "this scene is 2D"),
-        ("moving with particles", [("-particles", None), ("-dem_domain", "0,0,0,0.2,0.1,0.1"),
-                                   ("-body1_shape", "mesh"), ("-body1_file", cube),
-                                   ("-body1_velocity", "0.1,0,0")], "moving mesh"),
+        ("a particle inside", [("-particles", None), ("-dem_domain", "0,0,0,0.2,0.1,0.1"), ("-dem_source", "file"),
+                               ("-dem_source_file", os.path.join(args.work, "inside.csv")),
+                               ("-body1_shape", "mesh"), ("-body1_file", cube)], "is inside body 'body1'"),
     ]
     for name, options, words in cases:
         status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "refused_" + name.replace(" ", "_"),
