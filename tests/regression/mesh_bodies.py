@@ -14,7 +14,9 @@
 (c) Particles on a mesh body: a sphere dropped onto the top of the cube mesh, at rest and
     rising at 5 cm/s, lands and bounces as on the box body's wall: its height at the end
     within 1e-9 m of the box run's, and the mesh body's monitor column
-    (cube_particle_impulse_y) equal to the box's within 1e-9.
+    (cube_particle_impulse_y) equal to the box's within 1e-9. Held at 400 K (-heat,
+    -body1_temperature) with the sphere at 300 K: the heat the mesh body conducts into it
+    (wall_heat_cube) equals the box body's within 1e-9.
 (d) Refusals, one "tsunagi: error:" line each: an open surface as a body, a mesh body in 2D,
     and a particle that starts inside a mesh body.
 """
@@ -140,7 +142,9 @@ def particles(args, checks):
     base = [("-particles", None), ("-dem_source", "file"), ("-dem_source_file", path),
             ("-dem_domain", "0,0,0,0.2,0.1,0.1"), ("-dem_young", "1e7"), ("-dem_restitution", "0.5"),
             ("-dem_friction", "0.3"), ("-end_time", "0.2"), ("-output_every", "0.2"), ("-monitor_every", "0.05")]
-    for motion, moving in (("at rest", []), ("rising", [("-body1_velocity", "0,0.05,0")])):
+    held = [("-heat", None), ("-body1_temperature", "400"), ("-dem_heat_capacity", "10"),
+            ("-dem_conductivity", "1"), ("-dem_initial_temperature", "300")]
+    for motion, moving in (("at rest", []), ("rising", [("-body1_velocity", "0,0.05,0")]), ("held at 400 K", held)):
         runs = {}
         for kind, extra in (("box", [("-body1_shape", "box"), ("-body1_box", common.csv_list(CUBE[0] + CUBE[1]))]),
                             ("mesh", [("-body1_shape", "mesh"), ("-body1_file", mesh)])):
@@ -148,11 +152,16 @@ def particles(args, checks):
             run = common.run_tsunagi(args.tsunagi, args.work, name, base + extra + moving + [("-body1_name", "cube")])
             m = common.read_csv(os.path.join(run, "monitor.csv"))
             runs[kind] = (float(common.last_particles(run, ("position",))["position"][0][1]),
-                          float(m["cube_particle_impulse_y"][-1]))
-        (y_box, j_box), (y_mesh, j_mesh) = runs["box"], runs["mesh"]
+                          float(m["cube_particle_impulse_y"][-1]), float(m["wall_heat_cube"][-1]) if held == moving else 0)
+        (y_box, j_box, q_box), (y_mesh, j_mesh, q_mesh) = runs["box"], runs["mesh"]
+        if moving == held:
+            print("  (c) held at 400 K: heat into the sphere from the box body %.6g J, from the mesh %.6g J" %
+                  (q_box, q_mesh))
+            checks.at_least("(c) held body: it heats the sphere (J)", q_mesh, 1e-6)
+            checks.less("(c) held body: |heat(mesh) / heat(box) - 1|", abs(q_mesh / q_box - 1), 1e-9)
         print("  (c) drop, body %s: ends at y = %.9f m on the box body, %.9f m on the mesh; impulse on them %.6g, "
               "%.6g N s" % (motion, y_box, y_mesh, j_box, j_mesh))
-        top = CUBE[1][1] + (0.05 * 0.2 if moving else 0.0)
+        top = CUBE[1][1] + (0.05 * 0.2 if motion == "rising" else 0.0)
         checks.less("(c) body %s: the sphere rests on the top (|y - (top + r)|, m)" % motion,
                     abs(y_mesh - (top + 0.004)), 1e-5)
         checks.less("(c) body %s: |y(mesh) - y(box)| (m)" % motion, abs(y_mesh - y_box), 1e-9)
