@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 
 namespace tsunagi {
@@ -87,27 +88,87 @@ std::string ClosedMesh::build(const std::vector<std::array<double, 9>> &triangle
       hi_[k] = std::max(hi_[k], box_[t][3 + k]);
     }
   }
+  makeClusters();
   return "";
 }
 
+void ClosedMesh::makeClusters() {
+  // Morton codes of the centres, 10 bits per axis over the bounding box.
+  auto spread = [](uint64_t v) { // the 10 bits of v to every third bit
+    uint64_t r = 0;
+    for (int b = 0; b < 10; ++b) r |= ((v >> b) & 1u) << (3 * b);
+    return r;
+  };
+  std::vector<std::pair<uint64_t, int>> keys(triangles_.size());
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    uint64_t code = 0;
+    for (size_t k = 0; k < 3; ++k) {
+      const double centre = (triangles_[t][k] + triangles_[t][3 + k] + triangles_[t][6 + k]) / 3;
+      const double extent = hi_[k] - lo_[k];
+      const uint64_t cell = extent > 0 ? (uint64_t)std::clamp((centre - lo_[k]) / extent * 1023.0, 0.0, 1023.0) : 0;
+      code |= spread(cell) << k;
+    }
+    keys[t] = {code, (int)t};
+  }
+  std::sort(keys.begin(), keys.end());
+  order_.resize(keys.size());
+  for (size_t t = 0; t < keys.size(); ++t) order_[t] = keys[t].second;
+  cluster_box_.clear();
+  for (size_t first = 0; first < order_.size(); first += kCluster) {
+    std::array<double, 6> box = {INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY};
+    for (size_t e = first; e < std::min(first + kCluster, order_.size()); ++e)
+      for (size_t k = 0; k < 3; ++k) {
+        box[k] = std::min(box[k], box_[(size_t)order_[e]][k]);
+        box[3 + k] = std::max(box[3 + k], box_[(size_t)order_[e]][3 + k]);
+      }
+    cluster_box_.push_back(box);
+  }
+}
+
+void ClosedMesh::test(size_t t, const double x[3], double *best2, size_t *nearest, int *region, double q[3]) const {
+  double bound2 = 0;
+  for (size_t k = 0; k < 3; ++k) {
+    const double gap = std::max({box_[t][k] - x[k], x[k] - box_[t][3 + k], 0.0});
+    bound2 += gap * gap;
+  }
+  if (bound2 >= *best2) return;
+  double p[3];
+  const TriangleRegion r =
+      nearestOnTriangle(corner(triangles_[t], 0), corner(triangles_[t], 1), corner(triangles_[t], 2), x, p);
+  const double d2 = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]);
+  if (d2 >= *best2) return;
+  *best2 = d2, *nearest = t, *region = (int)r;
+  q[0] = p[0], q[1] = p[1], q[2] = p[2];
+}
+
 double ClosedMesh::signedDistance(const double x[3]) const {
-  // The nearest triangle: each tested only where its bounding box may be nearer than the best.
+  // The nearest triangle: first the cluster whose box is nearest, then every other cluster
+  // whose box is nearer than the best so far, and in it each triangle likewise.
   double best2 = INFINITY, q[3] = {0, 0, 0};
   size_t nearest = 0;
-  TriangleRegion region = TriangleRegion::Face;
-  for (size_t t = 0; t < triangles_.size(); ++t) {
-    double bound2 = 0;
+  int region_index = 0;
+  auto gap2 = [&](const std::array<double, 6> &box) {
+    double sum = 0;
     for (size_t k = 0; k < 3; ++k) {
-      const double gap = std::max({box_[t][k] - x[k], x[k] - box_[t][3 + k], 0.0});
-      bound2 += gap * gap;
+      const double gap = std::max({box[k] - x[k], x[k] - box[3 + k], 0.0});
+      sum += gap * gap;
     }
-    if (bound2 >= best2) continue;
-    double p[3];
-    const TriangleRegion r = nearestOnTriangle(corner(triangles_[t], 0), corner(triangles_[t], 1),
-                                               corner(triangles_[t], 2), x, p);
-    const double d2 = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]);
-    if (d2 < best2) best2 = d2, nearest = t, region = r, q[0] = p[0], q[1] = p[1], q[2] = p[2];
+    return sum;
+  };
+  size_t first = 0;
+  double closest = INFINITY;
+  for (size_t c = 0; c < cluster_box_.size(); ++c) {
+    const double g = gap2(cluster_box_[c]);
+    if (g < closest) closest = g, first = c;
   }
+  auto search = [&](size_t c) {
+    for (size_t e = c * kCluster; e < std::min((c + 1) * kCluster, order_.size()); ++e)
+      test((size_t)order_[e], x, &best2, &nearest, &region_index, q);
+  };
+  search(first);
+  for (size_t c = 0; c < cluster_box_.size(); ++c)
+    if (c != first && gap2(cluster_box_[c]) < best2) search(c);
+  const TriangleRegion region = (TriangleRegion)region_index;
   const std::array<int, 3> &v = vertex_[nearest], &e = edge_[nearest];
   const Point &normal = region == TriangleRegion::Face      ? face_normal_[nearest]
                         : region == TriangleRegion::VertexA ? vertex_normal_[(size_t)v[0]]

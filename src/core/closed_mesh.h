@@ -10,7 +10,9 @@
 // build() refuses a surface that is not closed (an edge not shared by exactly two triangles),
 // nor consistently oriented (two triangles running along an edge in the same direction); an
 // inside-out surface (negative enclosed volume) is turned round. Vertices are matched by their
-// exact coordinates, as STL files repeat them.
+// exact coordinates, as STL files repeat them. The nearest triangle is found through clusters
+// of 16 triangles near each other (in the order of their centres' Morton codes): a cluster
+// whose bounding box is farther than the best so far is passed over whole.
 #include <array>
 #include <string>
 #include <vector>
@@ -37,6 +39,13 @@ private:
   std::vector<std::array<double, 6>> box_;           // per triangle: lo, hi
   std::array<double, 3> lo_ = {0, 0, 0}, hi_ = {0, 0, 0};
   double volume_ = 0;
+  // Clusters: the triangles in Morton order (order_), 16 per cluster, each cluster's bounding box.
+  static constexpr size_t kCluster = 16;
+  std::vector<int> order_;
+  std::vector<std::array<double, 6>> cluster_box_;
+  void makeClusters();
+  // The nearest point q of triangle t to x, its region, and |x - q|²; `best2` updated.
+  void test(size_t t, const double x[3], double *best2, size_t *nearest, int *region, double q[3]) const;
 };
 
 } // namespace tsunagi
