@@ -469,6 +469,16 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
   PetscCall(readBodies(options, comm, dim, &bodies));
   double span = 0; // longer than any line through the search box
   for (int a = 0; a < 3; ++a) span += box.hi[a] - box.lo[a];
+  // The body's record: its wall of `kind` is number `index` of its kind, at `base` at shift 0.
+  auto record = [&](const BodySpec &b, BodyWall::Kind kind, size_t index, const std::array<double, 3> &base) {
+    BodyWall wall;
+    wall.kind = kind;
+    wall.index = index;
+    wall.spec = b;
+    wall.base_lo = base;
+    body_walls->push_back(wall);
+    return (int)body_walls->size() - 1;
+  };
   for (const BodySpec &b : bodies) {
     if (b.shape == BodySpec::Shape::Sphere) {
       PetscCheck(dim == 3, comm, PETSC_ERR_SUP,
@@ -476,13 +486,7 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
       SphereWall w;
       w.centre = b.centre;
       w.radius = b.radius;
-      w.body = (int)body_walls->size();
-      BodyWall wall;
-      wall.kind = BodyWall::Kind::Sphere;
-      wall.index = spheres->size();
-      wall.spec = b;
-      wall.base_lo = w.centre;
-      body_walls->push_back(wall);
+      w.body = record(b, BodyWall::Kind::Sphere, spheres->size(), w.centre);
       spheres->push_back(w);
       continue;
     }
@@ -494,13 +498,8 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
       BoxWall w;
       w.lo = b.lo;
       w.hi = b.hi;
-      w.body = (int)body_walls->size();
-      BodyWall wall;
-      wall.index = boxes->size();
-      wall.spec = b;
-      wall.base_lo = w.lo;
-      wall.base_hi = w.hi;
-      body_walls->push_back(wall);
+      w.body = record(b, BodyWall::Kind::Box, boxes->size(), w.lo);
+      body_walls->back().base_hi = w.hi;
       boxes->push_back(w);
       continue;
     }
@@ -517,13 +516,7 @@ PetscErrorCode addBodyWalls(OptionRegistry &options, MPI_Comm comm, int dim, con
       for (int a = 0; a < 3; ++a) w.point[(size_t)a] = b.centre[(size_t)a] - s * b.axis[(size_t)a];
       w.length = extent;
     }
-    w.body = (int)body_walls->size();
-    BodyWall wall;
-    wall.kind = BodyWall::Kind::Cylinder;
-    wall.index = cylinders->size();
-    wall.spec = b;
-    wall.base_lo = w.point;
-    body_walls->push_back(wall);
+    w.body = record(b, BodyWall::Kind::Cylinder, cylinders->size(), w.point);
     cylinders->push_back(w);
   }
   PetscFunctionReturn(0);

@@ -72,8 +72,8 @@ struct PlaneWall {
   }
 };
 
-struct BoxWall {
-  std::array<double, 3> lo, hi;               // corners, m
+// What a wall that may translate without turning (a box, a sphere) adds to its shape.
+struct TranslatingWall {
   std::array<double, 3> velocity = {0, 0, 0}; // translation, m/s
   int body = -1;                              // as PlaneWall::body
   static constexpr bool moves = true;
@@ -81,6 +81,10 @@ struct BoxWall {
     for (int c = 0; c < 3; ++c) v[c] = velocity[(size_t)c];
   }
   void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
+};
+
+struct BoxWall : TranslatingWall {
+  std::array<double, 3> lo, hi; // corners, m
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
     double q[3];
@@ -155,16 +159,9 @@ struct CylinderWall {
   }
 };
 
-struct SphereWall {
-  std::array<double, 3> centre = {0, 0, 0};   // m
-  double radius = 0;                          // m
-  std::array<double, 3> velocity = {0, 0, 0}; // translation, m/s
-  int body = -1;                              // as PlaneWall::body
-  static constexpr bool moves = true;
-  void velocityAt(const double *, double v[3]) const {
-    for (int c = 0; c < 3; ++c) v[c] = velocity[(size_t)c];
-  }
-  void angularVelocity(double w[3]) const { w[0] = w[1] = w[2] = 0; }
+struct SphereWall : TranslatingWall {
+  std::array<double, 3> centre = {0, 0, 0}; // m
+  double radius = 0;                        // m
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
     const double e[3] = {x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};

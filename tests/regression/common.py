@@ -120,6 +120,16 @@ def run_tsunagi_refused(executable, work, name, options, timeout=300, ranks=None
     return result.returncode, result.stdout + result.stderr
 
 
+def refused_in_one_line(executable, work, name, options, words, ranks=None):
+    """Runs a case tsunagi must refuse (run_tsunagi_refused) and returns whether it was: a
+    non-zero exit, exactly one "tsunagi: error:" line that contains `words`, and no PETSc
+    trace; the status and the error lines are printed."""
+    status, output = run_tsunagi_refused(executable, work, name, options, ranks=ranks)
+    lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]
+    print("  refused (%s): status %d, %s" % (name, status, lines))
+    return status != 0 and len(lines) == 1 and words in lines[0] and "PETSC ERROR" not in output
+
+
 def run_tsunagi(executable, work, name, options, timeout=600, ranks=None, fresh=True):
     """Runs tsunagi with `options` (a list of (option, value) pairs; value None for a flag)
     in the fresh folder work/name (fresh=False: the folder as it is) and returns that folder.

@@ -357,11 +357,8 @@ def refusals(args, checks):
                              ("-heat_patch1_temperature", "400")], "heat_patch1_wall", None),
     ]
     for name, extra, words, ranks in cases:
-        status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "refused_" + name.replace(" ", "_"),
-                                                    base + extra, ranks=ranks)
-        lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]
-        ok = status != 0 and len(lines) == 1 and words in lines[0] and "PETSC ERROR" not in output
-        print("  refused (%s): status %d, %s" % (name, status, lines))
+        ok = common.refused_in_one_line(args.tsunagi, args.work, "refused_" + name.replace(" ", "_"), base + extra,
+                                        words, ranks)
         checks.at_least("refused in one line: %s" % name, 1.0 if ok else 0.0, 1)
 
 

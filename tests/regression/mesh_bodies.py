@@ -182,11 +182,7 @@ def refusals(args, checks):
                                ("-body1_shape", "mesh"), ("-body1_file", cube)], "is inside body 'body1'"),
     ]
     for name, options, words in cases:
-        status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "refused_" + name.replace(" ", "_"),
-                                                    options)
-        lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]
-        ok = status != 0 and len(lines) == 1 and words in lines[0] and "PETSC ERROR" not in output
-        print("  (d) %s: status %d, %s" % (name, status, lines))
+        ok = common.refused_in_one_line(args.tsunagi, args.work, "refused_" + name.replace(" ", "_"), options, words)
         checks.at_least("(d) refused in one line: %s" % name, 1.0 if ok else 0.0, 1)
 
 
