@@ -25,6 +25,7 @@ add_library(tsunagi_dem
   dem_frozen.cpp
   frozen_conduction.cpp
   dem_input.cpp
+  dem_seed_walls.cpp
   dem_lists.cpp
   dem_bodies.cpp
   mesh_walls.cpp

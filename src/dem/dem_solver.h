@@ -23,6 +23,7 @@
 #include "core/options.h"
 #include "core/output.h"
 #include "dem/bed_height.h"
+#include "dem/candidate_history.h"
 #include "dem/frozen_conduction.h"
 #include "dem/mesh_walls.h"
 #include "dem/contact/cohesion_registry.h"
@@ -48,6 +49,8 @@
 #include <vector>
 
 namespace tsunagi::dem {
+
+struct ParticleSeed; // sources.h
 
 class ContactOutput; // contact_output.h
 struct ContactRecord;
@@ -182,35 +185,8 @@ public:
   }
 
 private:
-  // Particle p may touch wall w (an index into planes_, boxes_, cylinders_, spheres_ or the
-  // meshes' triangles) before the next build.
-  struct WallCandidate {
-    PetscInt particle, wall;
-  };
-  // The contact history of each candidate (neighbour-list pair, wall candidate), in the
-  // order of its list: W = history_width_ reals each, and whether it was in contact at the
-  // last force evaluation (a contact that ends has its history zeroed).
-  struct CandidateHistory {
-    std::vector<PetscReal> state;
-    std::vector<char> touching;
-    std::size_t bytes() const { return state.capacity() * sizeof(PetscReal) + touching.capacity(); }
-    void reset(size_t candidates, PetscInt width) {
-      state.assign(candidates * (size_t)width, 0.0);
-      touching.assign(width > 0 ? candidates : 0, 0);
-    }
-    // Candidate c is in contact: its history (null when the models keep none).
-    PetscReal *touch(size_t c, PetscInt width) {
-      if (width == 0) return nullptr;
-      touching[c] = 1;
-      return &state[c * (size_t)width];
-    }
-    // Candidate c is not in contact: a contact that ended forgets its history.
-    void release(size_t c, PetscInt width) {
-      if (width == 0 || !touching[c]) return;
-      touching[c] = 0;
-      std::fill_n(&state[c * (size_t)width], width, 0.0);
-    }
-  };
+  using WallCandidate = dem::WallCandidate;
+  using CandidateHistory = dem::CandidateHistory;
 
   PetscErrorCode step(PetscReal dt); // advance() under the DEM stage
   PetscErrorCode readParameters(OptionRegistry &options);
@@ -417,6 +393,9 @@ private:
                       const double *wall_motion = nullptr);
   // The particles near each wall (within the skin), for the wall loops between builds.
   void findWallCandidates();
+  // Refuses initial particles that overlap a wall by more than `tolerance` of their radius, or
+  // start inside a mesh body (dem_seed_walls.cpp).
+  PetscErrorCode checkSeedsClearOfWalls(const std::vector<ParticleSeed> &seeds, double tolerance, double r_max);
   void moveBodyWalls(double time);  // moving bodies' walls to where they are at `time` (dem_bodies.cpp)
   void placeBodyWall(const BodyWall &b, const std::array<double, 3> &shift, const std::array<double, 3> &velocity);
   bool bodyWallsMovedFar() const;   // has one moved half the skin since the last build?
