@@ -25,16 +25,19 @@ std::string keep(const std::array<double, 9> &t, size_t number, StlSurface *surf
   return "";
 }
 
+uint32_t littleEndianUint32(const unsigned char *p) {
+  return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
 float littleEndianFloat(const unsigned char *p) {
-  const uint32_t bits = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+  const uint32_t bits = littleEndianUint32(p);
   float f;
   std::memcpy(&f, &bits, sizeof f);
   return f;
 }
 
-std::string parseBinary(const std::string &bytes, StlSurface *surface) {
+std::string parseBinary(const std::string &bytes, size_t count, StlSurface *surface) {
   const auto *data = reinterpret_cast<const unsigned char *>(bytes.data());
-  const size_t count = (size_t)data[80] | (size_t)data[81] << 8 | (size_t)data[82] << 16 | (size_t)data[83] << 24;
   for (size_t k = 0; k < count; ++k) {
     const unsigned char *record = data + 84 + 50 * k + 12; // past the normal
     std::array<double, 9> t;
@@ -83,9 +86,8 @@ std::string parseStl(const std::string &path, StlSurface *surface) {
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   std::string problem;
   if (bytes.size() >= 84) {
-    const auto *d = reinterpret_cast<const unsigned char *>(bytes.data());
-    const size_t count = (size_t)d[80] | (size_t)d[81] << 8 | (size_t)d[82] << 16 | (size_t)d[83] << 24;
-    if (bytes.size() == 84 + 50 * count) problem = parseBinary(bytes, surface);
+    const size_t count = littleEndianUint32(reinterpret_cast<const unsigned char *>(bytes.data()) + 80);
+    if (bytes.size() == 84 + 50 * count) problem = parseBinary(bytes, count, surface);
     else problem = parseAscii(bytes, surface);
   } else {
     problem = parseAscii(bytes, surface);

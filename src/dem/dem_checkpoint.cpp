@@ -21,6 +21,22 @@ constexpr double kFreeSlotReal = -9007199254740992.0;
 double keyToReal(PetscInt64 key) { return key == kFreeSlot ? kFreeSlotReal : (double)key; }
 PetscInt64 realToKey(double key) { return key == kFreeSlotReal ? kFreeSlot : (PetscInt64)key; }
 
+// The per-rank values `name`, `count` per rank, summed into `sums`: this rank's own on the same
+// layout, every rank's on rank 0 otherwise (diagnostics() adds the ranks up). A count that does
+// not divide them is another scene's: "has the <what> of other <whose>: restart with the <options>".
+PetscErrorCode readRankSums(CheckpointReader &file, const char *name, size_t count, const char *what,
+                            const char *whose, const char *options, std::vector<double> *sums) {
+  PetscFunctionBeginUser;
+  std::vector<double> values;
+  PetscCall(file.readRankValues(name, &values));
+  PetscCheck(values.size() % count == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "The checkpoint %s has the %s of other %s: restart with the %s of the run that wrote it",
+             file.path().c_str(), what, whose, options);
+  sums->assign(count, 0.0);
+  for (size_t r = 0; r < values.size(); ++r) (*sums)[r % count] += values[r];
+  PetscFunctionReturn(0);
+}
+
 // One rank's "rank_state": wall impulse (3), wall heat, conduction rate, contacts, largest
 // overlap, then the virial (9), the stress sums (18) and the time they span.
 constexpr size_t kStateVirial = 7, kStateStress = kStateVirial + 9, kStateTime = kStateStress + 18,
@@ -234,26 +250,14 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
                "The checkpoint %s has no heat of walls with their own temperature: restart with the "
                "-dem_wall_temperatures of the run that wrote it",
                file.path().c_str());
-    std::vector<double> heats;
-    PetscCall(read("own_wall_heat", &heats));
-    const size_t walls = own_walls_.size();
-    PetscCheck(heats.size() % walls == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "The checkpoint %s has the heat of other walls: restart with the -dem_wall_temperatures of the run "
-               "that wrote it",
-               file.path().c_str());
-    own_wall_heat_.assign(walls, 0.0);
-    for (size_t r = 0; r < heats.size(); ++r) own_wall_heat_[r % walls] += heats[r];
+    PetscCall(readRankSums(file, "own_wall_heat", own_walls_.size(), "heat", "walls", "-dem_wall_temperatures",
+                           &own_wall_heat_));
   }
   if (!body_walls_.empty()) { // this rank's impulses, or all ranks' on rank 0 (as the wall heat)
     std::vector<double> impulses;
-    PetscCall(read("body_impulse", &impulses));
-    const size_t values = 3 * body_walls_.size();
-    PetscCheck(impulses.size() % values == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "The checkpoint %s has the impulses of other bodies: restart with the -body<N>_* of the run that "
-               "wrote it",
-               file.path().c_str());
-    for (BodyWall &b : body_walls_) std::fill(b.impulse, b.impulse + 3, 0.0);
-    for (size_t r = 0; r < impulses.size(); ++r) body_walls_[(r % values) / 3].impulse[r % 3] += impulses[r];
+    PetscCall(readRankSums(file, "body_impulse", 3 * body_walls_.size(), "impulses", "bodies", "-body<N>_*",
+                           &impulses));
+    for (size_t k = 0; k < 3 * body_walls_.size(); ++k) body_walls_[k / 3].impulse[k % 3] = impulses[k];
     std::vector<double> places;
     PetscCall(file.readValues("body_wall_places", &places, (PetscInt)(9 * body_walls_.size())));
     for (size_t k = 0; k < body_walls_.size(); ++k)
@@ -265,15 +269,9 @@ PetscErrorCode DemSolver::readCheckpoint(CheckpointReader &file, bool continue_s
   }
   double mesh_times[2] = {0, 0}; // where the meshes are, and were at the last build
   if (!meshes_.empty()) { // this rank's impulses, or all ranks' on rank 0 (as the bodies')
-    std::vector<double> impulses, times;
-    PetscCall(read("mesh_impulse", &impulses));
-    const size_t values = meshes_.impulses().size();
-    PetscCheck(impulses.size() % values == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "The checkpoint %s has the impulses of other mesh walls: restart with the -dem_wall_mesh<N>_* of the "
-               "run that wrote it",
-               file.path().c_str());
-    std::fill(meshes_.impulses().begin(), meshes_.impulses().end(), 0.0);
-    for (size_t r = 0; r < impulses.size(); ++r) meshes_.impulses()[r % values] += impulses[r];
+    std::vector<double> times;
+    PetscCall(readRankSums(file, "mesh_impulse", meshes_.impulses().size(), "impulses", "mesh walls",
+                           "-dem_wall_mesh<N>_*", &meshes_.impulses()));
     PetscCall(file.readValues("mesh_times", &times, 2));
     std::copy_n(times.begin(), 2, mesh_times);
   }

@@ -9,6 +9,7 @@
 #include "core/heat_patches.h"
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 
@@ -171,36 +172,22 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
                "-dem_wall_temperatures '%s': the temperature must be a number of kelvin > 0", entry.c_str());
     std::vector<size_t> walls; // one, or a mesh's triangles (consecutive)
     for (size_t w = (size_t)(found - names.begin()); w < names.size() && names[w] == name; ++w) walls.push_back(w);
-    for (size_t w : walls) wall_temperature_[w] = t, own_wall_of_[w] = (int)own_walls_.size();
-    own_wall_names_.push_back(name);
-    own_walls_.push_back(walls);
+    holdWalls(name, walls, t);
   }
-  // A held body (-body<N>_temperature) conducts at its temperature, unless named above.
-  for (const BodyWall &b : body_walls_) {
-    if (!b.spec.heated() || std::find(own_wall_names_.begin(), own_wall_names_.end(), b.spec.name) !=
-                                         own_wall_names_.end())
-      continue;
-    const size_t w = wallOf(b);
-    wall_temperature_[w] = b.spec.temperature;
-    own_wall_of_[w] = (int)own_walls_.size();
-    own_wall_names_.push_back(b.spec.name);
-    own_walls_.push_back({w});
-  }
-  // A held mesh body likewise, through all its triangles.
+  // A held body (-body<N>_temperature) conducts at its temperature, unless named above; a mesh
+  // body through all its triangles.
+  auto named = [&](const std::string &name) {
+    return std::find(own_wall_names_.begin(), own_wall_names_.end(), name) != own_wall_names_.end();
+  };
+  for (const BodyWall &b : body_walls_)
+    if (b.spec.heated() && !named(b.spec.name)) holdWalls(b.spec.name, {wallOf(b)}, b.spec.temperature);
   for (size_t k = 0, first = first_sphere + spheres_.size(); k < meshes_.count();
        first += meshes_.mesh(k).vertices.size(), ++k) {
     const MeshSpec &m = meshes_.mesh(k);
-    if (!m.body || std::isnan(m.temperature) ||
-        std::find(own_wall_names_.begin(), own_wall_names_.end(), m.name) != own_wall_names_.end())
-      continue;
-    std::vector<size_t> walls;
-    for (size_t w = first; w < first + m.vertices.size(); ++w) {
-      wall_temperature_[w] = m.temperature;
-      own_wall_of_[w] = (int)own_walls_.size();
-      walls.push_back(w);
-    }
-    own_wall_names_.push_back(m.name);
-    own_walls_.push_back(walls);
+    if (!m.body || !m.spec.heated() || named(m.name)) continue;
+    std::vector<size_t> walls(m.vertices.size());
+    std::iota(walls.begin(), walls.end(), first);
+    holdWalls(m.name, walls, m.spec.temperature);
   }
   own_wall_heat_.assign(own_walls_.size(), 0.0);
   std::vector<HeatPatchSpec> patches;
@@ -216,6 +203,12 @@ PetscErrorCode DemSolver::readWallTemperatures(OptionRegistry &options, bool wit
                               "thermal conductivity of the walls (16: stainless steel)", &wall_conductivity_,
                               Bound::leftOpen(0, 1e4)));
   PetscFunctionReturn(0);
+}
+
+void DemSolver::holdWalls(const std::string &name, const std::vector<size_t> &walls, double temperature) {
+  for (size_t w : walls) wall_temperature_[w] = temperature, own_wall_of_[w] = (int)own_walls_.size();
+  own_wall_names_.push_back(name);
+  own_walls_.push_back(walls);
 }
 
 PetscErrorCode DemSolver::readRoughSpots(OptionRegistry &options) {

@@ -197,6 +197,9 @@ private:
                                        std::vector<NewParticle> *particles);
   // Their parts: the walls' temperatures, the gas between the particles, rough spots.
   PetscErrorCode readWallTemperatures(OptionRegistry &options, bool with_gas);
+  // Walls `walls` (indices in wallNames()' order) conduct at `temperature` (K) as the wall `name`
+  // of their own (its heat in the monitor's wall_heat_<name>).
+  void holdWalls(const std::string &name, const std::vector<size_t> &walls, double temperature);
   PetscErrorCode readGasConduction(OptionRegistry &options, const DemEmbedding &embedding);
   PetscErrorCode readRoughSpots(OptionRegistry &options);
   // The largest gap (m) the neighbour lists and ghosts reach across beyond the skin: the

@@ -29,7 +29,6 @@ std::array<double, 3> rotate(const std::array<double, 3> &k, double theta, const
 PetscErrorCode readMesh(OptionRegistry &options, MPI_Comm comm, int number, MeshSpec *mesh) {
   PetscFunctionBeginUser;
   MeshSpec &m = *mesh;
-  m.number = number;
   auto name = [&](const char *suffix) { return kMeshes.name(number, suffix); };
   PetscCall(options.getString(name("file"), "",
                               "STL file (binary or ASCII) of mesh wall N (N = 1, 2, ... without gaps): a surface the "
@@ -93,10 +92,8 @@ PetscErrorCode MeshWalls::read(OptionRegistry &options, MPI_Comm comm, int dim, 
   for (const BodySpec &b : bodies) {
     MeshSpec m;
     m.spec = b;
-    m.number = (int)meshes_.size() + 1;
     m.name = b.name;
     m.body = true;
-    m.temperature = b.temperature;
     m.file = b.file;
     m.vertices = b.mesh->triangles();
     meshes_.push_back(m);

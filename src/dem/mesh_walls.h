@@ -25,10 +25,8 @@
 namespace tsunagi::dem {
 
 struct MeshSpec {
-  int number = 0;
   std::string name; // meshN, or the label of the -body<N>_* it is
   bool body = false;
-  double temperature = NAN; // a body's, if held (K)
   std::string file;
   std::vector<std::array<double, 9>> vertices; // of each triangle at t = 0, m
   std::array<double, 3> velocity = {0, 0, 0};   // m/s
@@ -61,15 +59,14 @@ public:
   void place(double time);
   // How far any vertex may have moved since the last bins were made, at the last list build (m).
   double movedSinceBins() const;
-  double time() const { return time_; }            // where the triangles are (s)
-  double binsTime() const { return bins_time_; }   // where they were at the last bins (s)
-  void setBinsTime(double time) { bins_time_ = time; } // a restart's
+  double time() const { return time_; }          // where the triangles are (s)
+  double binsTime() const { return bins_time_; } // where they were at the last bins (s)
   // Bins over [lo, hi] for particles reaching `reach` (radius + range + skin at most) beyond
   // their centres; made anew when the meshes moved or the reach grew.
   void makeBins(const std::array<double, 3> &lo, const std::array<double, 3> &hi, double reach);
   // f(t) for each triangle t (in increasing order) that may lie within the bins' reach of x.
   template <class F> void forEachNearTriangle(const double x[3], F &&f) const {
-    if (cells_.empty()) return;
+    if (start_.empty()) return; // no bins yet
     size_t cell = 0;
     for (int a = 2; a >= 0; --a) {
       const double s = (x[a] - lo_[(size_t)a]) / width_[(size_t)a];

@@ -19,7 +19,6 @@
 namespace tsunagi::dem {
 
 struct TriangleWall {
-  enum Feature { Face = 0, Edge = 1, Vertex = 2 };
   std::array<double, 3> a = {0, 0, 0}, b = {0, 0, 0}, c = {0, 0, 0}; // the vertices, m
   std::array<double, 3> velocity = {0, 0, 0};   // the mesh's translation, m/s
   std::array<double, 3> omega = {0, 0, 0};      // its angular velocity, rad/s
@@ -28,15 +27,8 @@ struct TriangleWall {
   int body = -1; // as PlaneWall::body (meshes are not bodies)
   static constexpr bool moves = true;
 
-  // The nearest point q of the triangle to x and its feature (core/triangle_geometry.h).
-  Feature nearest(const double x[3], double q[3]) const {
-    const TriangleRegion region = nearestOnTriangle(a, b, c, x, q);
-    return region == TriangleRegion::Face ? Face
-           : region == TriangleRegion::VertexA || region == TriangleRegion::VertexB ||
-                   region == TriangleRegion::VertexC
-               ? Vertex
-               : Edge;
-  }
+  // The nearest point q of the triangle to x, and the region of x (core/triangle_geometry.h).
+  TriangleRegion nearest(const double x[3], double q[3]) const { return nearestOnTriangle(a, b, c, x, q); }
 
   bool contact(const double x[3], double r, double *overlap, double n[3]) const {
     double q[3];

@@ -176,11 +176,7 @@ def particles_on_a_shelf(args, checks):
     checks.at_least("(c) particles resting on the shelf", on_top, 10)
     for name, extra, words in (("sphere", [("-body2_shape", "sphere"), ("-body2_centre", "0.12,0.05"),
                                            ("-body2_radius", "0.01")], "is a sphere in a 2D scene"),):
-        status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "refused_" + name,
-                                                    particle_options(extra))
-        lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]
-        ok = status != 0 and len(lines) == 1 and words in lines[0]
-        print("  (c) %s body with particles: status %d, %s" % (name, status, lines))
+        ok = common.refused_in_one_line(args.tsunagi, args.work, "refused_" + name, particle_options(extra), words)
         checks.at_least("(c) a %s body in a scene with particles refused in one line" % name, 1.0 if ok else 0.0, 1)
 
 
@@ -317,11 +313,8 @@ def body_on_an_inlet(args, checks):
     ]
     for ranks in (None, 2):
         split = [("-fluid_processors", "1,2")] if ranks else []
-        status, output = common.run_tsunagi_refused(args.tsunagi, args.work, "inlet_%s" % ranks, options + split,
-                                                    ranks=ranks)
-        lines = [line for line in output.splitlines() if line.startswith("tsunagi: error:")]
-        ok = status != 0 and len(lines) == 1 and "covers part of the inlet" in lines[0]
-        print("  (b) body on an inlet, %s rank(s): status %d, %s" % (ranks or 1, status, lines))
+        ok = common.refused_in_one_line(args.tsunagi, args.work, "inlet_%s" % ranks, options + split,
+                                        "covers part of the inlet", ranks)
         checks.at_least("(b) a body over an inlet refused in one line, %d rank(s)" % (ranks or 1), 1.0 if ok else 0.0, 1)
 
 

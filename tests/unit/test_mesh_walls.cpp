@@ -37,20 +37,20 @@ TEST_CASE("Triangle wall: the nearest point in each region", "[unit][walls]") {
   double q[3];
   struct Case {
     double x[3], q[3];
-    TriangleWall::Feature feature;
+    TriangleRegion region;
   };
   const Case cases[] = {
-      {{0.2, 0.3, 0.5}, {0.2, 0.3, 0}, TriangleWall::Face},    // above the face
-      {{0.2, 0.3, -0.5}, {0.2, 0.3, 0}, TriangleWall::Face},   // below: a shell has two sides
-      {{-1, -1, 0.1}, {0, 0, 0}, TriangleWall::Vertex},        // beyond a
-      {{2, -0.5, 0}, {1, 0, 0}, TriangleWall::Vertex},         // beyond b
-      {{-0.2, 3, 1}, {0, 1, 0}, TriangleWall::Vertex},         // beyond c
-      {{0.4, -2, 0.3}, {0.4, 0, 0}, TriangleWall::Edge},       // outside ab
-      {{-2, 0.7, -0.3}, {0, 0.7, 0}, TriangleWall::Edge},      // outside ac
-      {{1, 1, 0.2}, {0.5, 0.5, 0}, TriangleWall::Edge},        // outside bc
+      {{0.2, 0.3, 0.5}, {0.2, 0.3, 0}, TriangleRegion::Face},    // above the face
+      {{0.2, 0.3, -0.5}, {0.2, 0.3, 0}, TriangleRegion::Face},   // below: a shell has two sides
+      {{-1, -1, 0.1}, {0, 0, 0}, TriangleRegion::VertexA},       // beyond a
+      {{2, -0.5, 0}, {1, 0, 0}, TriangleRegion::VertexB},        // beyond b
+      {{-0.2, 3, 1}, {0, 1, 0}, TriangleRegion::VertexC},        // beyond c
+      {{0.4, -2, 0.3}, {0.4, 0, 0}, TriangleRegion::EdgeAB},     // outside ab
+      {{-2, 0.7, -0.3}, {0, 0.7, 0}, TriangleRegion::EdgeAC},    // outside ac
+      {{1, 1, 0.2}, {0.5, 0.5, 0}, TriangleRegion::EdgeBC},      // outside bc
   };
   for (const Case &c : cases) {
-    CHECK(w.nearest(c.x, q) == c.feature);
+    CHECK(w.nearest(c.x, q) == c.region);
     for (int k = 0; k < 3; ++k) CHECK(q[k] == Approx(c.q[k]).margin(1e-15));
   }
 }
