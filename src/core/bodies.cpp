@@ -53,9 +53,7 @@ PetscErrorCode readMeshOptions(OptionRegistry &options, MPI_Comm comm, int dim, 
   PetscCheck(!b.file.empty(), comm, PETSC_ERR_USER_INPUT, "Body %d is a mesh: give its STL file (%s)", b.number,
              b.option("file").c_str());
   StlSurface surface;
-  PetscCall(readStl(comm, b.file, b.option("file"), &surface));
-  for (std::array<double, 9> &t : surface.triangles)
-    for (size_t k = 0; k < 9; ++k) t[k] = t[k] * scale + offset[k % 3];
+  PetscCall(readStl(comm, b.file, b.option("file"), scale, offset, &surface));
   auto mesh = std::make_shared<ClosedMesh>();
   const std::string problem = mesh->build(surface.triangles);
   PetscCheck(problem.empty(), comm, PETSC_ERR_USER_INPUT,

@@ -96,7 +96,8 @@ std::string parseStl(const std::string &path, StlSurface *surface) {
   return problem;
 }
 
-PetscErrorCode readStl(MPI_Comm comm, const std::string &path, const std::string &option, StlSurface *surface) {
+PetscErrorCode readStl(MPI_Comm comm, const std::string &path, const std::string &option, double scale,
+                       const std::vector<PetscReal> &offset, StlSurface *surface) {
   PetscFunctionBeginUser;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -111,6 +112,8 @@ PetscErrorCode readStl(MPI_Comm comm, const std::string &path, const std::string
   surface->triangles.resize(sizes[1]);
   surface->degenerate = sizes[2];
   PetscCallMPI(MPI_Bcast(surface->triangles.data(), (PetscMPIInt)(9 * sizes[1]), MPI_DOUBLE, 0, comm));
+  for (std::array<double, 9> &t : surface->triangles)
+    for (size_t k = 0; k < 9; ++k) t[k] = t[k] * scale + offset[k % 3];
   PetscFunctionReturn(0);
 }
 

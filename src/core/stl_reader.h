@@ -26,7 +26,9 @@ struct StlSurface {
 // Parses `path`; returns "" or what is wrong with the file (for a message that names it).
 std::string parseStl(const std::string &path, StlSurface *surface);
 
-// parseStl on rank 0, the surface broadcast; a bad file is one error on every rank.
-PetscErrorCode readStl(MPI_Comm comm, const std::string &path, const std::string &option, StlSurface *surface);
+// parseStl on rank 0, the surface broadcast, each coordinate then x scale + offset (the file's
+// units to metres, then a shift); a bad file is one error on every rank, naming `option`.
+PetscErrorCode readStl(MPI_Comm comm, const std::string &path, const std::string &option, double scale,
+                       const std::vector<PetscReal> &offset, StlSurface *surface);
 
 } // namespace tsunagi

@@ -61,13 +61,11 @@ PetscErrorCode readMesh(OptionRegistry &options, MPI_Comm comm, int number, Mesh
              name("axis").c_str(), number);
   for (double &a : m.axis) a /= length;
   StlSurface surface;
-  PetscCall(readStl(comm, m.file, name("file"), &surface));
+  PetscCall(readStl(comm, m.file, name("file"), scale, offset, &surface));
   if (surface.degenerate > 0)
     PetscCall(PetscPrintf(comm, "Mesh wall %d (%s): %zu triangles of zero area left out\n", number, m.file.c_str(),
                           surface.degenerate));
   m.vertices = surface.triangles;
-  for (std::array<double, 9> &t : m.vertices)
-    for (size_t k = 0; k < 9; ++k) t[k] = t[k] * scale + offset[k % 3];
   for (const std::array<double, 9> &t : m.vertices)
     for (size_t v = 0; v < 3; ++v) {
       double d[3], along = 0, r2 = 0;

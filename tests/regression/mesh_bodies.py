@@ -3,9 +3,10 @@
 
 (a) Gas in a 3D duct (32 x 16 x 16 cells, 0.2 x 0.1 x 0.1 m, inlet 0.1 m/s, nu = 1e-4 m2/s)
     past a cube of 30 mm: as a box body, and as a mesh of the same cube (each face cut into
-    8 triangles, listed in a shuffled order). The signed distance of the mesh equals the box's
-    (tests/unit/test_mesh_walls.cpp), so the gas's force on the two agrees to round-off: within
-    1e-9 of the box's at the end.
+    8 triangles, listed in a shuffled order), and as that mesh written in millimetres about
+    its corner and put back by -body1_scale 0.001 and -body1_offset. The signed distance of the
+    mesh equals the box's (tests/unit/test_mesh_walls.cpp), so the gas's force on each agrees
+    to round-off: within 1e-9 of the box's at the end.
 (b) The same duct past a sphere of R = 20 mm: as a sphere body, and as an icosphere of 1280
     triangles whose vertices lie on the sphere (its faces' centres sit up to 0.09 mm, 0.45 %
     of R, inside it; it holds 0.9 % less volume). The drag on the mesh within 2 % of the
@@ -101,11 +102,20 @@ def cubes(args, checks):
         ("-body1_shape", "box"), ("-body1_box", common.csv_list(CUBE[0] + CUBE[1])), ("-body1_name", "cube")])
     meshed = common.run_tsunagi(args.tsunagi, args.work, "duct_cube_mesh", DUCT + [
         ("-body1_shape", "mesh"), ("-body1_file", mesh), ("-body1_name", "cube")])
-    f_box, f_mesh = force(box, "cube"), force(meshed, "cube")
+    # The same cube in millimetres about its own corner, put back by -body1_scale and _offset.
+    millimetres = os.path.join(args.work, "cube_mm.stl")
+    write_stl(millimetres, [tuple(tuple(1000 * (v[k] - CUBE[0][k]) for k in range(3)) for v in t)
+                            for t in cube_triangles(*CUBE)], binary=False)
+    scaled = common.run_tsunagi(args.tsunagi, args.work, "duct_cube_mm", DUCT + [
+        ("-body1_shape", "mesh"), ("-body1_file", millimetres), ("-body1_scale", "0.001"),
+        ("-body1_offset", common.csv_list(CUBE[0])), ("-body1_name", "cube")])
+    f_box, f_mesh, f_mm = force(box, "cube"), force(meshed, "cube"), force(scaled, "cube")
     difference = float(np.linalg.norm(f_mesh - f_box) / np.linalg.norm(f_box))
-    print("  (a) cube: force on the box body %s N, on the mesh %s N" % (f_box, f_mesh))
+    print("  (a) cube: force on the box body %s N, on the mesh %s N, on the mesh in mm %s N" % (f_box, f_mesh, f_mm))
     checks.at_least("(a) the gas pushes the cube downstream (force_x, N)", float(f_box[0]), 1e-6)
     checks.less("(a) |force(mesh) - force(box)| / |force(box)|", difference, 1e-9)
+    checks.less("(a) |force(mesh in mm, scaled and shifted) - force(box)| / |force(box)|",
+                float(np.linalg.norm(f_mm - f_box) / np.linalg.norm(f_box)), 1e-9)
 
 
 def spheres(args, checks):
